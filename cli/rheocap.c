@@ -1,0 +1,76 @@
+/* rheocap: one executable, one sub-command per task. */
+#include <stdio.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "commands.h"
+#include "rc_status.h"
+#include "rc_version.h"
+
+typedef struct {
+  const char *name;
+  int (*fn)(int, char **);
+  const char *summary;
+} command_t;
+
+static const command_t commands[] = {
+    {"run", cmd_run, "run a scene (lattice Boltzmann shear flow, capsules, squeeze)"},
+    {"mesh", cmd_mesh, "build a capsule mesh and print its geometry as JSON"},
+    {"predict", cmd_predict, "effective-medium viscosity eta(phi, Ca) with CVODE"},
+    {"fit", cmd_fit, "fit Herschel-Bulkley, yield stress, contact, power law, collapse"},
+    {"bench", cmd_bench, "benchmarks: lbm | membrane | coupled | effmed"},
+};
+enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
+
+int cli_fail(rc_status s) {
+  fprintf(stderr, "rheocap: %s\n", rc_last_error()[0] ? rc_last_error()
+                                                      : rc_status_name(s));
+  return rc_status_exit_code(s);
+}
+
+static void usage(FILE *fp) {
+  fprintf(fp,
+          "rheocap %s (%s): rheology of dense suspensions of elastic capsules\n\n"
+          "usage: rheocap COMMAND [options]     (rheocap help COMMAND for details)\n\n"
+          "commands:\n",
+          RHEOCAP_VERSION, RHEOCAP_GIT_COMMIT);
+  for (int i = 0; i < NCOMMANDS; i++)
+    fprintf(fp, "  %-8s %s\n", commands[i].name, commands[i].summary);
+  fprintf(fp,
+          "  help     this text, or `help COMMAND`\n\n"
+          "exit status: 0 ok, 2 bad input, 3 numerical instability stopped "
+          "the run, 1 anything else\n");
+}
+
+int main(int argc, char **argv) {
+  /* GSL's default handler aborts; library code reports through statuses. */
+  gsl_set_error_handler_off();
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const char *cmd = argv[1];
+  if (!strcmp(cmd, "--version") || !strcmp(cmd, "version")) {
+    printf("rheocap %s (commit %s)\n", RHEOCAP_VERSION, RHEOCAP_GIT_COMMIT);
+    return 0;
+  }
+  if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
+    if (argc >= 3) {
+      for (int i = 0; i < NCOMMANDS; i++)
+        if (!strcmp(argv[2], commands[i].name)) {
+          char *av[] = {argv[2], "--help", NULL};
+          return commands[i].fn(2, av);
+        }
+      fprintf(stderr, "rheocap: unknown command '%s'\n", argv[2]);
+      return 2;
+    }
+    usage(stdout);
+    return 0;
+  }
+  for (int i = 0; i < NCOMMANDS; i++)
+    if (!strcmp(cmd, commands[i].name)) return commands[i].fn(argc - 1, argv + 1);
+  fprintf(stderr, "rheocap: unknown command '%s'\n\n", cmd);
+  usage(stderr);
+  return 2;
+}

@@ -1,0 +1,154 @@
+#include "rc_csv.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void rc_csv_free(rc_csv_t *t) {
+  if (!t) return;
+  for (int i = 0; i < t->ncols; i++) free(t->names[i]);
+  for (int i = 0; i < t->ncomments; i++) free(t->comments[i]);
+  free(t->names);
+  free(t->comments);
+  free(t->data);
+  free(t->lines);
+  free(t);
+}
+
+static char *trim(char *s) {
+  while (*s == ' ' || *s == '\t') s++;
+  char *e = s + strlen(s);
+  while (e > s && (e[-1] == ' ' || e[-1] == '\t' || e[-1] == '\r' ||
+                   e[-1] == '\n'))
+    *--e = '\0';
+  return s;
+}
+
+static rc_status fail(rc_csv_t *t, FILE *fp, char *line, rc_status st) {
+  rc_csv_free(t);
+  if (fp) fclose(fp);
+  free(line);
+  return st;
+}
+
+rc_status rc_csv_read(const char *path, rc_csv_t **out) {
+  FILE *fp = fopen(path, "r");
+  if (!fp)
+    return rc_error(RC_EINPUT, "%s: cannot open table: %s", path,
+                    strerror(errno));
+  rc_csv_t *t = calloc(1, sizeof *t);
+  if (!t) {
+    fclose(fp);
+    return rc_error(RC_ENOMEM, "out of memory");
+  }
+  snprintf(t->path, sizeof t->path, "%s", path);
+  char *line = NULL;
+  size_t cap = 0;
+  int lineno = 0, rowcap = 0;
+  while (getline(&line, &cap, fp) >= 0) {
+    lineno++;
+    char *s = trim(line);
+    if (!*s) continue;
+    if (*s == '#') {
+      char **c = realloc(t->comments, (size_t)(t->ncomments + 1) * sizeof *c);
+      if (!c) return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
+      t->comments = c;
+      c[t->ncomments] = strdup(trim(s + 1));
+      if (!c[t->ncomments])
+        return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
+      t->ncomments++;
+      continue;
+    }
+    if (!t->names) { /* header */
+      int n = 1;
+      for (char *p = s; *p; p++) n += *p == ',';
+      t->names = calloc((size_t)n, sizeof *t->names);
+      if (!t->names) return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
+      char *save = NULL, *tok = strtok_r(s, ",", &save);
+      for (; tok; tok = strtok_r(NULL, ",", &save)) {
+        char *name = trim(tok);
+        char *endp;
+        strtod(name, &endp);
+        if (*name && *endp == '\0')
+          return fail(t, fp, line,
+                      rc_error(RC_EINPUT,
+                               "%s:%d: expected a header of column names, "
+                               "found the number '%s'",
+                               path, lineno, name));
+        t->names[t->ncols] = strdup(name);
+        if (!t->names[t->ncols])
+          return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
+        t->ncols++;
+      }
+      if (t->ncols != n)
+        return fail(t, fp, line,
+                    rc_error(RC_EINPUT, "%s:%d: empty column name in header",
+                             path, lineno));
+      continue;
+    }
+    if (t->nrows == rowcap) {
+      rowcap = rowcap ? 2 * rowcap : 64;
+      double *d = realloc(t->data, (size_t)rowcap * (size_t)t->ncols * sizeof *d);
+      if (!d) return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
+      t->data = d;
+      int *l = realloc(t->lines, (size_t)rowcap * sizeof *l);
+      if (!l) return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
+      t->lines = l;
+    }
+    double *row = t->data + (long)t->nrows * t->ncols;
+    int col = 0;
+    char *p = s;
+    for (;;) {
+      char *comma = strchr(p, ',');
+      if (comma) *comma = '\0';
+      char *field = trim(p);
+      if (col >= t->ncols)
+        return fail(t, fp, line,
+                    rc_error(RC_EINPUT, "%s:%d: more than the %d columns of "
+                             "the header", path, lineno, t->ncols));
+      char *endp;
+      errno = 0;
+      double v = strtod(field, &endp);
+      if (!*field || *endp != '\0' || errno == ERANGE)
+        return fail(t, fp, line,
+                    rc_error(RC_EINPUT, "%s:%d: column '%s': '%s' is not a "
+                             "number", path, lineno, t->names[col], field));
+      if (!isfinite(v))
+        return fail(t, fp, line,
+                    rc_error(RC_EINPUT, "%s:%d: column '%s': '%s' is not "
+                             "finite", path, lineno, t->names[col], field));
+      row[col++] = v;
+      if (!comma) break;
+      p = comma + 1;
+    }
+    if (col != t->ncols)
+      return fail(t, fp, line,
+                  rc_error(RC_EINPUT, "%s:%d: %d values, the header has %d "
+                           "columns", path, lineno, col, t->ncols));
+    t->lines[t->nrows++] = lineno;
+  }
+  free(line);
+  fclose(fp);
+  if (!t->names) {
+    rc_csv_free(t);
+    return rc_error(RC_EINPUT, "%s: no header line (expected column names)",
+                    path);
+  }
+  *out = t;
+  return RC_OK;
+}
+
+int rc_csv_col(const rc_csv_t *t, const char *name) {
+  for (int i = 0; i < t->ncols; i++)
+    if (!strcmp(t->names[i], name)) return i;
+  return -1;
+}
+
+rc_status rc_csv_require(const rc_csv_t *t, const char *name, int *col) {
+  *col = rc_csv_col(t, name);
+  if (*col < 0)
+    return rc_error(RC_EINPUT, "%s: missing column '%s'", t->path, name);
+  return RC_OK;
+}

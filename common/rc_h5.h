@@ -1,0 +1,49 @@
+/* Minimal HDF5 writer/reader: groups, string/number attributes, and double
+ * or int datasets, written under a temporary name and renamed on commit. */
+#ifndef RC_H5_H
+#define RC_H5_H
+
+#include <stddef.h>
+
+#include "rc_status.h"
+
+typedef struct rc_h5_s rc_h5_t;
+
+/* Opens PATH's temporary file for writing. */
+rc_status rc_h5_create(const char *path, rc_h5_t **out);
+/* Closes and renames into place. The handle is freed either way. */
+rc_status rc_h5_commit(rc_h5_t *h);
+/* Closes and removes the temporary file (NULL-safe). */
+void rc_h5_abort(rc_h5_t *h);
+
+/* Creates the group (parents included) if missing. */
+rc_status rc_h5_group(rc_h5_t *h, const char *path);
+/* Attributes on an existing object ("/" for the file). */
+rc_status rc_h5_attr_string(rc_h5_t *h, const char *obj, const char *name,
+                            const char *value);
+rc_status rc_h5_attr_double(rc_h5_t *h, const char *obj, const char *name,
+                            double value);
+rc_status rc_h5_attr_long(rc_h5_t *h, const char *obj, const char *name,
+                          long value);
+/* Dataset of `rank` dims (C order).  `compress` enables shuffle+deflate
+ * chunked storage (for large fields). */
+rc_status rc_h5_write_double(rc_h5_t *h, const char *path, int rank,
+                             const size_t *dims, const double *data,
+                             int compress);
+rc_status rc_h5_write_float(rc_h5_t *h, const char *path, int rank,
+                            const size_t *dims, const float *data,
+                            int compress);
+rc_status rc_h5_write_int(rc_h5_t *h, const char *path, int rank,
+                          const size_t *dims, const int *data);
+
+/* Reading (for checkpoints and tests). */
+rc_status rc_h5_open_read(const char *path, rc_h5_t **out);
+void rc_h5_close(rc_h5_t *h); /* NULL-safe, read handles */
+/* Number of elements of a dataset. */
+rc_status rc_h5_size(rc_h5_t *h, const char *path, size_t *n);
+rc_status rc_h5_read_double(rc_h5_t *h, const char *path, double *data,
+                            size_t n);
+rc_status rc_h5_read_attr_string(rc_h5_t *h, const char *obj,
+                                 const char *name, char **value /* malloc */);
+
+#endif

@@ -1,0 +1,39 @@
+#include "rc_status.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+
+static _Thread_local char last_msg[2048];
+
+rc_status rc_error(rc_status code, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(last_msg, sizeof last_msg, fmt, ap);
+  va_end(ap);
+  return code;
+}
+
+const char *rc_last_error(void) { return last_msg; }
+void rc_error_clear(void) { last_msg[0] = '\0'; }
+
+int rc_status_exit_code(rc_status s) {
+  switch (s) {
+    case RC_OK: return 0;
+    case RC_EINPUT: return 2;
+    case RC_EUNSTABLE: return 3;
+    default: return 1;
+  }
+}
+
+const char *rc_status_name(rc_status s) {
+  switch (s) {
+    case RC_OK: return "ok";
+    case RC_EINPUT: return "bad input";
+    case RC_EUNSTABLE: return "numerical instability";
+    case RC_ENOMEM: return "out of memory";
+    case RC_EIO: return "i/o error";
+    case RC_ESOLVER: return "solver failure";
+    case RC_EINTERNAL: return "internal error";
+  }
+  return "unknown";
+}

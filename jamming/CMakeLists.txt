@@ -1,0 +1,1 @@
+# jamming/: GSL fits; library rc_jamming lands with its issue.

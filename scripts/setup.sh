@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages rheocap needs, and only those missing.
+# Idempotent: a second run installs nothing.  Usage: scripts/setup.sh [--plots]
+set -euo pipefail
+pkgs=(cmake make gcc pkg-config git libsundials-dev libgsl-dev libhdf5-dev
+      liblapacke-dev libopenblas-dev libinih-dev libcjson-dev)
+# Plots in docs/ are regenerated with gnuplot/matplotlib; tests do not need them.
+if [[ "${1:-}" == "--plots" ]]; then pkgs+=(gnuplot-nox python3-matplotlib python3-numpy); fi
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  echo "setup: all ${#pkgs[@]} packages present"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"
