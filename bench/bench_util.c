@@ -1,0 +1,50 @@
+#include "bench_util.h"
+
+#include <omp.h>
+#include <stdlib.h>
+
+#include "rc_clock.h"
+
+double bench_best_time(void (*fn)(void *), void *ud, int reps) {
+  double best = 1e300;
+  for (int r = 0; r < reps; r++) {
+    double t0 = rc_wtime();
+    fn(ud);
+    double t = rc_wtime() - t0;
+    if (t < best) best = t;
+  }
+  return best;
+}
+
+double bench_triad_bandwidth(int nthreads) {
+  const long n = 1L << 25; /* 3 x 256 MiB: far beyond any cache */
+  double *a = malloc((size_t)n * sizeof *a), *b = malloc((size_t)n * sizeof *b),
+         *c = malloc((size_t)n * sizeof *c);
+  if (!a || !b || !c) {
+    free(a);
+    free(b);
+    free(c);
+    return 0;
+  }
+  int nt = nthreads > 0 ? nthreads : omp_get_max_threads();
+#pragma omp parallel for num_threads(nt) schedule(static)
+  for (long i = 0; i < n; i++) {
+    a[i] = 0;
+    b[i] = 1.0 + (double)(i & 7);
+    c[i] = 0.5;
+  }
+  double best = 1e300;
+  for (int r = 0; r < 5; r++) {
+    double t0 = rc_wtime();
+#pragma omp parallel for num_threads(nt) schedule(static)
+    for (long i = 0; i < n; i++) a[i] = b[i] + 1.5 * c[i];
+    double t = rc_wtime() - t0;
+    if (t < best) best = t;
+  }
+  volatile double sink = a[n / 2];
+  (void)sink;
+  free(a);
+  free(b);
+  free(c);
+  return 4.0 * 8.0 * (double)n / best;
+}

@@ -1,0 +1,18 @@
+/* Shared pieces of the benchmarks. */
+#ifndef BENCH_UTIL_H
+#define BENCH_UTIL_H
+
+/* Memory bandwidth in bytes/s from a STREAM-like triad a = b + s c on
+ * arrays far larger than the caches, counting write-allocate traffic
+ * (4 x 8 bytes per element: two reads, the read-for-ownership of a, the
+ * write of a), the way the hardware moves it.  `nthreads` <= 0: all. */
+double bench_triad_bandwidth(int nthreads);
+
+/* Best-of-`reps` wall seconds of fn(ud). */
+double bench_best_time(void (*fn)(void *), void *ud, int reps);
+
+/* The least traffic of one double-precision D3Q19 update: 19 populations
+ * read once and written once. */
+#define BENCH_D3Q19_BYTES 304.0
+
+#endif
