@@ -1,0 +1,43 @@
+/* The lattice object, shared by the lbm/ source files (not public). */
+#ifndef LBM_IMPL_H
+#define LBM_IMPL_H
+
+#include "lbm.h"
+#include "lbm_d3q19.h"
+
+/* Reductions the kernel returns for the stability guards. */
+typedef struct {
+  double mass;    /* sum of rho: NaN anywhere makes it NaN */
+  double umax2;   /* max |u|^2 */
+  double drhomax; /* max |rho - 1| */
+} lbm_reduce_t;
+
+struct lbm_s {
+  lbm_params_t p;
+  long n;          /* nodes */
+  long stride;     /* doubles between two direction arrays */
+  double *mem;
+  double *f[Q];    /* f[i] = mem + i * stride */
+  double *force[3];
+  long t;          /* completed steps; its parity selects the addressing */
+  double omega_p, omega_m;
+  int has_force;   /* uniform force non-zero */
+  /* Moving-wall term of halfway bounce-back for a population i leaving
+   * towards the wall: -6 w_i rho0 c_i . u_wall. */
+  double delta_bot[Q], delta_top[Q];
+  double wall_top[3], wall_bot[3];
+  long wall_steps;
+  lbm_reduce_t last;
+};
+
+static inline long lbm_idx(const lbm_t *lb, int x, int y, int z) {
+  return x + (long)lb->p.nx * (y + (long)lb->p.ny * z);
+}
+
+/* One time step over the whole lattice: collide and stream in place. */
+void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *r);
+/* Bounce-back passes on the wall rows around the kernel (lbm_walls.c). */
+void lbm_walls_before(lbm_t *lb);
+void lbm_walls_after(lbm_t *lb);
+
+#endif

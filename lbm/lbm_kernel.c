@@ -1,0 +1,205 @@
+/* The fused collide-and-stream update in the AA pattern.
+ *
+ * Populations live in one array per direction (structure of arrays).  At
+ * even time the layout is the natural one, f_i(x) in f[i][x]; an even step
+ * reads f[i][x] and writes the post-collision f_i into f[opp(i)][x] (no
+ * neighbour is touched).  An odd step reads f_i(x) from f[opp(i)][x - c_i]
+ * and writes the post-collision f_i to f[i][x + c_i], which restores the
+ * natural layout.  Both are "read f_i through pointer q_i, write f_i into
+ * q_opp(i)", so one kernel serves both parities; each memory location is
+ * read and written by exactly one node, so the update is in place and the
+ * x loop vectorises.  Traffic: 19 loads and 19 stores of the same lines per
+ * node, 304 bytes, with no write-allocate of a second lattice. */
+#include <math.h>
+#include <omp.h>
+
+#include "lbm_impl.h"
+
+typedef struct {
+  double omp, omm;     /* relaxation rates of the even and odd moments */
+  double sp, sm;       /* forcing weights 1 - omega/2 */
+  double F[3];         /* uniform force */
+} kparams_t;
+
+enum { FORCE_NONE = 0, FORCE_UNIFORM = 1, FORCE_FIELD = 2 };
+
+/* TRT collision with Guo forcing; BGK is the case omm == omp. */
+static inline __attribute__((always_inline)) void run(
+    double *const *restrict q, long n, const kparams_t *kp, const int fmode,
+    const double *restrict fx, const double *restrict fy,
+    const double *restrict fz, lbm_reduce_t *r) {
+  double *restrict q0 = q[0], *restrict q1 = q[1], *restrict q2 = q[2],
+                   *restrict q3 = q[3], *restrict q4 = q[4],
+                   *restrict q5 = q[5], *restrict q6 = q[6],
+                   *restrict q7 = q[7], *restrict q8 = q[8],
+                   *restrict q9 = q[9], *restrict q10 = q[10],
+                   *restrict q11 = q[11], *restrict q12 = q[12],
+                   *restrict q13 = q[13], *restrict q14 = q[14],
+                   *restrict q15 = q[15], *restrict q16 = q[16],
+                   *restrict q17 = q[17], *restrict q18 = q[18];
+  const double omp = kp->omp, omm = kp->omm, sp = kp->sp, sm = kp->sm;
+  double mass = 0, umax2 = r->umax2, dmax = r->drhomax;
+#pragma omp simd reduction(+ : mass) reduction(max : umax2, dmax)
+  for (long k = 0; k < n; k++) {
+    const double f0 = q0[k], f1 = q1[k], f2 = q2[k], f3 = q3[k], f4 = q4[k],
+                 f5 = q5[k], f6 = q6[k], f7 = q7[k], f8 = q8[k], f9 = q9[k],
+                 f10 = q10[k], f11 = q11[k], f12 = q12[k], f13 = q13[k],
+                 f14 = q14[k], f15 = q15[k], f16 = q16[k], f17 = q17[k],
+                 f18 = q18[k];
+    const double rho = f0 + f1 + f2 + f3 + f4 + f5 + f6 + f7 + f8 + f9 + f10 +
+                       f11 + f12 + f13 + f14 + f15 + f16 + f17 + f18;
+    double jx = f1 + f4 + f5 + f6 + f7 - f10 - f13 - f14 - f15 - f16;
+    double jy = f2 + f4 - f5 + f8 + f9 - f11 - f13 + f14 - f17 - f18;
+    double jz = f3 + f6 - f7 + f8 - f9 - f12 - f15 + f16 - f17 + f18;
+    double Fx = 0, Fy = 0, Fz = 0;
+    if (fmode == FORCE_UNIFORM) {
+      Fx = kp->F[0];
+      Fy = kp->F[1];
+      Fz = kp->F[2];
+    } else if (fmode == FORCE_FIELD) {
+      Fx = kp->F[0] + fx[k];
+      Fy = kp->F[1] + fy[k];
+      Fz = kp->F[2] + fz[k];
+    }
+    if (fmode != FORCE_NONE) {
+      jx += 0.5 * Fx;
+      jy += 0.5 * Fy;
+      jz += 0.5 * Fz;
+    }
+    const double ir = 1.0 / rho;
+    const double ux = jx * ir, uy = jy * ir, uz = jz * ir;
+    const double usq = ux * ux + uy * uy + uz * uz;
+    mass += rho;
+    umax2 = usq > umax2 ? usq : umax2;
+    const double dr = fabs(rho - 1.0);
+    dmax = dr > dmax ? dr : dmax;
+    const double base = 1.0 - 1.5 * usq;
+    const double uF = ux * Fx + uy * Fy + uz * Fz;
+
+    /* rest population: even moments only */
+    {
+      const double feq = (1. / 3) * rho * base;
+      double out = f0 - omp * (f0 - feq);
+      if (fmode != FORCE_NONE) out += sp * (1. / 3) * (-3.0 * uF);
+      q0[k] = out;
+    }
+    /* One opposite pair (a, b = opp(a)) with c_a = (cx, cy, cz). */
+#define PAIR(fa, fb, qa, qb, w, cu_expr, cF_expr)                          \
+  {                                                                        \
+    const double cu = (cu_expr);                                           \
+    const double ep = (w) * rho * (base + 4.5 * cu * cu);                  \
+    const double em = (w) * rho * 3.0 * cu;                                \
+    const double pp = 0.5 * ((fa) + (fb)), pm = 0.5 * ((fa) - (fb));       \
+    const double cp = omp * (pp - ep), cm = omm * (pm - em);               \
+    double oa = (fa)-cp - cm, ob = (fb)-cp + cm;                           \
+    if (fmode != FORCE_NONE) {                                             \
+      const double cF = (cF_expr);                                         \
+      const double Sp = (w) * (9.0 * cu * cF - 3.0 * uF), Sm = (w)*3.0 * cF; \
+      oa += sp * Sp + sm * Sm;                                             \
+      ob += sp * Sp - sm * Sm;                                             \
+    }                                                                      \
+    qb[k] = oa; /* post-collision f_a goes to the slot of opp(a) */        \
+    qa[k] = ob;                                                            \
+  }
+    PAIR(f1, f10, q1, q10, 1. / 18, ux, Fx)
+    PAIR(f2, f11, q2, q11, 1. / 18, uy, Fy)
+    PAIR(f3, f12, q3, q12, 1. / 18, uz, Fz)
+    PAIR(f4, f13, q4, q13, 1. / 36, ux + uy, Fx + Fy)
+    PAIR(f5, f14, q5, q14, 1. / 36, ux - uy, Fx - Fy)
+    PAIR(f6, f15, q6, q15, 1. / 36, ux + uz, Fx + Fz)
+    PAIR(f7, f16, q7, q16, 1. / 36, ux - uz, Fx - Fz)
+    PAIR(f8, f17, q8, q17, 1. / 36, uy + uz, Fy + Fz)
+    PAIR(f9, f18, q9, q18, 1. / 36, uy - uz, Fy - Fz)
+#undef PAIR
+  }
+  r->mass += mass;
+  r->umax2 = umax2;
+  r->drhomax = dmax;
+}
+
+static void run_mode(double *const *q, long n, const kparams_t *kp, int fmode,
+                     const double *fx, const double *fy, const double *fz,
+                     lbm_reduce_t *r) {
+  switch (fmode) {
+    case FORCE_NONE: run(q, n, kp, FORCE_NONE, fx, fy, fz, r); break;
+    case FORCE_UNIFORM: run(q, n, kp, FORCE_UNIFORM, fx, fy, fz, r); break;
+    default: run(q, n, kp, FORCE_FIELD, fx, fy, fz, r); break;
+  }
+}
+
+static inline int wrap(int a, int n) { return a < 0 ? a + n : (a >= n ? a - n : a); }
+
+/* Row pointers and x shifts of the 19 read pointers for row (y, z). */
+static void row_setup(const lbm_t *lb, int odd, int y, int z, double *p[Q],
+                      int shift[Q]) {
+  const int ny = lb->p.ny, nz = lb->p.nz;
+  const long row = lbm_idx(lb, 0, y, z);
+  for (int i = 0; i < Q; i++) {
+    if (!odd) {
+      p[i] = lb->f[i] + row;
+      shift[i] = 0;
+      continue;
+    }
+    int zz = z - CZ[i];
+    if (lb->p.walls && (zz < 0 || zz >= nz)) {
+      /* Halfway bounce-back: the population arrives from this very node,
+       * where the previous step left it in slot i. */
+      p[i] = lb->f[i] + row;
+      shift[i] = 0;
+      continue;
+    }
+    int yy = wrap(y - CY[i], ny);
+    zz = wrap(zz, nz);
+    p[i] = lb->f[lbm_opp(i)] + lbm_idx(lb, 0, yy, zz);
+    shift[i] = -CX[i];
+  }
+}
+
+void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *out) {
+  const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
+  const int odd = (int)(lb->t & 1);
+  kparams_t kp = {.omp = lb->omega_p, .omm = lb->omega_m,
+                  .sp = 1.0 - 0.5 * lb->omega_p, .sm = 1.0 - 0.5 * lb->omega_m,
+                  .F = {lb->p.force[0], lb->p.force[1], lb->p.force[2]}};
+  const int fmode = lb->force[0] ? FORCE_FIELD
+                                 : (lb->has_force ? FORCE_UNIFORM : FORCE_NONE);
+  double mass = 0, umax2 = 0, dmax = 0;
+  const long rows = (long)ny * nz;
+  const int nt = lb->p.nthreads > 0 ? lb->p.nthreads : omp_get_max_threads();
+#pragma omp parallel for schedule(static) reduction(+ : mass) \
+    reduction(max : umax2, dmax) num_threads(nt)
+  for (long rz = 0; rz < rows; rz++) {
+    const int y = (int)(rz % ny), z = (int)(rz / ny);
+    double *p[Q], *q[Q];
+    int shift[Q];
+    row_setup(lb, odd, y, z, p, shift);
+    const long row = lbm_idx(lb, 0, y, z);
+    const double *fx = lb->force[0] ? lb->force[0] + row : NULL;
+    const double *fy = lb->force[1] ? lb->force[1] + row : NULL;
+    const double *fz = lb->force[2] ? lb->force[2] + row : NULL;
+    lbm_reduce_t r = {0, 0, 0};
+    int lo = 0, hi = nx;
+    if (odd) { /* neighbours in x wrap at both ends of the row */
+      lo = nx > 2 ? 1 : 0;
+      hi = nx > 2 ? nx - 1 : 0;
+    }
+    if (hi > lo) {
+      for (int i = 0; i < Q; i++) q[i] = p[i] + shift[i] + lo;
+      run_mode(q, hi - lo, &kp, fmode, fx ? fx + lo : NULL, fy ? fy + lo : NULL,
+               fz ? fz + lo : NULL, &r);
+    }
+    /* x edges of odd steps (all nodes when nx <= 2): wrapped neighbours. */
+    for (int x = 0; x < nx; x++) {
+      if (x >= lo && x < hi) continue;
+      for (int i = 0; i < Q; i++) q[i] = p[i] + wrap(x + shift[i], nx);
+      run_mode(q, 1, &kp, fmode, fx ? fx + x : NULL, fy ? fy + x : NULL,
+               fz ? fz + x : NULL, &r);
+    }
+    mass += r.mass;
+    umax2 = r.umax2 > umax2 ? r.umax2 : umax2;
+    dmax = r.drhomax > dmax ? r.drhomax : dmax;
+  }
+  out->mass = mass;
+  out->umax2 = umax2;
+  out->drhomax = dmax;
+}

@@ -1,0 +1,290 @@
+/* Lattice object: creation, initial state, time stepping with guards, and
+ * access to the state at the current time in either AA parity. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lbm_impl.h"
+
+void lbm_params_default(lbm_params_t *p) {
+  memset(p, 0, sizeof *p);
+  p->nx = p->ny = p->nz = 32;
+  p->tau = 1.0;
+  p->collision = LBM_BGK;
+  p->magic = 3.0 / 16.0;
+  p->max_velocity = 0.1;
+  p->max_density_dev = 0.05;
+}
+
+rc_status lbm_create(const lbm_params_t *p, lbm_t **out) {
+  *out = NULL;
+  if (p->nx < 1 || p->ny < 1 || p->nz < 1 || (p->walls && p->nz < 2))
+    return rc_error(RC_EINPUT, "lattice %dx%dx%d: each size must be >= 1 (nz >= 2 with walls)",
+                    p->nx, p->ny, p->nz);
+  if (!(p->tau > 0.5))
+    return rc_error(RC_EINPUT, "tau = %g: must be > 1/2 (viscosity (tau - 1/2)/3 > 0)",
+                    p->tau);
+  if (p->collision == LBM_TRT && !(p->magic > 0))
+    return rc_error(RC_EINPUT, "TRT magic parameter %g: must be > 0", p->magic);
+  for (int a = 0; a < 3; a++)
+    if (!isfinite(p->force[a]))
+      return rc_error(RC_EINPUT, "body force component %d is not finite", a);
+  if (!isfinite(p->wall_velocity))
+    return rc_error(RC_EINPUT, "wall velocity is not finite");
+  lbm_t *lb = calloc(1, sizeof *lb);
+  if (!lb) return rc_error(RC_ENOMEM, "lattice: out of memory");
+  lb->p = *p;
+  lb->n = (long)p->nx * p->ny * p->nz;
+  /* Pad each direction array to a whole number of cache lines plus an odd
+   * number of lines, so the 19 streams do not map onto the same cache sets
+   * when n is a power of two. */
+  lb->stride = ((lb->n + 7) / 8) * 8 + 8 * 3;
+  size_t bytes = (size_t)lb->stride * Q * sizeof(double);
+  lb->mem = aligned_alloc(64, (bytes + 63) / 64 * 64);
+  if (!lb->mem) {
+    free(lb);
+    return rc_error(RC_ENOMEM, "lattice %dx%dx%d: cannot allocate %.1f MiB",
+                    p->nx, p->ny, p->nz, (double)bytes / 1048576.0);
+  }
+  for (int i = 0; i < Q; i++) lb->f[i] = lb->mem + (long)i * lb->stride;
+  if (p->force_field) {
+    for (int a = 0; a < 3; a++) {
+      lb->force[a] = calloc((size_t)lb->n, sizeof(double));
+      if (!lb->force[a]) {
+        lbm_free(lb);
+        return rc_error(RC_ENOMEM, "lattice: cannot allocate the force field");
+      }
+    }
+  }
+  lb->omega_p = 1.0 / p->tau;
+  if (p->collision == LBM_TRT)
+    lb->omega_m = 1.0 / (0.5 + p->magic / (p->tau - 0.5));
+  else
+    lb->omega_m = lb->omega_p;
+  lb->has_force = p->force[0] != 0 || p->force[1] != 0 || p->force[2] != 0;
+  for (int i = 0; i < Q; i++) {
+    lb->delta_top[i] = -6.0 * W[i] * CX[i] * p->wall_velocity;
+    lb->delta_bot[i] = +6.0 * W[i] * CX[i] * p->wall_velocity;
+  }
+  rc_status st = lbm_init(lb, NULL, NULL);
+  if (st != RC_OK) {
+    lbm_free(lb);
+    return st;
+  }
+  *out = lb;
+  return RC_OK;
+}
+
+void lbm_free(lbm_t *lb) {
+  if (!lb) return;
+  free(lb->mem);
+  for (int a = 0; a < 3; a++) free(lb->force[a]);
+  free(lb);
+}
+
+static double feq(int i, double rho, const double u[3]) {
+  const double cu = CX[i] * u[0] + CY[i] * u[1] + CZ[i] * u[2];
+  const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+  return W[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * usq);
+}
+
+rc_status lbm_init(lbm_t *lb, const double *rho, const double *u) {
+  for (long k = 0; k < lb->n; k++) {
+    const double r = rho ? rho[k] : 1.0;
+    const double v[3] = {u ? u[3 * k] : 0, u ? u[3 * k + 1] : 0, u ? u[3 * k + 2] : 0};
+    if (!isfinite(r) || !(r > 0) || !isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
+      return rc_error(RC_EINPUT, "initial state at node %ld: rho = %g, u = (%g, %g, %g) not allowed",
+                      k, r, v[0], v[1], v[2]);
+    for (int i = 0; i < Q; i++) lb->f[i][k] = feq(i, r, v);
+  }
+  lb->t = 0;
+  lbm_wall_reset(lb);
+  return RC_OK;
+}
+
+long lbm_time(const lbm_t *lb) { return lb->t; }
+long lbm_nodes(const lbm_t *lb) { return lb->n; }
+const lbm_params_t *lbm_params(const lbm_t *lb) { return &lb->p; }
+double lbm_viscosity(const lbm_t *lb) { return (lb->p.tau - 0.5) / 3.0; }
+double lbm_bytes_per_update(const lbm_t *lb) {
+  (void)lb;
+  return Q * 2 * sizeof(double);
+}
+
+double *lbm_force_field(lbm_t *lb, int component) {
+  return component >= 0 && component < 3 ? lb->force[component] : NULL;
+}
+
+void lbm_node_populations(const lbm_t *lb, int x, int y, int z, double f[Q]) {
+  const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
+  const long k = lbm_idx(lb, x, y, z);
+  if (!(lb->t & 1)) {
+    for (int i = 0; i < Q; i++) f[i] = lb->f[i][k];
+    return;
+  }
+  /* Odd time: f_i(x) is the post-collision f_i of x - c_i, in slot opp(i);
+   * across a wall it is the bounced population of x itself plus the
+   * moving-wall term, not yet added. */
+  for (int i = 0; i < Q; i++) {
+    int zz = z - CZ[i];
+    if (lb->p.walls && (zz < 0 || zz >= nz)) {
+      const double *delta = zz < 0 ? lb->delta_bot : lb->delta_top;
+      f[i] = lb->f[i][k] + delta[lbm_opp(i)];
+      continue;
+    }
+    const int xx = (x - CX[i] + nx) % nx, yy = (y - CY[i] + ny) % ny;
+    zz = (zz + nz) % nz;
+    f[i] = lb->f[lbm_opp(i)][lbm_idx(lb, xx, yy, zz)];
+  }
+}
+
+static void force_at(const lbm_t *lb, long k, double F[3]) {
+  for (int a = 0; a < 3; a++)
+    F[a] = lb->p.force[a] + (lb->force[a] ? lb->force[a][k] : 0.0);
+}
+
+static void moments(const double f[Q], const double F[3], double *rho,
+                    double u[3]) {
+  double r = 0, j[3] = {0, 0, 0};
+  for (int i = 0; i < Q; i++) {
+    r += f[i];
+    j[0] += f[i] * CX[i];
+    j[1] += f[i] * CY[i];
+    j[2] += f[i] * CZ[i];
+  }
+  *rho = r;
+  for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / r;
+}
+
+void lbm_node_moments(const lbm_t *lb, int x, int y, int z, double *rho,
+                      double u[3]) {
+  double f[Q], F[3];
+  lbm_node_populations(lb, x, y, z, f);
+  force_at(lb, lbm_idx(lb, x, y, z), F);
+  moments(f, F, rho, u);
+}
+
+void lbm_moments(const lbm_t *lb, double *rho, double *u) {
+  const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
+#pragma omp parallel for schedule(static)
+  for (int z = 0; z < nz; z++)
+    for (int y = 0; y < ny; y++)
+      for (int x = 0; x < nx; x++) {
+        const long k = lbm_idx(lb, x, y, z);
+        double r, v[3];
+        lbm_node_moments(lb, x, y, z, &r, v);
+        if (rho) rho[k] = r;
+        if (u) {
+          u[3 * k] = v[0];
+          u[3 * k + 1] = v[1];
+          u[3 * k + 2] = v[2];
+        }
+      }
+}
+
+double lbm_mass(const lbm_t *lb) {
+  double m = 0;
+  for (int z = 0; z < lb->p.nz; z++)
+    for (int y = 0; y < lb->p.ny; y++)
+      for (int x = 0; x < lb->p.nx; x++) {
+        double f[Q];
+        lbm_node_populations(lb, x, y, z, f);
+        for (int i = 0; i < Q; i++) m += f[i];
+      }
+  return m;
+}
+
+void lbm_momentum(const lbm_t *lb, double p[3]) {
+  p[0] = p[1] = p[2] = 0;
+  for (int z = 0; z < lb->p.nz; z++)
+    for (int y = 0; y < lb->p.ny; y++)
+      for (int x = 0; x < lb->p.nx; x++) {
+        double f[Q];
+        lbm_node_populations(lb, x, y, z, f);
+        for (int i = 0; i < Q; i++) {
+          p[0] += f[i] * CX[i];
+          p[1] += f[i] * CY[i];
+          p[2] += f[i] * CZ[i];
+        }
+      }
+}
+
+void lbm_wall_momentum(const lbm_t *lb, double top[3], double bottom[3],
+                       long *steps) {
+  for (int a = 0; a < 3; a++) {
+    top[a] = lb->wall_top[a];
+    bottom[a] = lb->wall_bot[a];
+  }
+  *steps = lb->wall_steps;
+}
+
+void lbm_wall_reset(lbm_t *lb) {
+  for (int a = 0; a < 3; a++) lb->wall_top[a] = lb->wall_bot[a] = 0;
+  lb->wall_steps = 0;
+}
+
+/* Finds the first node that violates a guard and describes it. */
+static rc_status guard_trip(const lbm_t *lb) {
+  const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
+  const double umax = lb->p.max_velocity, dmax = lb->p.max_density_dev;
+  for (int z = 0; z < nz; z++)
+    for (int y = 0; y < ny; y++)
+      for (int x = 0; x < nx; x++) {
+        double rho, u[3];
+        lbm_node_moments(lb, x, y, z, &rho, u);
+        const double un = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        if (!isfinite(rho) || !isfinite(un))
+          return rc_error(RC_EUNSTABLE,
+                          "unstable: NaN check tripped at step %ld, node (%d, %d, %d) "
+                          "(rho = %g); lower [walls] velocity / shear_rate or the forces, "
+                          "or raise [fluid] tau",
+                          lb->t, x, y, z, rho);
+        if (un > umax)
+          return rc_error(RC_EUNSTABLE,
+                          "unstable: velocity check tripped at step %ld, node (%d, %d, %d): "
+                          "|u| = %.4g > %g (Mach %.3g); lower [walls] velocity / shear_rate "
+                          "or [fluid] body_force_x",
+                          lb->t, x, y, z, un, umax, un * sqrt(3.0));
+        if (fabs(rho - 1.0) > dmax)
+          return rc_error(RC_EUNSTABLE,
+                          "unstable: density check tripped at step %ld, node (%d, %d, %d): "
+                          "rho = %.6g deviates more than %g%% from 1; lower the driving "
+                          "([walls] velocity, [fluid] body_force_x) or raise [fluid] tau",
+                          lb->t, x, y, z, rho, 100 * dmax);
+      }
+  return rc_error(RC_EUNSTABLE,
+                  "unstable at step %ld: the lattice sum of rho is not finite; "
+                  "lower the driving or raise [fluid] tau", lb->t);
+}
+
+rc_status lbm_step(lbm_t *lb, long n) {
+  const double u2 = lb->p.max_velocity * lb->p.max_velocity;
+  for (long s = 0; s < n; s++) {
+    lbm_reduce_t r;
+    lbm_walls_before(lb);
+    lbm_kernel_step(lb, &r);
+    lbm_walls_after(lb);
+    lb->wall_steps++;
+    lb->t++;
+    lb->last = r;
+    /* The reductions describe the state the kernel read; the message
+     * names the first bad node of the state now held.  NaN fails every
+     * comparison, so test for the good case. */
+    if (!(isfinite(r.mass) && r.umax2 <= u2 && r.drhomax <= lb->p.max_density_dev)) {
+      return guard_trip(lb);
+    }
+  }
+  return RC_OK;
+}
+
+rc_status lbm_state_get(const lbm_t *lb, double *buf) {
+  for (int i = 0; i < Q; i++) memcpy(buf + (long)i * lb->n, lb->f[i], (size_t)lb->n * sizeof(double));
+  return RC_OK;
+}
+
+rc_status lbm_state_set(lbm_t *lb, const double *buf, long time) {
+  for (int i = 0; i < Q; i++) memcpy(lb->f[i], buf + (long)i * lb->n, (size_t)lb->n * sizeof(double));
+  lb->t = time;
+  lbm_wall_reset(lb);
+  return RC_OK;
+}
