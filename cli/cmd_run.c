@@ -85,7 +85,12 @@ int cmd_run(int argc, char **argv) {
     rc_scene_free(scene);
     return cli_fail(st);
   }
-  run_opts_t opts = {.outdir = outdir, .quiet = quiet};
+  /* the command line, echoed into the outputs */
+  char cmdline[4096] = "rheocap";
+  size_t len = strlen(cmdline);
+  for (int i = 0; i < argc && len + 2 < sizeof cmdline; i++)
+    len += (size_t)snprintf(cmdline + len, sizeof cmdline - len, " %s", argv[i]);
+  run_opts_t opts = {.outdir = outdir, .quiet = quiet, .command_line = cmdline};
   if (rc_scene_has_section(scene, "squeeze"))
     st = run_squeeze(scene, &opts);
   else

@@ -1,14 +1,10 @@
-# Provenance: version and git commit are compiled in and echoed into outputs.
-find_package(Git QUIET)
-set(RHEOCAP_GIT_COMMIT "unknown")
-if(GIT_FOUND AND EXISTS "${CMAKE_SOURCE_DIR}/.git")
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                  OUTPUT_VARIABLE RHEOCAP_GIT_COMMIT
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT RHEOCAP_GIT_COMMIT)
-    set(RHEOCAP_GIT_COMMIT "unknown")
-  endif()
-endif()
-configure_file(${CMAKE_SOURCE_DIR}/common/rc_version.h.in
-               ${CMAKE_BINARY_DIR}/generated/rc_version.h @ONLY)
+# Provenance: version and git commit are compiled in and echoed into every
+# output.  The header is regenerated at each build (and rewritten only when
+# the commit changed), so a binary never reports a stale commit.
+add_custom_target(rc_version ALL
+  COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${CMAKE_SOURCE_DIR}
+          -DOUT=${CMAKE_BINARY_DIR}/generated/rc_version.h
+          -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/gen_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/rc_version.h
+  COMMENT "" VERBATIM)

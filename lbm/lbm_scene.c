@@ -1,5 +1,8 @@
 #include "lbm_scene.h"
 
+#include <math.h>
+#include <string.h>
+
 static const rc_key_spec specs[] = {
     {"box", "nx", RC_KEY_INT, "32", 1, 4096, 0, NULL, "nodes",
      "lattice nodes along x (flow direction, periodic)"},
@@ -24,4 +27,50 @@ static const rc_key_spec specs[] = {
 const rc_key_spec *lbm_scene_specs(int *n) {
   *n = (int)(sizeof specs / sizeof specs[0]);
   return specs;
+}
+
+rc_status lbm_params_from_scene(const rc_scene_t *s, lbm_params_t *p,
+                                double *shear_rate) {
+  lbm_params_default(p);
+  long nx, ny, nz;
+  RC_TRY(rc_scene_get_int(s, "box", "nx", &nx));
+  RC_TRY(rc_scene_get_int(s, "box", "ny", &ny));
+  RC_TRY(rc_scene_get_int(s, "box", "nz", &nz));
+  p->nx = (int)nx;
+  p->ny = (int)ny;
+  p->nz = (int)nz;
+  RC_TRY(rc_scene_get_real(s, "fluid", "tau", &p->tau));
+  const char *coll;
+  RC_TRY(rc_scene_get_string(s, "fluid", "collision", &coll));
+  p->collision = strcmp(coll, "trt") ? LBM_BGK : LBM_TRT;
+  RC_TRY(rc_scene_get_real(s, "fluid", "magic", &p->magic));
+  if (p->collision == LBM_BGK && rc_scene_is_given(s, "fluid", "magic"))
+    return rc_scene_key_error(s, "fluid", "magic",
+                              "only used with collision = trt; remove it or set "
+                              "collision = trt");
+  RC_TRY(rc_scene_get_real(s, "fluid", "body_force_x", &p->force[0]));
+  *shear_rate = 0;
+  p->walls = rc_scene_has_section(s, "walls");
+  if (p->walls) {
+    RC_TRY(rc_scene_exclusive(s, "walls", "velocity", "shear_rate"));
+    if (rc_scene_has(s, "walls", "velocity")) {
+      RC_TRY(rc_scene_get_real(s, "walls", "velocity", &p->wall_velocity));
+      *shear_rate = 2 * p->wall_velocity / (double)nz;
+    } else if (rc_scene_has(s, "walls", "shear_rate")) {
+      RC_TRY(rc_scene_get_real(s, "walls", "shear_rate", shear_rate));
+      p->wall_velocity = *shear_rate * (double)nz / 2;
+      if (fabs(p->wall_velocity) > p->max_velocity)
+        return rc_scene_key_error(
+            s, "walls", "shear_rate",
+            "gives a wall speed %g above the limit %g (Mach); allowed: "
+            "|shear_rate| <= %g for nz = %ld",
+            p->wall_velocity, p->max_velocity, 2 * p->max_velocity / nz, nz);
+    } else {
+      return rc_error(RC_EINPUT,
+                      "%s: [walls] needs velocity or shear_rate (a wall at "
+                      "rest: velocity = 0)",
+                      rc_scene_source(s));
+    }
+  }
+  return RC_OK;
 }

@@ -1,0 +1,17 @@
+set(commit "unknown")
+find_package(Git QUIET)
+if(GIT_FOUND AND EXISTS "${SRC_DIR}/.git")
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+                  WORKING_DIRECTORY ${SRC_DIR} OUTPUT_VARIABLE c
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(c)
+    set(commit "${c}")
+  endif()
+endif()
+set(text "#ifndef RC_VERSION_H\n#define RC_VERSION_H\n#define RHEOCAP_VERSION \"${VERSION}\"\n#define RHEOCAP_GIT_COMMIT \"${commit}\"\n#endif\n")
+if(EXISTS "${OUT}")
+  file(READ "${OUT}" old)
+endif()
+if(NOT "${old}" STREQUAL "${text}")
+  file(WRITE "${OUT}" "${text}")
+endif()

@@ -1,0 +1,355 @@
+/* Scene driver of the fluid (see lbm_run.h). */
+#include "lbm_run.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lbm.h"
+#include "lbm_scene.h"
+#include "lbm_snapshot.h"
+#include "rc_clock.h"
+#include "rc_h5.h"
+#include "rc_output.h"
+#include "rc_progress.h"
+#include "rc_provenance.h"
+#include "rc_stats.h"
+
+typedef struct {
+  long *step;
+  double *strain, *top, *bot;
+  long n, cap;
+} series_t;
+
+static rc_status series_add(series_t *s, long step, double strain, double top,
+                            double bot) {
+  if (s->n == s->cap) {
+    long cap = s->cap ? 2 * s->cap : 256;
+    long *a = realloc(s->step, sizeof(long) * (size_t)cap);
+    if (a) s->step = a;
+    double *b = realloc(s->strain, sizeof(double) * (size_t)cap);
+    if (b) s->strain = b;
+    double *c = realloc(s->top, sizeof(double) * (size_t)cap);
+    if (c) s->top = c;
+    double *d = realloc(s->bot, sizeof(double) * (size_t)cap);
+    if (d) s->bot = d;
+    if (!a || !b || !c || !d) return rc_error(RC_ENOMEM, "time series: out of memory");
+    s->cap = cap;
+  }
+  s->step[s->n] = step;
+  s->strain[s->n] = strain;
+  s->top[s->n] = top;
+  s->bot[s->n] = bot;
+  s->n++;
+  return RC_OK;
+}
+
+static void series_free(series_t *s) {
+  free(s->step);
+  free(s->strain);
+  free(s->top);
+  free(s->bot);
+}
+
+typedef struct {
+  double eta0, shear_rate, wall_u, u_pois, u_max, re, mach;
+  long steps, transient, every;
+} derived_t;
+
+static rc_status derive(const rc_scene_t *s, const lbm_params_t *p,
+                        double rate, derived_t *d) {
+  memset(d, 0, sizeof *d);
+  d->eta0 = (p->tau - 0.5) / 3.0;
+  d->shear_rate = rate;
+  d->wall_u = p->walls ? p->wall_velocity : 0;
+  /* centre speed of the Poiseuille profile the body force would drive */
+  d->u_pois = p->walls ? p->force[0] * (double)p->nz * p->nz / (8 * d->eta0) : 0;
+  d->u_max = fmax(fabs(d->wall_u), fabs(d->u_pois));
+  d->re = d->u_max * p->nz / d->eta0;
+  d->mach = d->u_max * sqrt(3.0);
+  if (d->u_max > p->max_velocity)
+    return rc_error(RC_EINPUT,
+                    "%s: the driving gives a speed %.3g above the limit %g "
+                    "(Mach %.3g); lower [walls] velocity/shear_rate or "
+                    "[fluid] body_force_x",
+                    rc_scene_source(s), d->u_max, p->max_velocity, d->mach);
+  if (!rc_scene_has_section(s, "run"))
+    return rc_error(RC_EINPUT, "%s: no [run] section; give [run] steps or strain",
+                    rc_scene_source(s));
+  RC_TRY(rc_scene_exclusive(s, "run", "steps", "strain"));
+  if (rc_scene_has(s, "run", "steps")) {
+    RC_TRY(rc_scene_get_int(s, "run", "steps", &d->steps));
+  } else if (rc_scene_has(s, "run", "strain")) {
+    double strain;
+    RC_TRY(rc_scene_get_real(s, "run", "strain", &strain));
+    if (rate == 0)
+      return rc_scene_key_error(s, "run", "strain",
+                                "needs a sheared scene ([walls] with a non-zero "
+                                "velocity or shear_rate); give steps instead");
+    d->steps = (long)ceil(strain / fabs(rate));
+  } else {
+    return rc_error(RC_EINPUT, "%s: [run] needs steps or strain", rc_scene_source(s));
+  }
+  double ts;
+  RC_TRY(rc_scene_get_real(s, "run", "transient_strain", &ts));
+  if (ts > 0 && rate == 0)
+    return rc_scene_key_error(s, "run", "transient_strain",
+                              "needs a sheared scene; without shear the second "
+                              "half of the run is averaged");
+  d->transient = rate != 0 ? (long)ceil(ts / fabs(rate)) : d->steps / 2;
+  if (d->transient >= d->steps)
+    return rc_scene_key_error(s, "run", "transient_strain",
+                              "leaves nothing to average (%ld of %ld steps)",
+                              d->transient, d->steps);
+  d->every = 0;
+  if (rc_scene_has_section(s, "output")) RC_TRY(rc_scene_get_int(s, "output", "every", &d->every));
+  if (d->every <= 0) d->every = d->steps / 200 > 1 ? d->steps / 200 : 1;
+  return RC_OK;
+}
+
+static void print_derived(const lbm_params_t *p, const derived_t *d, int threads) {
+  printf("rheocap run: D3Q19 %s, lattice %d x %d x %d (%s), %d thread%s\n",
+         p->collision == LBM_TRT ? "TRT" : "BGK", p->nx, p->ny, p->nz,
+         p->walls ? "moving walls in z" : "periodic", threads, threads > 1 ? "s" : "");
+  printf("  %-28s %12.6g  %s\n", "eta0 = (tau - 1/2)/3", d->eta0, "l.u.");
+  printf("  %-28s %12.6g  %s\n", "shear rate 2u/nz", d->shear_rate, "1/step");
+  printf("  %-28s %12.6g  %s\n", "wall speed u", d->wall_u, "l.u./step");
+  if (p->force[0] != 0)
+    printf("  %-28s %12.6g  %s\n", "body force x", p->force[0], "l.u.");
+  printf("  %-28s %12.6g  %s\n", "Re = u_max nz / eta0", d->re, "");
+  printf("  %-28s %12.6g  %s\n", "Mach = u_max / c_s", d->mach, "(limit 0.17)");
+  printf("  %-28s %12.6g  %s\n", "strain per step", d->shear_rate, "");
+  printf("  %-28s %12ld  %s\n", "steps", d->steps, "");
+  printf("  %-28s %12ld  %s\n", "averaging from step", d->transient, "");
+  fflush(stdout);
+}
+
+typedef struct {
+  int velocity, density;
+  long snap_every, ckpt_every;
+  char dir[2048], h5[2100], xmf[2100], summary[2100], ckpt[2100];
+} outputs_t;
+
+static rc_status outputs_setup(const rc_scene_t *s, const lbm_run_opts_t *o,
+                               outputs_t *out) {
+  memset(out, 0, sizeof *out);
+  const char *dir = o->outdir;
+  if (!dir && rc_scene_has(s, "output", "dir")) RC_TRY(rc_scene_get_string(s, "output", "dir", &dir));
+  if (!dir) dir = "out";
+  snprintf(out->dir, sizeof out->dir, "%s", dir);
+  if (rc_scene_has_section(s, "output")) {
+    const char *fields;
+    RC_TRY(rc_scene_get_string(s, "output", "fields", &fields));
+    out->velocity = strstr(fields, "velocity") != NULL;
+    out->density = strstr(fields, "density") != NULL;
+    RC_TRY(rc_scene_get_int(s, "output", "snapshot_every", &out->snap_every));
+    RC_TRY(rc_scene_get_int(s, "output", "checkpoint_every", &out->ckpt_every));
+  }
+  RC_TRY(rc_mkdir_p(out->dir));
+  RC_TRY(rc_path_join(out->h5, sizeof out->h5, out->dir, "run.h5"));
+  RC_TRY(rc_path_join(out->xmf, sizeof out->xmf, out->dir, "run.xmf"));
+  RC_TRY(rc_path_join(out->summary, sizeof out->summary, out->dir, "summary.json"));
+  RC_TRY(rc_path_join(out->ckpt, sizeof out->ckpt, out->dir, "checkpoint.h5"));
+  return RC_OK;
+}
+
+typedef struct {
+  double mean, err;
+} avg_t;
+
+static avg_t average(const double *x, long n) {
+  avg_t a;
+  rc_block_average(x, n, 10, &a.mean, &a.err);
+  return a;
+}
+
+static void add_avg(cJSON *o, const char *name, avg_t a) {
+  char buf[96];
+  rc_json_number_or_null(o, name, a.mean);
+  snprintf(buf, sizeof buf, "%s_err", name);
+  rc_json_number_or_null(o, buf, a.err);
+}
+
+static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
+                               const lbm_run_opts_t *o, const lbm_t *lb,
+                               const derived_t *d, const series_t *ts,
+                               long first, double seconds, int threads,
+                               double mass_drift) {
+  const long n = ts->n - first;
+  double *mid = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+  if (!mid) return rc_error(RC_ENOMEM, "out of memory");
+  for (long i = 0; i < n; i++) mid[i] = 0.5 * (ts->top[first + i] + ts->bot[first + i]);
+  const int walls = lbm_params(lb)->walls;
+  avg_t wall = average(mid, n), top = average(ts->top + first, n),
+        bot = average(ts->bot + first, n);
+  free(mid);
+  if (!walls) wall.mean = wall.err = top.mean = top.err = bot.mean = bot.err = NAN;
+  const double ref = d->eta0 * d->shear_rate;
+  avg_t rel = {ref != 0 ? wall.mean / ref : NAN, ref != 0 ? wall.err / fabs(ref) : NAN};
+
+  cJSON *root = cJSON_CreateObject();
+  if (!root) return rc_error(RC_ENOMEM, "out of memory");
+  rc_status st = rc_provenance_json(root, s, o->command_line);
+  cJSON_AddNumberToObject(root, "steps", (double)lbm_time(lb));
+  cJSON_AddNumberToObject(root, "wall_seconds", seconds);
+  cJSON_AddNumberToObject(root, "mlups", (double)lbm_time(lb) * lbm_nodes(lb) / seconds / 1e6);
+  cJSON_AddNumberToObject(root, "threads", threads);
+  cJSON_AddNumberToObject(root, "shear_rate", d->shear_rate);
+  cJSON_AddNumberToObject(root, "eta0", d->eta0);
+  cJSON_AddNumberToObject(root, "reynolds", d->re);
+  cJSON_AddNumberToObject(root, "mach", d->mach);
+  cJSON_AddNumberToObject(root, "averaged_from_step", (double)d->transient);
+  cJSON_AddNumberToObject(root, "samples_averaged", (double)n);
+  add_avg(root, "sigma_xz_wall", wall);
+  add_avg(root, "sigma_xz_top", top);
+  add_avg(root, "sigma_xz_bottom", bot);
+  add_avg(root, "eta_rel", rel);
+  double sig[9];
+  lbm_fluid_stress(lb, sig);
+  rc_json_number_or_null(root, "sigma_xz_fluid_final", sig[2]);
+  rc_json_number_or_null(root, "mass_relative_drift", mass_drift);
+  cJSON *units = cJSON_AddObjectToObject(root, "units");
+  cJSON_AddStringToObject(units, "all", "lattice units: dx = dt = rho0 = 1");
+  cJSON_AddStringToObject(units, "sigma_xz_wall",
+                          "mean of top and bottom wall tractions from momentum exchange");
+  cJSON_AddStringToObject(units, "eta_rel", "sigma_xz_wall / (eta0 shear_rate)");
+  cJSON_AddStringToObject(units, "_err", "standard error from 10-block averaging");
+  if (st == RC_OK) st = rc_json_write_file(out->summary, root);
+  cJSON_Delete(root);
+  if (st == RC_OK) {
+    if (isfinite(rel.mean))
+      printf("eta_rel = %.6f +- %.2g  (wall stress %.6g, eta0 * shear rate %.6g)\n",
+             rel.mean, rel.err, wall.mean, ref);
+    printf("%ld steps in %.2f s, %.1f MLUPS\n", lbm_time(lb), seconds,
+           (double)lbm_time(lb) * lbm_nodes(lb) / seconds / 1e6);
+    printf("outputs: %s, %s%s%s\n", out->summary, out->h5,
+           (out->velocity || out->density) ? ", " : "",
+           (out->velocity || out->density) ? out->xmf : "");
+  }
+  return st;
+}
+
+static rc_status write_h5_series(rc_h5_t *h, const series_t *ts, const lbm_t *lb) {
+  const size_t n = (size_t)ts->n;
+  double *steps = malloc(sizeof(double) * (n ? n : 1));
+  if (!steps) return rc_error(RC_ENOMEM, "out of memory");
+  for (size_t i = 0; i < n; i++) steps[i] = (double)ts->step[i];
+  rc_status st = rc_h5_write_double(h, "/timeseries/step", 1, &n, steps, 0);
+  free(steps);
+  if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/strain", 1, &n, ts->strain, 0);
+  if (st == RC_OK && lbm_params(lb)->walls) {
+    st = rc_h5_write_double(h, "/timeseries/sigma_xz_top", 1, &n, ts->top, 0);
+    if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/sigma_xz_bottom", 1, &n, ts->bot, 0);
+  }
+  if (st == RC_OK)
+    st = rc_h5_attr_string(h, "/timeseries", "description",
+                           "each sample averages the steps since the previous one; "
+                           "sigma_xz from momentum exchange on each wall (l.u.)");
+  /* final x-velocity profile across the gap */
+  const lbm_params_t *p = lbm_params(lb);
+  double *prof = calloc((size_t)p->nz, sizeof(double));
+  if (!prof) return rc_error(RC_ENOMEM, "out of memory");
+  for (int z = 0; z < p->nz; z++) {
+    for (int y = 0; y < p->ny; y++)
+      for (int x = 0; x < p->nx; x++) {
+        double rho, u[3];
+        lbm_node_moments(lb, x, y, z, &rho, u);
+        prof[z] += u[0];
+      }
+    prof[z] /= (double)p->nx * p->ny;
+  }
+  const size_t nz = (size_t)p->nz;
+  if (st == RC_OK) st = rc_h5_write_double(h, "/profile/ux", 1, &nz, prof, 0);
+  free(prof);
+  return st;
+}
+
+rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
+  lbm_params_t p;
+  double rate;
+  derived_t d;
+  outputs_t out;
+  RC_TRY(lbm_params_from_scene(s, &p, &rate));
+  RC_TRY(derive(s, &p, rate, &d));
+  RC_TRY(outputs_setup(s, o, &out));
+  lbm_t *lb = NULL;
+  RC_TRY(lbm_create(&p, &lb));
+  const int threads = omp_get_max_threads();
+  print_derived(&p, &d, threads);
+
+  rc_h5_t *h = NULL;
+  series_t ts = {0};
+  long *snaps = NULL;
+  int nsnap = 0, snapcap = 0;
+  long ckpt_step = -1;
+  rc_status st = rc_h5_create(out.h5, &h);
+  if (st == RC_OK) st = rc_provenance_h5(h, s, o->command_line);
+  const double m0 = lbm_mass(lb);
+  rc_progress_t prog;
+  rc_progress_start(&prog, d.steps, o->quiet);
+  const double t0 = rc_wtime();
+  long first_avg = -1;
+  while (st == RC_OK && lbm_time(lb) < d.steps) {
+    long chunk = d.every;
+    if (lbm_time(lb) + chunk > d.steps) chunk = d.steps - lbm_time(lb);
+    /* keep the transient boundary on a sample boundary */
+    if (lbm_time(lb) < d.transient && lbm_time(lb) + chunk > d.transient)
+      chunk = d.transient - lbm_time(lb);
+    lbm_wall_reset(lb);
+    st = lbm_step(lb, chunk);
+    if (st != RC_OK) break;
+    double top[3], bot[3];
+    long n;
+    lbm_wall_momentum(lb, top, bot, &n);
+    const double area = (double)p.nx * p.ny;
+    if (lbm_time(lb) > d.transient && first_avg < 0) first_avg = ts.n;
+    st = series_add(&ts, lbm_time(lb), lbm_time(lb) * fabs(rate),
+                    -top[0] / (n * area), bot[0] / (n * area));
+    const long t = lbm_time(lb);
+    const int final = t == d.steps;
+    if (st == RC_OK && (out.velocity || out.density) &&
+        (final || (out.snap_every > 0 && t % out.snap_every < chunk))) {
+      st = lbm_snapshot_write(lb, h, out.velocity, out.density);
+      if (st == RC_OK && nsnap == snapcap) {
+        snapcap = snapcap ? 2 * snapcap : 16;
+        long *ns = realloc(snaps, sizeof(long) * (size_t)snapcap);
+        if (!ns) st = rc_error(RC_ENOMEM, "out of memory");
+        else snaps = ns;
+      }
+      if (st == RC_OK) snaps[nsnap++] = t;
+    }
+    if (st == RC_OK && out.ckpt_every > 0 && (t % out.ckpt_every < chunk || final)) {
+      st = lbm_checkpoint_write(lb, out.ckpt, s);
+      if (st == RC_OK) ckpt_step = t;
+    }
+    const double el = rc_wtime() - t0;
+    rc_progress_update(&prog, t, "MLUPS", el > 0 ? (double)t * lbm_nodes(lb) / el / 1e6 : 0);
+  }
+  rc_progress_end(&prog);
+  const double seconds = rc_wtime() - t0;
+  if (st == RC_EUNSTABLE) {
+    char msg[2048];
+    snprintf(msg, sizeof msg, "%s", rc_last_error());
+    if (ckpt_step >= 0)
+      rc_error(RC_EUNSTABLE, "%s; last good checkpoint: %s (step %ld)", msg, out.ckpt, ckpt_step);
+    else
+      rc_error(RC_EUNSTABLE, "%s; no checkpoint was written (set [output] checkpoint_every)", msg);
+  }
+  if (st == RC_OK) st = write_h5_series(h, &ts, lb);
+  if (st == RC_OK) {
+    st = rc_h5_commit(h);
+    h = NULL;
+  }
+  if (st == RC_OK && nsnap > 0)
+    st = lbm_snapshot_xdmf(lb, out.xmf, "run.h5", snaps, nsnap, out.velocity, out.density);
+  if (st == RC_OK)
+    st = write_summary(&out, s, o, lb, &d, &ts, first_avg < 0 ? ts.n : first_avg, seconds,
+                       threads, (lbm_mass(lb) - m0) / m0);
+  rc_h5_abort(h);
+  free(snaps);
+  series_free(&ts);
+  lbm_free(lb);
+  return st;
+}
