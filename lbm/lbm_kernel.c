@@ -165,7 +165,10 @@ void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *out) {
                                  : (lb->has_force ? FORCE_UNIFORM : FORCE_NONE);
   double mass = 0, umax2 = 0, dmax = 0;
   const long rows = (long)ny * nz;
-  const int nt = lb->p.nthreads > 0 ? lb->p.nthreads : omp_get_max_threads();
+  /* Small lattices run on one thread: below ~64k nodes the fork/join of a
+   * parallel region per step costs more than the update itself. */
+  const int nt = lb->p.nthreads > 0 ? lb->p.nthreads
+                                    : (lb->n < 65536 ? 1 : omp_get_max_threads());
 #pragma omp parallel for schedule(static) reduction(+ : mass) \
     reduction(max : umax2, dmax) num_threads(nt)
   for (long rz = 0; rz < rows; rz++) {

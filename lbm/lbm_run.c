@@ -176,7 +176,7 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
                                const lbm_run_opts_t *o, const lbm_t *lb,
                                const derived_t *d, const series_t *ts,
                                long first, double seconds, int threads,
-                               double mass_drift) {
+                               double mass_drift, double pois_err) {
   const long n = ts->n - first;
   double *mid = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
   if (!mid) return rc_error(RC_ENOMEM, "out of memory");
@@ -210,15 +210,20 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   lbm_fluid_stress(lb, sig);
   rc_json_number_or_null(root, "sigma_xz_fluid_final", sig[2]);
   rc_json_number_or_null(root, "mass_relative_drift", mass_drift);
+  if (isfinite(pois_err)) cJSON_AddNumberToObject(root, "poiseuille_l2_error", pois_err);
   cJSON *units = cJSON_AddObjectToObject(root, "units");
   cJSON_AddStringToObject(units, "all", "lattice units: dx = dt = rho0 = 1");
   cJSON_AddStringToObject(units, "sigma_xz_wall",
                           "mean of top and bottom wall tractions from momentum exchange");
   cJSON_AddStringToObject(units, "eta_rel", "sigma_xz_wall / (eta0 shear_rate)");
   cJSON_AddStringToObject(units, "_err", "standard error from 10-block averaging");
+  if (isfinite(pois_err))
+    cJSON_AddStringToObject(units, "poiseuille_l2_error",
+                            "relative L2 distance of the final mean profile from the parabola");
   if (st == RC_OK) st = rc_json_write_file(out->summary, root);
   cJSON_Delete(root);
   if (st == RC_OK) {
+    if (isfinite(pois_err)) printf("Poiseuille profile: relative L2 error %.4e\n", pois_err);
     if (isfinite(rel.mean))
       printf("eta_rel = %.6f +- %.2g  (wall stress %.6g, eta0 * shear rate %.6g)\n",
              rel.mean, rel.err, wall.mean, ref);
@@ -231,7 +236,41 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   return st;
 }
 
-static rc_status write_h5_series(rc_h5_t *h, const series_t *ts, const lbm_t *lb) {
+/* Mean x-velocity across the gap, averaged over x and y. */
+static double *profile_ux(const lbm_t *lb) {
+  const lbm_params_t *p = lbm_params(lb);
+  double *prof = calloc((size_t)p->nz, sizeof(double));
+  if (!prof) return NULL;
+  for (int z = 0; z < p->nz; z++) {
+    for (int y = 0; y < p->ny; y++)
+      for (int x = 0; x < p->nx; x++) {
+        double rho, u[3];
+        lbm_node_moments(lb, x, y, z, &rho, u);
+        prof[z] += u[0];
+      }
+    prof[z] /= (double)p->nx * p->ny;
+  }
+  return prof;
+}
+
+/* Relative L2 distance of the profile from the Poiseuille parabola
+ * u(z) = F/(2 eta0) (z + 1/2)(nz - 1/2 - z), for walls at rest and a body
+ * force; NaN otherwise. */
+static double poiseuille_error(const lbm_t *lb, const double *prof) {
+  const lbm_params_t *p = lbm_params(lb);
+  if (!p->walls || p->wall_velocity != 0 || p->force[0] == 0) return NAN;
+  const double eta = lbm_viscosity(lb);
+  double num = 0, den = 0;
+  for (int z = 0; z < p->nz; z++) {
+    const double ua = p->force[0] / (2 * eta) * (z + 0.5) * (p->nz - 0.5 - z);
+    num += (prof[z] - ua) * (prof[z] - ua);
+    den += ua * ua;
+  }
+  return sqrt(num / den);
+}
+
+static rc_status write_h5_series(rc_h5_t *h, const series_t *ts, const lbm_t *lb,
+                                 const double *prof) {
   const size_t n = (size_t)ts->n;
   double *steps = malloc(sizeof(double) * (n ? n : 1));
   if (!steps) return rc_error(RC_ENOMEM, "out of memory");
@@ -248,21 +287,8 @@ static rc_status write_h5_series(rc_h5_t *h, const series_t *ts, const lbm_t *lb
                            "each sample averages the steps since the previous one; "
                            "sigma_xz from momentum exchange on each wall (l.u.)");
   /* final x-velocity profile across the gap */
-  const lbm_params_t *p = lbm_params(lb);
-  double *prof = calloc((size_t)p->nz, sizeof(double));
-  if (!prof) return rc_error(RC_ENOMEM, "out of memory");
-  for (int z = 0; z < p->nz; z++) {
-    for (int y = 0; y < p->ny; y++)
-      for (int x = 0; x < p->nx; x++) {
-        double rho, u[3];
-        lbm_node_moments(lb, x, y, z, &rho, u);
-        prof[z] += u[0];
-      }
-    prof[z] /= (double)p->nx * p->ny;
-  }
-  const size_t nz = (size_t)p->nz;
+  const size_t nz = (size_t)lbm_params(lb)->nz;
   if (st == RC_OK) st = rc_h5_write_double(h, "/profile/ux", 1, &nz, prof, 0);
-  free(prof);
   return st;
 }
 
@@ -337,7 +363,9 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     else
       rc_error(RC_EUNSTABLE, "%s; no checkpoint was written (set [output] checkpoint_every)", msg);
   }
-  if (st == RC_OK) st = write_h5_series(h, &ts, lb);
+  double *prof = st == RC_OK ? profile_ux(lb) : NULL;
+  if (st == RC_OK && !prof) st = rc_error(RC_ENOMEM, "out of memory");
+  if (st == RC_OK) st = write_h5_series(h, &ts, lb, prof);
   if (st == RC_OK) {
     st = rc_h5_commit(h);
     h = NULL;
@@ -346,7 +374,8 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     st = lbm_snapshot_xdmf(lb, out.xmf, "run.h5", snaps, nsnap, out.velocity, out.density);
   if (st == RC_OK)
     st = write_summary(&out, s, o, lb, &d, &ts, first_avg < 0 ? ts.n : first_avg, seconds,
-                       threads, (lbm_mass(lb) - m0) / m0);
+                       threads, (lbm_mass(lb) - m0) / m0, poiseuille_error(lb, prof));
+  free(prof);
   rc_h5_abort(h);
   free(snaps);
   series_free(&ts);
