@@ -1,0 +1,130 @@
+#include "lbm_ibm.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "lbm_impl.h"
+
+double lbm_ibm_kernel(lbm_stencil s, double r) {
+  const double a = fabs(r);
+  switch (s) {
+    case LBM_STENCIL_2:
+      return a < 1 ? 1 - a : 0;
+    case LBM_STENCIL_3:
+      if (a < 0.5) return (1 + sqrt(1 - 3 * a * a)) / 3;
+      if (a < 1.5) return (5 - 3 * a - sqrt(fmax(0, -2 + 6 * a - 3 * a * a))) / 6;
+      return 0;
+    case LBM_STENCIL_4:
+      if (a < 1) return (3 - 2 * a + sqrt(1 + 4 * a - 4 * a * a)) / 8;
+      if (a < 2) return (5 - 2 * a - sqrt(fmax(0, -7 + 12 * a - 4 * a * a))) / 8;
+      return 0;
+  }
+  return 0;
+}
+
+/* First node and weights of the 1D stencil around coordinate c. */
+static int weights(lbm_stencil s, double c, double w[4]) {
+  const int width = (int)s;
+  /* 2 and 4 points: nodes floor(c) - (w/2 - 1) ...; 3 points: round(c) - 1 */
+  const int first = width == 3 ? (int)floor(c + 0.5) - 1 : (int)floor(c) - width / 2 + 1;
+  for (int k = 0; k < width; k++) w[k] = lbm_ibm_kernel(s, c - (first + k));
+  return first;
+}
+
+static inline int wrap(int i, int n) {
+  i %= n;
+  return i < 0 ? i + n : i;
+}
+
+typedef struct {
+  int ix[4], iy[4], iz[4];
+  double wx[4], wy[4], wz[4];
+  int width;
+} stencil_t;
+
+static rc_status stencil_at(const lbm_t *lb, lbm_stencil s, const double *x,
+                            long node, stencil_t *st) {
+  const lbm_params_t *p = &lb->p;
+  if (!isfinite(x[0]) || !isfinite(x[1]) || !isfinite(x[2]))
+    return rc_error(RC_EUNSTABLE, "immersed boundary: point %ld has a non-finite position", node);
+  st->width = (int)s;
+  const int fx = weights(s, x[0], st->wx), fy = weights(s, x[1], st->wy),
+            fz = weights(s, x[2], st->wz);
+  double zsum = 0;
+  for (int k = 0; k < st->width; k++) {
+    st->ix[k] = wrap(fx + k, p->nx);
+    st->iy[k] = wrap(fy + k, p->ny);
+    const int z = fz + k;
+    if (p->walls) {
+      if (z < 0 || z >= p->nz) st->wz[k] = 0;
+      st->iz[k] = z < 0 ? 0 : (z >= p->nz ? p->nz - 1 : z);
+    } else {
+      st->iz[k] = wrap(z, p->nz);
+    }
+    zsum += st->wz[k];
+  }
+  if (!(zsum > 0))
+    return rc_error(RC_EUNSTABLE,
+                    "immersed boundary: point %ld at z = %g is outside the walls "
+                    "(fluid nodes 0..%d)",
+                    node, x[2], p->nz - 1);
+  for (int k = 0; k < st->width; k++) st->wz[k] /= zsum;
+  return RC_OK;
+}
+
+rc_status lbm_ibm_clear(lbm_t *lb) {
+  if (!lb->force[0])
+    return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
+  for (int a = 0; a < 3; a++) memset(lb->force[a], 0, sizeof(double) * (size_t)lb->n);
+  return RC_OK;
+}
+
+rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x,
+                         const double *f, long n) {
+  if (!lb->force[0])
+    return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
+  for (long m = 0; m < n; m++) {
+    stencil_t st;
+    RC_TRY(stencil_at(lb, s, x + 3 * m, m, &st));
+    const double F[3] = {f[3 * m], f[3 * m + 1], f[3 * m + 2]};
+    for (int c = 0; c < st.width; c++)
+      for (int b = 0; b < st.width; b++) {
+        const double wyz = st.wy[b] * st.wz[c];
+        if (wyz == 0) continue;
+        for (int a = 0; a < st.width; a++) {
+          const double w = st.wx[a] * wyz;
+          const long k = lbm_idx(lb, st.ix[a], st.iy[b], st.iz[c]);
+          lb->force[0][k] += w * F[0];
+          lb->force[1][k] += w * F[1];
+          lb->force[2][k] += w * F[2];
+        }
+      }
+  }
+  return RC_OK;
+}
+
+rc_status lbm_ibm_interpolate(const lbm_t *lb, lbm_stencil s, const double *x,
+                              double *u, long n) {
+  for (long m = 0; m < n; m++) {
+    stencil_t st;
+    RC_TRY(stencil_at(lb, s, x + 3 * m, m, &st));
+    double v[3] = {0, 0, 0};
+    for (int c = 0; c < st.width; c++)
+      for (int b = 0; b < st.width; b++) {
+        const double wyz = st.wy[b] * st.wz[c];
+        if (wyz == 0) continue;
+        for (int a = 0; a < st.width; a++) {
+          double rho, un[3];
+          lbm_node_moments(lb, st.ix[a], st.iy[b], st.iz[c], &rho, un);
+          const double w = st.wx[a] * wyz;
+          v[0] += w * un[0];
+          v[1] += w * un[1];
+          v[2] += w * un[2];
+        }
+      }
+    u[3 * m] = v[0];
+    u[3 * m + 1] = v[1];
+    u[3 * m + 2] = v[2];
+  }
+  return RC_OK;
+}

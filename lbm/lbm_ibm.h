@@ -1,0 +1,29 @@
+/* Immersed-boundary coupling: spreading Lagrangian forces onto the lattice
+ * force field and interpolating the Guo velocity at Lagrangian points,
+ * with the 2-point (trilinear, the paper's), 3-point or 4-point (Peskin)
+ * discrete delta.  Positions are in lattice coordinates (node (i, j, k) at
+ * (i, j, k)) and may be unwrapped: the stencil wraps in periodic
+ * directions.  Every stencil has unit weight sum and zero first moment, so
+ * spreading conserves the total force exactly and interpolation is exact
+ * for linear velocity fields.  Next to a wall the z-weights of nodes beyond
+ * it are dropped and the rest renormalised, which keeps the force exact. */
+#ifndef LBM_IBM_H
+#define LBM_IBM_H
+
+#include "lbm.h"
+
+typedef enum { LBM_STENCIL_2 = 2, LBM_STENCIL_3 = 3, LBM_STENCIL_4 = 4 } lbm_stencil;
+
+/* The 1D kernel phi(r) of a stencil (for tests and documentation). */
+double lbm_ibm_kernel(lbm_stencil s, double r);
+
+/* Zeroes the lattice force field (needs force_field = 1). */
+rc_status lbm_ibm_clear(lbm_t *lb);
+/* Adds the forces f[3n] at positions x[3n] to the force field. */
+rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x,
+                         const double *f, long n);
+/* Guo velocity at positions x[3n] into u[3n]. */
+rc_status lbm_ibm_interpolate(const lbm_t *lb, lbm_stencil s, const double *x,
+                              double *u, long n);
+
+#endif

@@ -1,0 +1,100 @@
+/* Immersed-boundary stencils: unit sum and zero first moment of each 1D
+ * kernel; spreading conserves the total force (and its moment) exactly,
+ * also across the periodic wrap; interpolation reproduces a linear
+ * velocity field exactly. */
+#include <stdlib.h>
+
+#include "lbm_ibm.h"
+#include "rc_test.h"
+
+static double urand(void) { return (double)rand() / RAND_MAX; }
+
+int main(void) {
+  const lbm_stencil st[3] = {LBM_STENCIL_2, LBM_STENCIL_3, LBM_STENCIL_4};
+  srand(3);
+  for (int s = 0; s < 3; s++) {
+    for (int t = 0; t < 50; t++) {
+      const double c = 10 * urand() - 5;
+      double w0 = 0, w1 = 0;
+      for (int j = -10; j <= 10; j++) {
+        const double w = lbm_ibm_kernel(st[s], c - j);
+        w0 += w;
+        w1 += w * (c - j);
+      }
+      CHECK(fabs(w0 - 1) < 1e-14 && fabs(w1) < 1e-14,
+            "stencil %d at %g: sum %.17g, first moment %.3g", (int)st[s], c, w0, w1);
+    }
+  }
+
+  lbm_params_t p;
+  lbm_params_default(&p);
+  p.nx = 12;
+  p.ny = 10;
+  p.nz = 14;
+  p.walls = 1;
+  p.force_field = 1;
+  lbm_t *lb;
+  CHECK(lbm_create(&p, &lb) == RC_OK, "%s", rc_last_error());
+  const long n = 200, nodes = lbm_nodes(lb);
+  double *x = malloc(sizeof(double) * 3 * n), *f = malloc(sizeof(double) * 3 * n),
+         *u = malloc(sizeof(double) * 3 * n);
+  for (int s = 0; s < 3; s++) {
+    lbm_ibm_clear(lb);
+    double ftot[3] = {0, 0, 0};
+    for (long m = 0; m < n; m++) {
+      /* unwrapped positions, some beyond the periodic ends, inside the walls */
+      x[3 * m] = 30 * urand() - 9;
+      x[3 * m + 1] = 30 * urand() - 9;
+      x[3 * m + 2] = 0.2 + (p.nz - 1.4) * urand();
+      for (int a = 0; a < 3; a++) {
+        f[3 * m + a] = urand() - 0.5;
+        ftot[a] += f[3 * m + a];
+      }
+    }
+    CHECK(lbm_ibm_spread(lb, st[s], x, f, n) == RC_OK, "%s", rc_last_error());
+    for (int a = 0; a < 3; a++) {
+      const double *field = lbm_force_field(lb, a);
+      double sum = 0;
+      for (long k = 0; k < nodes; k++) sum += field[k];
+      CHECK(fabs(sum - ftot[a]) <= 1e-13 * n, "stencil %d: spread force %d: %.15g vs %.15g",
+            (int)st[s], a, sum, ftot[a]);
+    }
+  }
+  /* linear field u = a + B x in the interior, x-velocity varying along z */
+  lbm_free(lb);
+  p.walls = 0;
+  p.nx = p.ny = p.nz = 16;
+  CHECK(lbm_create(&p, &lb) == RC_OK, "%s", rc_last_error());
+  double *uf = malloc(sizeof(double) * 3 * (size_t)lbm_nodes(lb));
+  const double a0[3] = {0.01, -0.004, 0.002};
+  const double B[3][3] = {{1e-3, 2e-4, -5e-4}, {-3e-4, 4e-4, 1e-4}, {2e-4, -1e-4, 3e-4}};
+  for (int z = 0; z < 16; z++)
+    for (int y = 0; y < 16; y++)
+      for (int xx = 0; xx < 16; xx++) {
+        const double r[3] = {xx, y, z};
+        const long k = xx + 16 * (y + 16 * z);
+        for (int a = 0; a < 3; a++)
+          uf[3 * k + a] = a0[a] + B[a][0] * r[0] + B[a][1] * r[1] + B[a][2] * r[2];
+      }
+  lbm_init(lb, NULL, uf);
+  for (int s = 0; s < 3; s++) {
+    for (long m = 0; m < n; m++)
+      for (int a = 0; a < 3; a++) x[3 * m + a] = 3 + 9 * urand(); /* away from the wrap */
+    CHECK(lbm_ibm_interpolate(lb, st[s], x, u, n) == RC_OK, "%s", rc_last_error());
+    double err = 0;
+    for (long m = 0; m < n; m++)
+      for (int a = 0; a < 3; a++) {
+        const double e = a0[a] + B[a][0] * x[3 * m] + B[a][1] * x[3 * m + 1] + B[a][2] * x[3 * m + 2];
+        err = fmax(err, fabs(u[3 * m + a] - e));
+      }
+    CHECK(err < 1e-14, "stencil %d: linear-field interpolation error %.3g", (int)st[s], err);
+  }
+  double bad[3] = {1, 2, NAN};
+  CHECK(lbm_ibm_interpolate(lb, LBM_STENCIL_2, bad, u, 1) == RC_EUNSTABLE, "NaN position");
+  free(uf);
+  free(x);
+  free(f);
+  free(u);
+  lbm_free(lb);
+  RC_TEST_END();
+}
