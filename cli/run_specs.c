@@ -10,7 +10,7 @@ static const rc_key_spec run_specs[] = {
     {"run", "strain", RC_KEY_REAL, NULL, 0, 1e9, RC_KEY_MIN_OPEN, NULL, "",
      "total strain shear_rate * steps (needs [walls])"},
     {"run", "transient_strain", RC_KEY_REAL, "0", 0, 1e9, 0, NULL, "",
-     "strain discarded before averaging (steps when there is no shear)"},
+     "strain discarded before averaging (needs shear; without it the second half of the run is averaged)"},
     {"output", "dir", RC_KEY_STRING, NULL, 0, 0, 0, NULL, "",
      "output directory (-o overrides)"},
     {"output", "every", RC_KEY_INT, "0", 0, 1e12, 0, NULL, "steps",
