@@ -15,14 +15,18 @@ static void help(FILE *fp) {
           "provenance, time series, snapshots; XDMF sidecar for ParaView).\n\n"
           "  -o DIR            output directory (default: [output] dir, else out)\n"
           "  --set SEC.KEY=V   override one scene key (repeatable)\n"
-          "  -q                no progress line on stderr\n\n"
+          "  -q                no progress line on stderr\n"
+          "  --restart FILE    continue from a checkpoint (DIR/checkpoint.h5) written\n"
+          "                    by a run of the same box, fluid and walls; [run] may\n"
+          "                    ask for more steps.  The result is bitwise the same\n"
+          "                    as an uninterrupted run.\n\n"
           "Sections that are absent are parts the scene does not need: no [walls]\n"
           "means z is periodic, no [fluid] means no lattice at all.\n"
           "Lattice units throughout unless a key says otherwise.\n");
 }
 
 int cmd_run(int argc, char **argv) {
-  const char *scene_path = NULL, *outdir = NULL;
+  const char *scene_path = NULL, *outdir = NULL, *restart = NULL;
   int quiet = 0, list_keys = 0;
   const char **sets = calloc((size_t)argc + 1, sizeof *sets);
   int nsets = 0;
@@ -37,7 +41,7 @@ int cmd_run(int argc, char **argv) {
       quiet = 1;
     } else if (!strcmp(a, "--keys")) {
       list_keys = 1;
-    } else if (!strcmp(a, "-o") || !strcmp(a, "--set")) {
+    } else if (!strcmp(a, "-o") || !strcmp(a, "--set") || !strcmp(a, "--restart")) {
       if (i + 1 >= argc) {
         fprintf(stderr, "rheocap run: %s needs a value\n", a);
         free(sets);
@@ -45,6 +49,8 @@ int cmd_run(int argc, char **argv) {
       }
       if (!strcmp(a, "-o"))
         outdir = argv[++i];
+      else if (!strcmp(a, "--restart"))
+        restart = argv[++i];
       else
         sets[nsets++] = argv[++i];
     } else if (!strncmp(a, "--set=", 6)) {
@@ -90,7 +96,8 @@ int cmd_run(int argc, char **argv) {
   size_t len = strlen(cmdline);
   for (int i = 0; i < argc && len + 2 < sizeof cmdline; i++)
     len += (size_t)snprintf(cmdline + len, sizeof cmdline - len, " %s", argv[i]);
-  run_opts_t opts = {.outdir = outdir, .quiet = quiet, .command_line = cmdline};
+  run_opts_t opts = {.outdir = outdir, .quiet = quiet, .command_line = cmdline,
+                     .restart = restart};
   if (rc_scene_has_section(scene, "squeeze"))
     st = run_squeeze(scene, &opts);
   else

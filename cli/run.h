@@ -10,6 +10,7 @@ typedef struct {
   const char *outdir; /* -o DIR, or [output] dir, or "out" */
   int quiet;          /* -q: no progress line */
   const char *command_line;
+  const char *restart; /* --restart CHECKPOINT.h5 */
 } run_opts_t;
 
 /* Registers every key any scene may use. */

@@ -215,3 +215,10 @@ rc_status rc_h5_read_attr_string(rc_h5_t *h, const char *obj,
   (*value)[size] = '\0';
   return RC_OK;
 }
+
+rc_status rc_h5_read_attr_double(rc_h5_t *h, const char *obj,
+                                 const char *name, double *value) {
+  if (H5LTget_attribute_double(h->file, obj, name, value) < 0)
+    return rc_error(RC_EINPUT, "%s: no numeric attribute %s:%s", h->path, obj, name);
+  return RC_OK;
+}

@@ -43,6 +43,8 @@ void rc_h5_close(rc_h5_t *h); /* NULL-safe, read handles */
 rc_status rc_h5_size(rc_h5_t *h, const char *path, size_t *n);
 rc_status rc_h5_read_double(rc_h5_t *h, const char *path, double *data,
                             size_t n);
+rc_status rc_h5_read_attr_double(rc_h5_t *h, const char *obj,
+                                 const char *name, double *value);
 rc_status rc_h5_read_attr_string(rc_h5_t *h, const char *obj,
                                  const char *name, char **value /* malloc */);
 

@@ -9,6 +9,7 @@
 
 #include "lbm.h"
 #include "lbm_scene.h"
+#include "lbm_series.h"
 #include "lbm_snapshot.h"
 #include "rc_clock.h"
 #include "rc_h5.h"
@@ -18,44 +19,9 @@
 #include "rc_stats.h"
 
 typedef struct {
-  long *step;
-  double *strain, *top, *bot;
-  long n, cap;
-} series_t;
-
-static rc_status series_add(series_t *s, long step, double strain, double top,
-                            double bot) {
-  if (s->n == s->cap) {
-    long cap = s->cap ? 2 * s->cap : 256;
-    long *a = realloc(s->step, sizeof(long) * (size_t)cap);
-    if (a) s->step = a;
-    double *b = realloc(s->strain, sizeof(double) * (size_t)cap);
-    if (b) s->strain = b;
-    double *c = realloc(s->top, sizeof(double) * (size_t)cap);
-    if (c) s->top = c;
-    double *d = realloc(s->bot, sizeof(double) * (size_t)cap);
-    if (d) s->bot = d;
-    if (!a || !b || !c || !d) return rc_error(RC_ENOMEM, "time series: out of memory");
-    s->cap = cap;
-  }
-  s->step[s->n] = step;
-  s->strain[s->n] = strain;
-  s->top[s->n] = top;
-  s->bot[s->n] = bot;
-  s->n++;
-  return RC_OK;
-}
-
-static void series_free(series_t *s) {
-  free(s->step);
-  free(s->strain);
-  free(s->top);
-  free(s->bot);
-}
-
-typedef struct {
   double eta0, shear_rate, wall_u, u_pois, u_max, re, mach;
   long steps, transient, every;
+  long steps_run; /* in this invocation (less than steps after a restart) */
 } derived_t;
 
 static rc_status derive(const rc_scene_t *s, const lbm_params_t *p,
@@ -194,7 +160,8 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   rc_status st = rc_provenance_json(root, s, o->command_line);
   cJSON_AddNumberToObject(root, "steps", (double)lbm_time(lb));
   cJSON_AddNumberToObject(root, "wall_seconds", seconds);
-  cJSON_AddNumberToObject(root, "mlups", (double)lbm_time(lb) * lbm_nodes(lb) / seconds / 1e6);
+  cJSON_AddNumberToObject(root, "mlups", (double)d->steps_run * lbm_nodes(lb) / seconds / 1e6);
+  cJSON_AddNumberToObject(root, "steps_this_run", (double)d->steps_run);
   cJSON_AddNumberToObject(root, "threads", threads);
   cJSON_AddNumberToObject(root, "shear_rate", d->shear_rate);
   cJSON_AddNumberToObject(root, "eta0", d->eta0);
@@ -227,8 +194,8 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
     if (isfinite(rel.mean))
       printf("eta_rel = %.6f +- %.2g  (wall stress %.6g, eta0 * shear rate %.6g)\n",
              rel.mean, rel.err, wall.mean, ref);
-    printf("%ld steps in %.2f s, %.1f MLUPS\n", lbm_time(lb), seconds,
-           (double)lbm_time(lb) * lbm_nodes(lb) / seconds / 1e6);
+    printf("%ld steps in %.2f s, %.1f MLUPS\n", d->steps_run, seconds,
+           (double)d->steps_run * lbm_nodes(lb) / seconds / 1e6);
     printf("outputs: %s, %s%s%s\n", out->summary, out->h5,
            (out->velocity || out->density) ? ", " : "",
            (out->velocity || out->density) ? out->xmf : "");
@@ -312,11 +279,22 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   long ckpt_step = -1;
   rc_status st = rc_h5_create(out.h5, &h);
   if (st == RC_OK) st = rc_provenance_h5(h, s, o->command_line);
+  long first_avg = -1;
+  if (st == RC_OK && o->restart) {
+    st = lbm_checkpoint_read(lb, o->restart, &ts);
+    if (st == RC_OK && lbm_time(lb) >= d.steps)
+      st = rc_error(RC_EINPUT, "%s: the checkpoint is at step %ld, the scene ends at step %ld; "
+                    "ask for more [run] steps or strain", o->restart, lbm_time(lb), d.steps);
+    for (long i = 0; st == RC_OK && i < ts.n && first_avg < 0; i++)
+      if (ts.step[i] > d.transient) first_avg = i;
+    if (st == RC_OK && !o->quiet)
+      printf("restarted from %s at step %ld\n", o->restart, lbm_time(lb));
+  }
   const double m0 = lbm_mass(lb);
   rc_progress_t prog;
   rc_progress_start(&prog, d.steps, o->quiet);
   const double t0 = rc_wtime();
-  long first_avg = -1;
+  const long t_start = lbm_time(lb);
   while (st == RC_OK && lbm_time(lb) < d.steps) {
     long chunk = d.every;
     if (lbm_time(lb) + chunk > d.steps) chunk = d.steps - lbm_time(lb);
@@ -347,14 +325,16 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
       if (st == RC_OK) snaps[nsnap++] = t;
     }
     if (st == RC_OK && out.ckpt_every > 0 && (t % out.ckpt_every < chunk || final)) {
-      st = lbm_checkpoint_write(lb, out.ckpt, s);
+      st = lbm_checkpoint_write(lb, out.ckpt, s, &ts);
       if (st == RC_OK) ckpt_step = t;
     }
     const double el = rc_wtime() - t0;
-    rc_progress_update(&prog, t, "MLUPS", el > 0 ? (double)t * lbm_nodes(lb) / el / 1e6 : 0);
+    rc_progress_update(&prog, t, "MLUPS",
+                       el > 0 ? (double)(t - t_start) * lbm_nodes(lb) / el / 1e6 : 0);
   }
   rc_progress_end(&prog);
   const double seconds = rc_wtime() - t0;
+  d.steps_run = lbm_time(lb) - t_start;
   if (st == RC_EUNSTABLE) {
     char msg[2048];
     snprintf(msg, sizeof msg, "%s", rc_last_error());

@@ -11,6 +11,7 @@ typedef struct {
   const char *outdir;       /* NULL: [output] dir, else "out" */
   int quiet;                /* no progress line */
   const char *command_line; /* echoed into the outputs */
+  const char *restart;      /* checkpoint to continue from, or NULL */
 } lbm_run_opts_t;
 
 rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o);

@@ -78,8 +78,20 @@ rc_status lbm_snapshot_xdmf(const lbm_t *lb, const char *xmf_path,
   return st;
 }
 
+/* The parameters that define the lattice state; a restart must match. */
+static void identity(const lbm_t *lb, double v[9]) {
+  const lbm_params_t *p = lbm_params(lb);
+  const double w[9] = {p->nx, p->ny, p->nz, p->tau, p->collision,
+                       p->collision == LBM_TRT ? p->magic : 0, p->walls,
+                       p->wall_velocity, p->force[0]};
+  for (int i = 0; i < 9; i++) v[i] = w[i];
+}
+static const char *identity_names[9] = {"[box] nx", "[box] ny", "[box] nz", "[fluid] tau",
+                                        "[fluid] collision", "[fluid] magic", "[walls]",
+                                        "[walls] velocity", "[fluid] body_force_x"};
+
 rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
-                               const rc_scene_t *s) {
+                               const rc_scene_t *s, const series_t *ts) {
   const long n = lbm_nodes(lb);
   double *buf = malloc(sizeof(double) * 19 * (size_t)n);
   if (!buf) return rc_error(RC_ENOMEM, "checkpoint: out of memory");
@@ -87,13 +99,64 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   rc_status st = lbm_state_get(lb, buf);
   if (st == RC_OK) st = rc_h5_create(path, &h);
   if (st == RC_OK) st = rc_provenance_h5(h, s, NULL);
-  if (st == RC_OK) st = rc_h5_attr_long(h, "/", "step", lbm_time(lb));
+  if (st == RC_OK) st = rc_h5_attr_double(h, "/", "step", (double)lbm_time(lb));
+  double id[9];
+  identity(lb, id);
+  const size_t nid = 9;
+  if (st == RC_OK) st = rc_h5_write_double(h, "/lattice/identity", 1, &nid, id, 0);
   const size_t dims[2] = {19, (size_t)n};
   if (st == RC_OK) st = rc_h5_write_double(h, "/lattice/populations", 2, dims, buf, 0);
   free(buf);
+  const size_t m = (size_t)ts->n;
+  double *steps = malloc(sizeof(double) * (m ? m : 1));
+  if (!steps && st == RC_OK) st = rc_error(RC_ENOMEM, "out of memory");
+  for (size_t i = 0; st == RC_OK && i < m; i++) steps[i] = (double)ts->step[i];
+  if (st == RC_OK && m > 0) {
+    st = rc_h5_write_double(h, "/timeseries/step", 1, &m, steps, 0);
+    if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/strain", 1, &m, ts->strain, 0);
+    if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/top", 1, &m, ts->top, 0);
+    if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/bottom", 1, &m, ts->bot, 0);
+  }
+  free(steps);
   if (st != RC_OK) {
     rc_h5_abort(h);
     return st;
   }
   return rc_h5_commit(h);
+}
+
+rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, series_t *ts) {
+  rc_h5_t *h;
+  RC_TRY(rc_h5_open_read(path, &h));
+  double id[9], want[9], step = 0;
+  rc_status st = rc_h5_read_double(h, "/lattice/identity", id, 9);
+  if (st == RC_OK) st = rc_h5_read_attr_double(h, "/", "step", &step);
+  identity(lb, want);
+  for (int i = 0; st == RC_OK && i < 9; i++)
+    if (id[i] != want[i])
+      st = rc_error(RC_EINPUT,
+                    "%s: checkpoint was written with %s = %.17g, the scene has %.17g; "
+                    "a restart needs the same box, fluid and walls",
+                    path, identity_names[i], id[i], want[i]);
+  const long n = lbm_nodes(lb);
+  double *buf = st == RC_OK ? malloc(sizeof(double) * 19 * (size_t)n) : NULL;
+  if (st == RC_OK && !buf) st = rc_error(RC_ENOMEM, "out of memory");
+  if (st == RC_OK) st = rc_h5_read_double(h, "/lattice/populations", buf, 19 * (size_t)n);
+  if (st == RC_OK) st = lbm_state_set(lb, buf, (long)step);
+  free(buf);
+  size_t m = 0;
+  if (st == RC_OK && rc_h5_size(h, "/timeseries/step", &m) == RC_OK && m > 0) {
+    double *a = malloc(sizeof(double) * 4 * m);
+    if (!a) st = rc_error(RC_ENOMEM, "out of memory");
+    if (st == RC_OK) st = rc_h5_read_double(h, "/timeseries/step", a, m);
+    if (st == RC_OK) st = rc_h5_read_double(h, "/timeseries/strain", a + m, m);
+    if (st == RC_OK) st = rc_h5_read_double(h, "/timeseries/top", a + 2 * m, m);
+    if (st == RC_OK) st = rc_h5_read_double(h, "/timeseries/bottom", a + 3 * m, m);
+    for (size_t i = 0; st == RC_OK && i < m; i++)
+      st = series_add(ts, (long)a[i], a[m + i], a[2 * m + i], a[3 * m + i]);
+    free(a);
+  }
+  if (st == RC_OK) rc_error_clear(); /* a checkpoint without samples is fine */
+  rc_h5_close(h);
+  return st;
 }

@@ -4,6 +4,7 @@
 #define LBM_SNAPSHOT_H
 
 #include "lbm.h"
+#include "lbm_series.h"
 #include "rc_h5.h"
 #include "rc_scene.h"
 
@@ -14,8 +15,12 @@ rc_status lbm_snapshot_write(const lbm_t *lb, rc_h5_t *h, int velocity,
 rc_status lbm_snapshot_xdmf(const lbm_t *lb, const char *xmf_path,
                             const char *h5_name, const long *steps, int n,
                             int velocity, int density);
-/* DIR/checkpoint.h5, written whole or not at all. */
+/* DIR/checkpoint.h5, written whole or not at all: populations, step, the
+ * lattice parameters, the time series so far and the scene. */
 rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
-                               const rc_scene_t *s);
+                               const rc_scene_t *s, const series_t *ts);
+/* Restores a checkpoint into a lattice built from the same box, fluid and
+ * walls (RC_EINPUT naming the first parameter that differs). */
+rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, series_t *ts);
 
 #endif
