@@ -1,0 +1,78 @@
+/* The total membrane force (eq_energy_tot, eq_mem_force_el) and the
+ * per-term dispatcher. */
+#include <string.h>
+
+#include "mem_forces.h"
+#include "mem_impl.h"
+
+mem_moduli_t mem_moduli_default(void) {
+  mem_moduli_t k;
+  k.kappa_s = 0.1;
+  k.kappa_alpha = 1.0;
+  k.kappa_b = 0.02;
+  k.kappa_a = 1.0;
+  k.kappa_v = 1.0;
+  k.law = MEM_LAW_SKALAK;
+  return k;
+}
+
+const char *mem_term_name(mem_term t) {
+  static const char *names[MEM_NTERMS] = {"shear", "bending", "area", "volume"};
+  return (int)t >= 0 && t < MEM_NTERMS ? names[t] : "?";
+}
+
+rc_status mem_term_forces(mem_term t, const mem_mesh_t *m,
+                          const mem_moduli_t *k, const double *x, double *f,
+                          double *energy) {
+  switch (t) {
+    case MEM_TERM_SHEAR: return mem_shear_forces(m, k, x, f, energy);
+    case MEM_TERM_BENDING: return mem_bending_forces(m, k, x, f, energy);
+    case MEM_TERM_AREA: return mem_area_forces(m, k, x, f, energy);
+    case MEM_TERM_VOLUME: return mem_volume_forces(m, k, x, f, energy);
+    default: break;
+  }
+  return rc_error(RC_EINTERNAL, "unknown membrane term %d", (int)t);
+}
+
+rc_status mem_forces(const mem_mesh_t *m, const mem_moduli_t *k,
+                     const double *x, double *f_total,
+                     double *const f_term[MEM_NTERMS],
+                     double e_term[MEM_NTERMS], double *e_total) {
+  const size_t bytes = sizeof(double) * 3 * (size_t)m->nn;
+  double e[MEM_NTERMS] = {0};
+  double *ft[MEM_NTERMS] = {NULL};
+  int split = 0;
+  for (int t = 0; t < MEM_NTERMS; t++)
+    if (f_term && f_term[t]) {
+      ft[t] = f_term[t];
+      memset(ft[t], 0, bytes);
+      split = 1;
+    }
+  if (f_total) memset(f_total, 0, bytes);
+  if (!split) /* every term straight into the total */
+    for (int t = 0; t < MEM_NTERMS; t++) ft[t] = f_total;
+  RC_TRY(mem_shear_forces(m, k, x, ft[MEM_TERM_SHEAR], &e[MEM_TERM_SHEAR]));
+  RC_TRY(mem_bending_forces(m, k, x, ft[MEM_TERM_BENDING],
+                            &e[MEM_TERM_BENDING]));
+  RC_TRY(mem_areavol_forces_(m, k, x, ft[MEM_TERM_AREA], ft[MEM_TERM_VOLUME],
+                             &e[MEM_TERM_AREA], &e[MEM_TERM_VOLUME]));
+  if (split && f_total) {
+    /* Terms without an array of their own were not computed into any;
+     * do them into the total now, then add the split ones. */
+    for (int t = 0; t < MEM_NTERMS; t++)
+      if (!ft[t]) {
+        double dummy;
+        RC_TRY(mem_term_forces((mem_term)t, m, k, x, f_total, &dummy));
+      }
+    for (int t = 0; t < MEM_NTERMS; t++)
+      if (ft[t])
+        for (int i = 0; i < 3 * m->nn; i++) f_total[i] += ft[t][i];
+  }
+  double sum = 0;
+  for (int t = 0; t < MEM_NTERMS; t++) {
+    if (e_term) e_term[t] = e[t];
+    sum += e[t];
+  }
+  if (e_total) *e_total = sum;
+  return RC_OK;
+}

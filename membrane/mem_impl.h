@@ -1,0 +1,67 @@
+/* Private layout of mem_mesh_t, shared by the files of the membrane core
+ * (mesh, shapes, force terms).  Not part of the public API. */
+#ifndef MEM_IMPL_H
+#define MEM_IMPL_H
+
+#include <stddef.h>
+
+#include "mem_forces.h"
+#include "mem_mesh.h"
+
+/* Reference shape functions of one linear triangle (a, b, c).  In the
+ * triangle's own reference frame E_a = (0,0), E_b = (l_ab, 0),
+ * E_c = (l_ac cos phi, l_ac sin phi); with M = [E_b - E_a, E_c - E_a] the
+ * deformation gradient is F = X M^-1, X = [x_b - x_a, x_c - x_a].  M^-1 is
+ * upper triangular: (b00, b01; 0, b11).  Precomputed once, so a force
+ * evaluation needs no square root or division for the shear term. */
+typedef struct {
+  double a0;  /* reference area */
+  double b00, b01, b11;
+} mem_face_ref_t;
+
+/* Reference of one edge for bending: cos/sin of the reference dihedral
+ * angle and the cotangent weight 1/(cot alpha0 + cot beta0). */
+typedef struct {
+  double cos0, sin0, w;
+} mem_edge_ref_t;
+
+struct mem_mesh_s {
+  int cell_id;
+  int nn, nf, ne;
+  double *x;       /* working positions, 3 nn */
+  double *x0;      /* reference positions, 3 nn */
+  int *tri;        /* 3 nf */
+  int *edge;       /* 4 ne: v1, v2, a, b */
+  mem_face_ref_t *fref;
+  mem_edge_ref_t *eref;
+  double area0, volume0;
+  int clamped_weights; /* edges whose cot weight hit the floor */
+};
+
+/* Allocates the arrays of an nn/nf mesh (edges come later). */
+rc_status mem_mesh_alloc_(int nn, int nf, mem_mesh_t **out);
+/* Validates topology and geometry of m->x0/m->tri, builds the edge list
+ * and the reference state from x0 (copied to x).  `what`: source name. */
+rc_status mem_mesh_finish_(mem_mesh_t *m, const char *what);
+
+/* Area and volume penalties in the same two passes over the faces; each
+ * term's forces go to fa / fv (the same array, distinct ones, or NULL). */
+rc_status mem_areavol_forces_(const mem_mesh_t *m, const mem_moduli_t *k,
+                              const double *x, double *fa, double *fv,
+                              double *ea, double *ev);
+
+static inline void mem_sub3_(const double *a, const double *b, double *r) {
+  r[0] = a[0] - b[0];
+  r[1] = a[1] - b[1];
+  r[2] = a[2] - b[2];
+}
+static inline void mem_cross3_(const double *a, const double *b, double *r) {
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+static inline double mem_dot3_(const double *a, const double *b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+#endif
