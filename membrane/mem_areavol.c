@@ -79,6 +79,11 @@ rc_status mem_areavol_forces_(const mem_mesh_t *m, const mem_moduli_t *k,
   if (ea) *ea = 0;
   if (ev) *ev = 0;
   if (kA == 0 && kV == 0) return RC_OK;
+  if ((kA != 0 && !(m->area0 > 0)) || (kV != 0 && !(m->volume0 > 0)))
+    return rc_error(RC_EINPUT, "cell %d: the reference %s is zero: the %s "
+                    "penalty is undefined (set its modulus to 0)",
+                    m->cell_id, kV != 0 && !(m->volume0 > 0) ? "volume" : "area",
+                    kV != 0 && !(m->volume0 > 0) ? "volume" : "area");
   double area, vol;
   totals(m, x, &area, &vol);
   const double dA = area - m->area0, dV = vol - m->volume0;

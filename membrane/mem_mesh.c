@@ -221,10 +221,10 @@ static void build_reference(mem_mesh_t *m) {
 
 rc_status mem_mesh_finish_(mem_mesh_t *m, const char *what) {
   const char *src = what ? what : "mesh";
-  if (m->nn < 4 || m->nf < 4)
+  if (m->nn < 3 || m->nf < 2)
     return rc_error(RC_EINPUT,
                     "%s: cell %d: %d nodes and %d triangles cannot close a "
-                    "surface (at least 4 of each)",
+                    "surface",
                     src, m->cell_id, m->nn, m->nf);
   for (int k = 0; k < 3 * m->nn; k++)
     if (!isfinite(m->x0[k]))
@@ -361,6 +361,14 @@ rc_status mem_mesh_check_state(const mem_mesh_t *m, const double *x,
                       "edge %d (nodes %d-%d) are folded onto each other "
                       "(normals %.0f degrees apart): a triangle inverted",
                       m->cell_id, e, v[0], v[1], acos(c) * 180.0 / M_PI);
+  }
+  return RC_OK;
+}
+
+rc_status mem_mesh_set_flat_bending_reference(mem_mesh_t *m) {
+  for (int e = 0; e < m->ne; e++) {
+    m->eref[e].cos0 = 1.0;
+    m->eref[e].sin0 = 0.0;
   }
   return RC_OK;
 }

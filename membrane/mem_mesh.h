@@ -77,6 +77,11 @@ const int *mem_mesh_edges(const mem_mesh_t *m);
 double mem_mesh_area0(const mem_mesh_t *m);
 double mem_mesh_volume0(const mem_mesh_t *m);
 
+/* Zero spontaneous curvature: reference dihedral angles 0 (a flat
+ * reference for bending), keeping the cotangent weights of the reference
+ * mesh.  The default is the reference shape's own angles (the paper's). */
+rc_status mem_mesh_set_flat_bending_reference(mem_mesh_t *m);
+
 typedef struct {
   double area, volume;
   double min_edge, max_edge, mean_edge;
