@@ -1,11 +1,128 @@
-/* Placeholder until the module this benchmark measures lands. */
+/* rheocap bench membrane [--cells N] [--reps R] [--threads T]
+ *
+ * Membrane forces of N RBCs (default 1000) of 812 nodes (n = 9), OpenMP over
+ * cells on one shared reference mesh: ns per node per evaluation for each
+ * term and for all terms together (mem_forces), and the same expressed in
+ * fluid-update equivalents.  The fluid kernel lives in another module and
+ * is not timed here: one fluid update is taken at the memory roof,
+ * 304 bytes (D3Q19, double, read + write once) at the triad bandwidth
+ * measured in the same run.  Last line: membrane_ratio = all terms, in
+ * fluid-update equivalents per membrane node. */
+#include <omp.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "bench.h"
+#include "bench_util.h"
+#include "mem.h"
+
+typedef struct {
+  const mem_mesh_t *m;
+  const mem_moduli_t *k;
+  int ncells, nn, nthreads;
+  double *x, *f;
+  int term; /* MEM_NTERMS: all, through mem_forces */
+} bench_ctx_t;
+
+static void run_forces(void *ud) {
+  bench_ctx_t *c = ud;
+  const size_t stride = 3 * (size_t)c->nn;
+#pragma omp parallel for schedule(static) num_threads(c->nthreads)
+  for (int q = 0; q < c->ncells; q++) {
+    const double *x = c->x + stride * (size_t)q;
+    double *f = c->f + stride * (size_t)q;
+    if (c->term == MEM_NTERMS)
+      mem_forces(c->m, c->k, x, f, NULL, NULL, NULL);
+    else
+      mem_term_forces((mem_term)c->term, c->m, c->k, x, f, NULL);
+  }
+}
+
+static int usage(const char *msg) {
+  fprintf(stderr, "rheocap bench membrane: %s\nusage: rheocap bench membrane "
+          "[--cells N] [--reps R] [--threads T]\n", msg);
+  return 2;
+}
 
 int bench_membrane(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "rheocap bench membrane: not available in this build yet\n");
-  return 1;
+  int ncells = 1000, reps = 5, nthreads = omp_get_max_threads();
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
+      printf("usage: rheocap bench membrane [--cells N] [--reps R] [--threads T]\n"
+             "Membrane force cost per node (812-node RBCs, all terms and each\n"
+             "term), in ns and in fluid-update equivalents at the triad roof.\n");
+      return 0;
+    }
+    if (i + 1 >= argc) return usage("option needs a value");
+    int v = atoi(argv[i + 1]);
+    if (v < 1) return usage("values must be positive integers");
+    if (!strcmp(argv[i], "--cells")) ncells = v;
+    else if (!strcmp(argv[i], "--reps")) reps = v;
+    else if (!strcmp(argv[i], "--threads")) nthreads = v;
+    else return usage("unknown option");
+    i++;
+  }
+  mem_mesh_params_t p = mem_mesh_params_default();
+  p.radius = 9.0;
+  mem_mesh_t *m;
+  if (mem_mesh_create(&p, &m) != RC_OK) {
+    fprintf(stderr, "rheocap bench membrane: %s\n", rc_last_error());
+    return 1;
+  }
+  const int nn = mem_mesh_nnodes(m);
+  const size_t stride = 3 * (size_t)nn, total = stride * (size_t)ncells;
+  double *x = malloc(total * sizeof *x), *f = malloc(total * sizeof *f);
+  if (!x || !f) {
+    free(x);
+    free(f);
+    mem_mesh_free(m);
+    fprintf(stderr, "rheocap bench membrane: out of memory\n");
+    return 1;
+  }
+  /* Each cell: the reference shifted and perturbed (~2 % of an edge), so
+   * that every term does real work.  First touch by the same threads. */
+  const double *x0 = mem_mesh_reference_positions(m);
+#pragma omp parallel for schedule(static) num_threads(nthreads)
+  for (int q = 0; q < ncells; q++) {
+    unsigned s = 12345u + 977u * (unsigned)q;
+    for (size_t i = 0; i < stride; i++) {
+      s = s * 1664525u + 1013904223u;
+      double u = (double)(s >> 8) / 16777216.0 - 0.5;
+      x[stride * (size_t)q + i] = x0[i] + 20.0 * (q % 50) * (i % 3 == 0) + 0.02 * u;
+      f[stride * (size_t)q + i] = 0;
+    }
+  }
+  mem_moduli_t k = mem_moduli_default(); /* all terms on (tab_param) */
+  double bw = bench_triad_bandwidth(nthreads);
+  double fu_ns = BENCH_D3Q19_BYTES / bw * 1e9;
+  printf("membrane_cells %d\n", ncells);
+  printf("membrane_nodes_per_cell %d\n", nn);
+  printf("membrane_threads %d\n", nthreads);
+  printf("triad_bandwidth_GBps %.3f\n", bw * 1e-9);
+  printf("fluid_update_ns_triad_roof %.3f\n", fu_ns);
+  printf("fluid_reference_is_triad_roof 1\n");
+  bench_ctx_t c = {m, &k, ncells, nn, nthreads, x, f, 0};
+  double ns[MEM_NTERMS + 1];
+  for (int t = 0; t <= MEM_NTERMS; t++) {
+    c.term = t;
+    run_forces(&c); /* warm-up */
+    double sec = bench_best_time(run_forces, &c, reps);
+    ns[t] = sec / ((double)ncells * nn) * 1e9;
+  }
+  for (int t = 0; t < MEM_NTERMS; t++)
+    printf("membrane_%s_ns_per_node %.3f\n", mem_term_name((mem_term)t), ns[t]);
+  printf("membrane_all_ns_per_node %.3f\n", ns[MEM_NTERMS]);
+  for (int t = 0; t < MEM_NTERMS; t++)
+    printf("membrane_%s_fluid_updates_per_node %.3f\n",
+           mem_term_name((mem_term)t), ns[t] / fu_ns);
+  fprintf(stderr, "(fluid update = %.0f B at the triad roof, %.1f GB/s, %d "
+          "threads; the fluid kernel is not timed here.  Best of %d; timings "
+          "are noisy on a shared machine)\n",
+          BENCH_D3Q19_BYTES, bw * 1e-9, nthreads, reps);
+  printf("membrane_ratio %.3f\n", ns[MEM_NTERMS] / fu_ns);
+  free(x);
+  free(f);
+  mem_mesh_free(m);
+  return 0;
 }
