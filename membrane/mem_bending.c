@@ -31,54 +31,113 @@
 #include "mem_impl.h"
 
 rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
-                             const double *x, double *f, double *energy) {
+                             const double *restrict x, double *restrict f,
+                             double *energy) {
   const double kb = k->kappa_b;
   if (kb == 0) {
     if (energy) *energy = 0;
     return RC_OK;
   }
-  const int *edge = m->edge;
-  const mem_edge_ref_t *ref = m->eref;
+  const int *restrict edge = m->edge;
+  const mem_edge_ref_t *restrict ref = m->eref;
   double etot = 0;
-  for (int e = 0; e < m->ne; e++) {
-    const int i1 = 3 * edge[4 * e], i2 = 3 * edge[4 * e + 1],
-              ia = 3 * edge[4 * e + 2], ib = 3 * edge[4 * e + 3];
-    double ed[3], ta[3], tb[3], na[3], nb[3], c[3];
-    mem_sub3_(x + i2, x + i1, ed);
-    mem_sub3_(x + ia, x + i1, ta);
-    mem_sub3_(x + ib, x + i2, tb);
-    mem_cross3_(ed, ta, na); /* 2 A_a n_a, face (v1, v2, a) */
-    mem_cross3_(tb, ed, nb); /* 2 A_b n_b, face (v2, v1, b) */
-    const double na2 = mem_dot3_(na, na), nb2 = mem_dot3_(nb, nb);
-    const double le2 = mem_dot3_(ed, ed);
-    if (!(na2 > 0 && nb2 > 0 && le2 > 0))
-      return rc_error(RC_EUNSTABLE, "cell %d: bending: a triangle next to "
-                      "edge %d (nodes %d-%d) has collapsed to zero area",
-                      m->cell_id, e, i1 / 3, i2 / 3);
-    const double inv = 1.0 / sqrt(na2 * nb2), le = sqrt(le2);
-    mem_cross3_(na, nb, c);
-    const double cth = mem_dot3_(na, nb) * inv;
-    const double sth = mem_dot3_(c, ed) * inv / le;
-    const mem_edge_ref_t r = ref[e];
-    const double cd = cth * r.cos0 + sth * r.sin0; /* cos(theta - theta0) */
-    etot += 2.0 * kb * r.w * (1.0 - cd);
+  for (int e0 = 0; e0 < m->ne; e0 += MEM_BLOCK) {
+    const int nb = m->ne - e0 < MEM_BLOCK ? m->ne - e0 : MEM_BLOCK;
+    double ed[3][MEM_BLOCK], ta[3][MEM_BLOCK], tb[3][MEM_BLOCK];
+    double ua[3][MEM_BLOCK], ub[3][MEM_BLOCK], u1[3][MEM_BLOCK],
+        u2[3][MEM_BLOCK], health[MEM_BLOCK], rc[MEM_BLOCK], rs[MEM_BLOCK],
+        rw[MEM_BLOCK], on[MEM_BLOCK];
+    /* A short last block repeats its last edge with weight 0, so that the
+     * SIMD loop always has MEM_BLOCK lanes. */
+    for (int j = 0; j < MEM_BLOCK; j++) {
+      const int q = e0 + (j < nb ? j : nb - 1);
+      const int *v = edge + 4 * q;
+      const double *x1 = x + 3 * v[0], *x2 = x + 3 * v[1], *xa = x + 3 * v[2],
+                   *xb = x + 3 * v[3];
+      for (int d = 0; d < 3; d++) {
+        ed[d][j] = x2[d] - x1[d];
+        ta[d][j] = xa[d] - x1[d];
+        tb[d][j] = xb[d] - x2[d];
+      }
+      rc[j] = ref[q].cos0;
+      rs[j] = ref[q].sin0;
+      rw[j] = ref[q].w;
+      on[j] = j < nb;
+    }
+    double eb = 0;
+#pragma omp simd reduction(+ : eb)
+    for (int j = 0; j < MEM_BLOCK; j++) {
+      /* Plain scalars, so that the loop vectorises across edges. */
+      const double ex = ed[0][j], ey = ed[1][j], ez = ed[2][j];
+      const double ax = ta[0][j], ay = ta[1][j], az = ta[2][j];
+      const double bx = tb[0][j], by = tb[1][j], bz = tb[2][j];
+      /* N_a = e x t_a (2 A_a n_a), N_b = t_b x e (2 A_b n_b). */
+      const double nax = ey * az - ez * ay, nay = ez * ax - ex * az,
+                   naz = ex * ay - ey * ax;
+      const double nbx = by * ez - bz * ey, nby = bz * ex - bx * ez,
+                   nbz = bx * ey - by * ex;
+      const double na2 = nax * nax + nay * nay + naz * naz;
+      const double nb2 = nbx * nbx + nby * nby + nbz * nbz;
+      const double le2 = ex * ex + ey * ey + ez * ez;
+      /* One division and two roots for all the reciprocals. */
+      const double w = sqrt(na2 * nb2), le = sqrt(le2);
+      const double dd = w * le * na2 * nb2;
+      health[j] = dd;
+      const double rd = 1.0 / dd;
+      const double inv_w = rd * le * na2 * nb2; /* 1/(|N_a| |N_b|) */
+      const double inv_le = rd * w * na2 * nb2; /* 1/|e| */
+      const double inv_na2 = rd * w * le * nb2, inv_nb2 = rd * w * le * na2;
+      /* cos theta = n_a.n_b, sin theta = (n_a x n_b).e/|e|. */
+      const double cx = nay * nbz - naz * nby, cy = naz * nbx - nax * nbz,
+                   cz = nax * nby - nay * nbx;
+      const double cth = (nax * nbx + nay * nby + naz * nbz) * inv_w;
+      const double sth = (cx * ex + cy * ey + cz * ez) * inv_w * inv_le;
+      const double kw = 2.0 * kb * rw[j] * on[j];
+      eb += kw * (1.0 - (cth * rc[j] + sth * rs[j]));
+      /* dE/dtheta = 2 kB w sin(theta - theta0); f = -dE/dtheta dtheta/dx
+       * with dtheta/dx_a = -|e| n_a/(2A_a), dtheta/dx_b = -|e| n_b/(2A_b),
+       * dtheta/dx_2 = -(p_a ... ) and dtheta/dx_1 the rest (sum zero). */
+      const double g = -kw * (sth * rc[j] - cth * rs[j]);
+      const double ga = -g * le * inv_na2, gb = -g * le * inv_nb2;
+      const double il2 = inv_le * inv_le;
+      const double pa1 = (ax * ex + ay * ey + az * ez) * il2;
+      const double pb1 = (bx * ex + by * ey + bz * ez) * il2 + 1.0;
+      const double uax = ga * nax, uay = ga * nay, uaz = ga * naz;
+      const double ubx = gb * nbx, uby = gb * nby, ubz = gb * nbz;
+      ua[0][j] = uax;
+      ua[1][j] = uay;
+      ua[2][j] = uaz;
+      ub[0][j] = ubx;
+      ub[1][j] = uby;
+      ub[2][j] = ubz;
+      const double u2x = -pa1 * uax - pb1 * ubx, u2y = -pa1 * uay - pb1 * uby,
+                   u2z = -pa1 * uaz - pb1 * ubz;
+      u2[0][j] = u2x;
+      u2[1][j] = u2y;
+      u2[2][j] = u2z;
+      u1[0][j] = -uax - ubx - u2x;
+      u1[1][j] = -uay - uby - u2y;
+      u1[2][j] = -uaz - ubz - u2z;
+    }
+    for (int j = 0; j < nb; j++)
+      if (!(health[j] > 0)) {
+        const int *v = edge + 4 * (e0 + j);
+        return rc_error(RC_EUNSTABLE, "cell %d: bending: a triangle next to "
+                        "edge %d (nodes %d-%d) has collapsed to zero area",
+                        m->cell_id, e0 + j, v[0], v[1]);
+      }
+    etot += eb;
     if (!f) continue;
-    /* dE/dtheta = 2 kB w sin(theta - theta0); f = -dE/dtheta dtheta/dx with
-     * dtheta/dx_a = -|e| n_a/(2A_a), dtheta/dx_b = -|e| n_b/(2A_b), and the
-     * edge nodes taking the rest so that the sum vanishes. */
-    const double g = -2.0 * kb * r.w * (sth * r.cos0 - cth * r.sin0);
-    const double ga = -le / na2, gb = -le / nb2;
-    const double pa1 = mem_dot3_(ta, ed) / le2;        /* (xa - x1).e/|e|^2 */
-    const double pb1 = (mem_dot3_(tb, ed) + le2) / le2; /* (xb - x1).e/|e|^2 */
-    for (int d = 0; d < 3; d++) {
-      const double ua = ga * na[d], ub = gb * nb[d];
-      /* dtheta/dx1 = -(1 - pa1) ua - (1 - pb1) ub; dtheta/dx2 = -pa1 ua - pb1 ub */
-      const double u2 = -pa1 * ua - pb1 * ub;
-      const double u1 = -ua - ub - u2;
-      f[ia + d] += g * ua;
-      f[ib + d] += g * ub;
-      f[i1 + d] += g * u1;
-      f[i2 + d] += g * u2;
+    for (int j = 0; j < nb; j++) {
+      const int *v = edge + 4 * (e0 + j);
+      double *f1 = f + 3 * v[0], *f2 = f + 3 * v[1], *fa = f + 3 * v[2],
+             *fb = f + 3 * v[3];
+      for (int d = 0; d < 3; d++) {
+        f1[d] += u1[d][j];
+        f2[d] += u2[d][j];
+        fa[d] += ua[d][j];
+        fb[d] += ub[d][j];
+      }
     }
   }
   if (energy) *energy = etot;

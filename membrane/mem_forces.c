@@ -34,6 +34,46 @@ rc_status mem_term_forces(mem_term t, const mem_mesh_t *m,
   return rc_error(RC_EINTERNAL, "unknown membrane term %d", (int)t);
 }
 
+static rc_status sum_energies(const double *e, double *e_term,
+                              double *e_total) {
+  double sum = 0;
+  for (int t = 0; t < MEM_NTERMS; t++) {
+    if (e_term) e_term[t] = e[t];
+    sum += e[t];
+  }
+  if (e_total) *e_total = sum;
+  return RC_OK;
+}
+
+/* Shear, area and volume in one pass over the faces (after the pass that
+ * gives the totals A, V): the triangle kernel of the single-term routines,
+ * loading each triangle once and scattering once. */
+static rc_status fused_faces(const mem_mesh_t *m, const mem_moduli_t *k,
+                             const double *restrict x, double *restrict f,
+                             double *e) {
+  const double ks = k->kappa_s, ka = k->kappa_alpha;
+  const int nh = k->law == MEM_LAW_NEOHOOKEAN;
+  const int shear = !(ks == 0 && (nh || ka == 0));
+  double ca = 0, cv = 0;
+  if (k->kappa_a != 0 || k->kappa_v != 0) {
+    if ((k->kappa_a != 0 && !(m->area0 > 0)) ||
+        (k->kappa_v != 0 && !(m->volume0 > 0)))
+      return mem_areavol_forces_(m, k, x, f, f, NULL, NULL); /* the message */
+    double area, vol;
+    mem_areavol_totals_(m, x, &area, &vol);
+    const double dA = area - m->area0, dV = vol - m->volume0;
+    e[MEM_TERM_AREA] = 0.5 * k->kappa_a * dA * dA / m->area0;
+    e[MEM_TERM_VOLUME] = 0.5 * k->kappa_v * dV * dV / m->volume0;
+    ca = k->kappa_a * dA / m->area0;
+    cv = k->kappa_v * dV / m->volume0;
+  }
+  if (!shear && ca == 0 && cv == 0) return RC_OK;
+  double es = 0;
+  mem_face_forces_(m, k, shear, ca, cv, x, f, &es);
+  e[MEM_TERM_SHEAR] = es;
+  return RC_OK;
+}
+
 rc_status mem_forces(const mem_mesh_t *m, const mem_moduli_t *k,
                      const double *x, double *f_total,
                      double *const f_term[MEM_NTERMS],
@@ -49,7 +89,12 @@ rc_status mem_forces(const mem_mesh_t *m, const mem_moduli_t *k,
       split = 1;
     }
   if (f_total) memset(f_total, 0, bytes);
-  if (!split) /* every term straight into the total */
+  if (!split && f_total) {
+    RC_TRY(fused_faces(m, k, x, f_total, e));
+    RC_TRY(mem_bending_forces(m, k, x, f_total, &e[MEM_TERM_BENDING]));
+    return sum_energies(e, e_term, e_total);
+  }
+  if (!split) /* energies only */
     for (int t = 0; t < MEM_NTERMS; t++) ft[t] = f_total;
   RC_TRY(mem_shear_forces(m, k, x, ft[MEM_TERM_SHEAR], &e[MEM_TERM_SHEAR]));
   RC_TRY(mem_bending_forces(m, k, x, ft[MEM_TERM_BENDING],
@@ -68,11 +113,5 @@ rc_status mem_forces(const mem_mesh_t *m, const mem_moduli_t *k,
       if (ft[t])
         for (int i = 0; i < 3 * m->nn; i++) f_total[i] += ft[t][i];
   }
-  double sum = 0;
-  for (int t = 0; t < MEM_NTERMS; t++) {
-    if (e_term) e_term[t] = e[t];
-    sum += e[t];
-  }
-  if (e_total) *e_total = sum;
-  return RC_OK;
+  return sum_energies(e, e_term, e_total);
 }

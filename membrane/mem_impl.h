@@ -3,6 +3,7 @@
 #ifndef MEM_IMPL_H
 #define MEM_IMPL_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "mem_forces.h"
@@ -63,5 +64,24 @@ static inline void mem_cross3_(const double *a, const double *b, double *r) {
 static inline double mem_dot3_(const double *a, const double *b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
+
+/* Elements are processed in blocks: positions are gathered into small
+ * structure-of-arrays buffers, the element algebra runs as one SIMD loop
+ * over the block, and the forces are scattered afterwards.  Gathers and
+ * scatters are short and stay in cache (a cell is ~20 KB); the arithmetic,
+ * which dominates, vectorises.  No heap memory is touched. */
+enum { MEM_BLOCK = 16 };
+
+/* Total area and volume of positions x (one pass over the faces). */
+void mem_areavol_totals_(const mem_mesh_t *m, const double *restrict x,
+                         double *area, double *volume);
+
+/* The triangle kernel (mem_skalak.c): adds to f the shear forces (if
+ * `shear`) and the area/volume penalty forces -ca dA/dx - cv dV/dx (if
+ * either is nonzero) of every face, in one blocked SIMD pass; returns the
+ * shear energy in *es. */
+void mem_face_forces_(const mem_mesh_t *m, const mem_moduli_t *k, int shear,
+                      double ca, double cv, const double *restrict x,
+                      double *restrict f, double *es);
 
 #endif

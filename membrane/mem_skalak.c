@@ -11,59 +11,179 @@
 #include "mem_forces.h"
 #include "mem_impl.h"
 
-rc_status mem_shear_forces(const mem_mesh_t *m, const mem_moduli_t *k,
-                           const double *x, double *f, double *energy) {
+/* Energy only (finite differences, line searches): the same algebra
+ * without the forces. */
+static double shear_energy(const mem_mesh_t *m, const mem_moduli_t *k,
+                           const double *x) {
   const double ks = k->kappa_s, ka = k->kappa_alpha;
   const int nh = k->law == MEM_LAW_NEOHOOKEAN;
-  double etot = 0;
-  if (ks == 0 && (nh || ka == 0)) {
-    if (energy) *energy = 0;
-    return RC_OK;
-  }
-  const int *tri = m->tri;
-  const mem_face_ref_t *ref = m->fref;
-  const int nf = m->nf;
-  for (int t = 0; t < nf; t++) {
-    const int ia = 3 * tri[3 * t], ib = 3 * tri[3 * t + 1],
-              ic = 3 * tri[3 * t + 2];
-    const mem_face_ref_t r = ref[t];
+  double e = 0;
+  for (int t = 0; t < m->nf; t++) {
+    const int *v = m->tri + 3 * t;
+    const mem_face_ref_t *r = m->fref + t;
     double d1[3], d2[3], F0[3], F1[3];
+    mem_sub3_(x + 3 * v[1], x + 3 * v[0], d1);
+    mem_sub3_(x + 3 * v[2], x + 3 * v[0], d2);
     for (int d = 0; d < 3; d++) {
-      d1[d] = x[ib + d] - x[ia + d];
-      d2[d] = x[ic + d] - x[ia + d];
-      F0[d] = r.b00 * d1[d];
-      F1[d] = r.b01 * d1[d] + r.b11 * d2[d];
+      F0[d] = r->b00 * d1[d];
+      F1[d] = r->b01 * d1[d] + r->b11 * d2[d];
     }
-    const double c11 = F0[0] * F0[0] + F0[1] * F0[1] + F0[2] * F0[2];
-    const double c12 = F0[0] * F1[0] + F0[1] * F1[1] + F0[2] * F1[2];
-    const double c22 = F1[0] * F1[0] + F1[1] * F1[1] + F1[2] * F1[2];
+    const double c11 = mem_dot3_(F0, F0), c12 = mem_dot3_(F0, F1),
+                 c22 = mem_dot3_(F1, F1);
     const double i1 = c11 + c22 - 2.0, i2 = c11 * c22 - c12 * c12 - 1.0;
-    double w1, w2, w;
-    if (nh) {
-      const double j2 = i2 + 1.0;
-      w = ks / 6.0 * (i1 + 1.0 / j2 - 1.0);
-      w1 = ks / 6.0;
-      w2 = -ks / (6.0 * j2 * j2);
-    } else {
-      w = ks / 12.0 * (i1 * i1 + 2.0 * i1 - 2.0 * i2) + ka / 12.0 * i2 * i2;
-      w1 = ks / 6.0 * (i1 + 1.0);
-      w2 = (-ks + ka * i2) / 6.0;
+    e += r->a0 * (nh ? ks / 6.0 * (i1 + 1.0 / (i2 + 1.0) - 1.0)
+                     : ks / 12.0 * (i1 * i1 + 2.0 * i1 - 2.0 * i2) +
+                           ka / 12.0 * i2 * i2);
+  }
+  return e;
+}
+
+/* One block of MEM_BLOCK faces; `shear`, `nh` and `av` are compile-time
+ * constants at each call site below, so that the loop has no branches
+ * and vectorises. */
+static inline __attribute__((always_inline)) double face_block(
+    const int shear, const int nh, const int av, double ks, double ka,
+    double ca, double cv, const double (*p1)[MEM_BLOCK],
+    const double (*p2)[MEM_BLOCK], const double *a0, const double *b00,
+    const double *b01, const double *b11, double (*qa)[MEM_BLOCK],
+    double (*qb)[MEM_BLOCK], double (*qc)[MEM_BLOCK]) {
+  double eb = 0;
+#pragma omp simd reduction(+ : eb)
+  for (int j = 0; j < MEM_BLOCK; j++) {
+    const double d1x = p1[0][j], d1y = p1[1][j], d1z = p1[2][j];
+    const double d2x = p2[0][j], d2y = p2[1][j], d2z = p2[2][j];
+    double fbx = 0, fby = 0, fbz = 0, fcx = 0, fcy = 0, fcz = 0;
+    double vax = 0, vay = 0, vaz = 0;
+    if (shear) {
+      /* F = X B: columns F0 = b00 d1, F1 = b01 d1 + b11 d2. */
+      const double F0x = b00[j] * d1x, F0y = b00[j] * d1y, F0z = b00[j] * d1z;
+      const double F1x = b01[j] * d1x + b11[j] * d2x,
+                   F1y = b01[j] * d1y + b11[j] * d2y,
+                   F1z = b01[j] * d1z + b11[j] * d2z;
+      const double c11 = F0x * F0x + F0y * F0y + F0z * F0z;
+      const double c12 = F0x * F1x + F0y * F1y + F0z * F1z;
+      const double c22 = F1x * F1x + F1y * F1y + F1z * F1z;
+      const double i1 = c11 + c22 - 2.0, i2 = c11 * c22 - c12 * c12 - 1.0;
+      double w1, w2, w;
+      if (nh) {
+        const double j2 = i2 + 1.0;
+        w = ks / 6.0 * (i1 + 1.0 / j2 - 1.0);
+        w1 = ks / 6.0;
+        w2 = -ks / (6.0 * j2 * j2);
+      } else {
+        w = ks / 12.0 * (i1 * i1 + 2.0 * i1 - 2.0 * i2) + ka / 12.0 * i2 * i2;
+        w1 = ks / 6.0 * (i1 + 1.0);
+        w2 = (-ks + ka * i2) / 6.0;
+      }
+      eb += a0[j] * w;
+      /* S = dw/dC = w1 Id + w2 adj(C); P = 2 F S; f = -A0 P B^T. */
+      const double s11 = w1 + w2 * c22, s12 = -w2 * c12, s22 = w1 + w2 * c11;
+      const double sc = -2.0 * a0[j];
+      const double p0x = F0x * s11 + F1x * s12, p1x = F0x * s12 + F1x * s22;
+      const double p0y = F0y * s11 + F1y * s12, p1y = F0y * s12 + F1y * s22;
+      const double p0z = F0z * s11 + F1z * s12, p1z = F0z * s12 + F1z * s22;
+      fbx = sc * (p0x * b00[j] + p1x * b01[j]);
+      fby = sc * (p0y * b00[j] + p1y * b01[j]);
+      fbz = sc * (p0z * b00[j] + p1z * b01[j]);
+      fcx = sc * p1x * b11[j];
+      fcy = sc * p1y * b11[j];
+      fcz = sc * p1z * b11[j];
     }
-    etot += r.a0 * w;
-    if (!f) continue;
-    /* S = dw/dC; P = dw/dF = 2 F S; g = -A0 dw/dX. */
-    const double s11 = w1 + w2 * c22, s12 = -w2 * c12, s22 = w1 + w2 * c11;
-    const double sc = -2.0 * r.a0;
-    for (int d = 0; d < 3; d++) {
-      const double p0 = F0[d] * s11 + F1[d] * s12;
-      const double p1 = F0[d] * s12 + F1[d] * s22;
-      const double fb = sc * (p0 * r.b00 + p1 * r.b01);
-      const double fc = sc * (p1 * r.b11);
-      f[ib + d] += fb;
-      f[ic + d] += fc;
-      f[ia + d] -= fb + fc;
+    if (av) {
+      /* N = d1 x d2; dA/dx_b = -n x d2/2, dA/dx_c = n x d1/2,
+       * dA/dx_a = -(dA/dx_b + dA/dx_c); dV/dx = N/6 at each node
+       * (mem_areavol.c).  Zero-weight lanes (a0 = 0) add nothing. */
+      const double on = a0[j] > 0 ? 1.0 : 0.0;
+      const double nx = d1y * d2z - d1z * d2y, ny = d1z * d2x - d1x * d2z,
+                   nz = d1x * d2y - d1y * d2x;
+      const double h = on * 0.5 * ca / sqrt(nx * nx + ny * ny + nz * nz);
+      const double v = -on * cv / 6.0;
+      fbx += h * (ny * d2z - nz * d2y) + v * nx;
+      fby += h * (nz * d2x - nx * d2z) + v * ny;
+      fbz += h * (nx * d2y - ny * d2x) + v * nz;
+      fcx += -h * (ny * d1z - nz * d1y) + v * nx;
+      fcy += -h * (nz * d1x - nx * d1z) + v * ny;
+      fcz += -h * (nx * d1y - ny * d1x) + v * nz;
+      /* f_a = -(f_b + f_c) + 3 v N: the volume part is the same on all
+       * three nodes, everything else sums to zero. */
+      vax = 3.0 * v * nx;
+      vay = 3.0 * v * ny;
+      vaz = 3.0 * v * nz;
+    }
+    qb[0][j] = fbx;
+    qb[1][j] = fby;
+    qb[2][j] = fbz;
+    qc[0][j] = fcx;
+    qc[1][j] = fcy;
+    qc[2][j] = fcz;
+    qa[0][j] = vax - fbx - fcx;
+    qa[1][j] = vay - fby - fcy;
+    qa[2][j] = vaz - fbz - fcz;
+  }
+  return eb;
+}
+
+void mem_face_forces_(const mem_mesh_t *m, const mem_moduli_t *k, int shear,
+                      double ca, double cv, const double *restrict x,
+                      double *restrict f, double *es) {
+  const double ks = shear ? k->kappa_s : 0, ka = shear ? k->kappa_alpha : 0;
+  const int nh = k->law == MEM_LAW_NEOHOOKEAN, av = ca != 0 || cv != 0;
+  const int *restrict tri = m->tri;
+  const mem_face_ref_t *restrict ref = m->fref;
+  double etot = 0;
+  for (int t0 = 0; t0 < m->nf; t0 += MEM_BLOCK) {
+    const int nb = m->nf - t0 < MEM_BLOCK ? m->nf - t0 : MEM_BLOCK;
+    double p1[3][MEM_BLOCK], p2[3][MEM_BLOCK], qa[3][MEM_BLOCK],
+        qb[3][MEM_BLOCK], qc[3][MEM_BLOCK], a0[MEM_BLOCK], b00[MEM_BLOCK],
+        b01[MEM_BLOCK], b11[MEM_BLOCK];
+    /* A short last block repeats its last face with zero weight. */
+    for (int j = 0; j < MEM_BLOCK; j++) {
+      const int q = t0 + (j < nb ? j : nb - 1);
+      const int *v = tri + 3 * q;
+      const double *xa = x + 3 * v[0], *xb = x + 3 * v[1], *xc = x + 3 * v[2];
+      for (int d = 0; d < 3; d++) {
+        p1[d][j] = xb[d] - xa[d];
+        p2[d][j] = xc[d] - xa[d];
+      }
+      a0[j] = j < nb ? ref[q].a0 : 0.0;
+      b00[j] = ref[q].b00;
+      b01[j] = ref[q].b01;
+      b11[j] = ref[q].b11;
+    }
+#define MEM_FACE_BLOCK(S, N, A)                                            \
+  face_block(S, N, A, ks, ka, ca, cv, (const double(*)[MEM_BLOCK])p1,     \
+             (const double(*)[MEM_BLOCK])p2, a0, b00, b01, b11, qa, qb, qc)
+    if (shear && !nh)
+      etot += av ? MEM_FACE_BLOCK(1, 0, 1) : MEM_FACE_BLOCK(1, 0, 0);
+    else if (shear)
+      etot += av ? MEM_FACE_BLOCK(1, 1, 1) : MEM_FACE_BLOCK(1, 1, 0);
+    else
+      etot += MEM_FACE_BLOCK(0, 0, 1);
+#undef MEM_FACE_BLOCK
+    for (int j = 0; j < nb; j++) {
+      const int *v = tri + 3 * (t0 + j);
+      double *fa = f + 3 * v[0], *fb = f + 3 * v[1], *fc = f + 3 * v[2];
+      for (int d = 0; d < 3; d++) {
+        fa[d] += qa[d][j];
+        fb[d] += qb[d][j];
+        fc[d] += qc[d][j];
+      }
     }
   }
-  if (energy) *energy = etot;
+  *es = etot;
+}
+
+rc_status mem_shear_forces(const mem_mesh_t *m, const mem_moduli_t *k,
+                           const double *restrict x, double *restrict f,
+                           double *energy) {
+  const int nh = k->law == MEM_LAW_NEOHOOKEAN;
+  double es = 0;
+  if (!(k->kappa_s == 0 && (nh || k->kappa_alpha == 0))) {
+    if (f)
+      mem_face_forces_(m, k, 1, 0, 0, x, f, &es);
+    else
+      es = shear_energy(m, k, x);
+  }
+  if (energy) *energy = es;
   return RC_OK;
 }
