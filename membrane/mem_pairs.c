@@ -1,0 +1,474 @@
+/* Linked-cell pair repulsion between capsules (paper eq_mem_force_int,
+ * eq_partStresslet_int).  See mem_pairs.h for the formulas and conventions.
+ *
+ * Algorithm per call, O(N + number of grid cells):
+ *   1. bin every node into a grid of cells of width >= r_c (counting sort;
+ *      coordinates wrapped into the box in periodic directions, clamped to
+ *      the edge layer in bounded ones), copying positions into sorted
+ *      structure-of-arrays buffers together with the node's capsule id;
+ *   2. for every grid cell c, visit the deduplicated set of its <= 27
+ *      neighbours c' with c' >= c, so every unordered pair of grid cells is
+ *      visited exactly once even when a periodic direction has only two
+ *      cells (where the -1 and +1 neighbours coincide);
+ *   3. for node pairs of different capsules within r_c: force, virial,
+ *      closest approach.
+ * The buffers live in the handle and only grow, so a steady run does not
+ * allocate.  The pair loop is serial: the scatter into f and into the
+ * per-capsule stresslets would race under a naive OpenMP loop (a colouring
+ * of grid cells or per-thread force buffers would be the way to go). */
+#include "mem_pairs.h"
+
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+
+/* Grids larger than this are refused: the box is then far too large for the
+ * cutoff (or the cutoff far too small), which is an input mistake. */
+#define MEM_PAIRS_MAX_GRID ((size_t)1 << 28)
+
+struct mem_pairs_s {
+  mem_pairs_params_t par;
+  int ng[3];         /* grid cells per direction */
+  double w[3];       /* grid cell widths, >= cutoff */
+  size_t ncg;        /* ng[0] * ng[1] * ng[2] */
+  int *start;        /* ncg + 1: first sorted node of each grid cell */
+  int *cursor;       /* ncg: scatter cursor */
+  size_t cap;        /* capacity of the node buffers */
+  int *gcell;        /* grid cell of each (local) node */
+  int *sidx;         /* sorted -> global node index */
+  int *scap;         /* sorted -> capsule index */
+  double *sx, *sy, *sz; /* sorted, wrapped positions relative to origin */
+};
+
+mem_pairs_params_t mem_pairs_params_default(void) {
+  mem_pairs_params_t p;
+  for (int d = 0; d < 3; d++) {
+    p.box[d] = 0.0;
+    p.origin[d] = 0.0;
+  }
+  p.periodic[0] = 1;
+  p.periodic[1] = 1;
+  p.periodic[2] = 0;
+  p.cutoff = 1.0;
+  p.kappa_int = 1.0;
+  p.d_min = 1e-6;
+  p.f_cap = 0.0;
+  return p;
+}
+
+static rc_status check_params(const mem_pairs_params_t *p) {
+  static const char axis[3] = {'x', 'y', 'z'};
+  if (p == NULL) return rc_error(RC_EINPUT, "mem_pairs: params is NULL");
+  if (!(isfinite(p->cutoff) && p->cutoff > 0.0))
+    return rc_error(RC_EINPUT,
+                    "mem_pairs: cutoff = %g must be finite and > 0 (the "
+                    "paper uses 1 lattice unit)",
+                    p->cutoff);
+  if (!(isfinite(p->kappa_int) && p->kappa_int >= 0.0))
+    return rc_error(RC_EINPUT, "mem_pairs: kappa_int = %g must be >= 0",
+                    p->kappa_int);
+  if (!(isfinite(p->d_min) && p->d_min >= 0.0 && p->d_min < p->cutoff))
+    return rc_error(RC_EINPUT,
+                    "mem_pairs: d_min = %g must be in [0, cutoff = %g)",
+                    p->d_min, p->cutoff);
+  if (!(isfinite(p->f_cap) && p->f_cap >= 0.0))
+    return rc_error(RC_EINPUT, "mem_pairs: f_cap = %g must be >= 0 (0: off)",
+                    p->f_cap);
+  for (int d = 0; d < 3; d++) {
+    if (!(isfinite(p->box[d]) && p->box[d] > 0.0))
+      return rc_error(RC_EINPUT,
+                      "mem_pairs: box length L_%c = %g must be finite and > 0",
+                      axis[d], p->box[d]);
+    if (!isfinite(p->origin[d]))
+      return rc_error(RC_EINPUT, "mem_pairs: origin_%c = %g is not finite",
+                      axis[d], p->origin[d]);
+    if (p->periodic[d] != 0 && p->periodic[d] != 1)
+      return rc_error(RC_EINPUT, "mem_pairs: periodic[%d] = %d must be 0 or 1",
+                      d, p->periodic[d]);
+    /* Below 2 r_c a pair could interact through two images at once and the
+     * minimum image would not be the whole story. */
+    if (p->periodic[d] && p->box[d] < 2.0 * p->cutoff)
+      return rc_error(RC_EINPUT,
+                      "mem_pairs: periodic L_%c = %g must be >= 2 * cutoff = %g",
+                      axis[d], p->box[d], 2.0 * p->cutoff);
+  }
+  return RC_OK;
+}
+
+static rc_status check_cells(int ncell, const int *off, const double *x,
+                             const double *f) {
+  if (ncell < 0)
+    return rc_error(RC_EINPUT, "mem_pairs: ncell = %d must be >= 0", ncell);
+  if (ncell <= 1) return RC_OK;
+  if (off == NULL || x == NULL || f == NULL)
+    return rc_error(RC_EINPUT, "mem_pairs: off, x and f must not be NULL");
+  if (off[0] < 0)
+    return rc_error(RC_EINPUT, "mem_pairs: off[0] = %d must be >= 0", off[0]);
+  for (int k = 0; k < ncell; k++)
+    if (off[k + 1] < off[k])
+      return rc_error(RC_EINPUT,
+                      "mem_pairs: cell %d has off[%d] = %d > off[%d] = %d", k,
+                      k, off[k], k + 1, off[k + 1]);
+  return RC_OK;
+}
+
+static rc_status bad_position(int k, int i, const int *off, const double *x) {
+  return rc_error(RC_EINPUT,
+                  "mem_pairs: node %d of cell %d (global node %d) has a "
+                  "non-finite position (%g, %g, %g)",
+                  i - off[k], k, i, x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+}
+
+static rc_status too_close(const mem_pairs_stats_t *bad) {
+  return rc_error(RC_EUNSTABLE,
+                  "mem_pairs: nodes of two cells overlap: cell %d node %d and "
+                  "cell %d node %d (global nodes) are %.3g apart, below the "
+                  "guard d_min; the repulsion diverges as d^-2 (reduce the "
+                  "time step or raise kappa_int)",
+                  bad->min_cell[0], bad->min_node[0], bad->min_cell[1],
+                  bad->min_node[1], bad->min_dist);
+}
+
+static void stats_reset(mem_pairs_stats_t *s) {
+  s->min_dist = INFINITY;
+  s->min_cell[0] = s->min_cell[1] = -1;
+  s->min_node[0] = s->min_node[1] = -1;
+  s->npairs = 0;
+}
+
+rc_status mem_pairs_create(const mem_pairs_params_t *params, mem_pairs_t **out) {
+  if (out == NULL) return rc_error(RC_EINPUT, "mem_pairs_create: out is NULL");
+  *out = NULL;
+  RC_TRY(check_params(params));
+  size_t ncg = 1;
+  int ng[3];
+  double w[3];
+  for (int d = 0; d < 3; d++) {
+    double n = floor(params->box[d] / params->cutoff);
+    if (n < 1.0) n = 1.0;
+    if (n > (double)MEM_PAIRS_MAX_GRID)
+      return rc_error(RC_EINPUT,
+                      "mem_pairs: box %g x %g x %g with cutoff %g needs too "
+                      "many grid cells",
+                      params->box[0], params->box[1], params->box[2],
+                      params->cutoff);
+    ng[d] = (int)n;
+    w[d] = params->box[d] / n;
+    ncg *= (size_t)ng[d];
+    if (ncg > MEM_PAIRS_MAX_GRID)
+      return rc_error(RC_EINPUT,
+                      "mem_pairs: box %g x %g x %g with cutoff %g needs more "
+                      "than %zu grid cells",
+                      params->box[0], params->box[1], params->box[2],
+                      params->cutoff, MEM_PAIRS_MAX_GRID);
+  }
+  mem_pairs_t *p = calloc(1, sizeof *p);
+  if (p == NULL) return rc_error(RC_ENOMEM, "mem_pairs_create: out of memory");
+  p->par = *params;
+  for (int d = 0; d < 3; d++) {
+    p->ng[d] = ng[d];
+    p->w[d] = w[d];
+  }
+  p->ncg = ncg;
+  *out = p;
+  return RC_OK;
+}
+
+void mem_pairs_free(mem_pairs_t *p) {
+  if (p == NULL) return;
+  free(p->start);
+  free(p->cursor);
+  free(p->gcell);
+  free(p->sidx);
+  free(p->scap);
+  free(p->sx);
+  free(p->sy);
+  free(p->sz);
+  free(p);
+}
+
+/* Grows the node buffers to hold n nodes; allocates the grid on first use. */
+static rc_status reserve(mem_pairs_t *p, size_t n) {
+  if (p->start == NULL) {
+    p->start = malloc((p->ncg + 1) * sizeof *p->start);
+    p->cursor = malloc(p->ncg * sizeof *p->cursor);
+    if (p->start == NULL || p->cursor == NULL)
+      return rc_error(RC_ENOMEM, "mem_pairs: no memory for a grid of %zu cells",
+                      p->ncg);
+  }
+  if (n <= p->cap) return RC_OK;
+  size_t cap = p->cap ? p->cap : 1024;
+  while (cap < n) cap *= 2;
+  free(p->gcell);
+  free(p->sidx);
+  free(p->scap);
+  free(p->sx);
+  free(p->sy);
+  free(p->sz);
+  p->gcell = malloc(cap * sizeof(int));
+  p->sidx = malloc(cap * sizeof(int));
+  p->scap = malloc(cap * sizeof(int));
+  p->sx = malloc(cap * sizeof(double));
+  p->sy = malloc(cap * sizeof(double));
+  p->sz = malloc(cap * sizeof(double));
+  if (!p->gcell || !p->sidx || !p->scap || !p->sx || !p->sy || !p->sz) {
+    p->cap = 0;
+    return rc_error(RC_ENOMEM, "mem_pairs: no memory for %zu nodes", n);
+  }
+  p->cap = cap;
+  return RC_OK;
+}
+
+/* Coordinate relative to the origin, wrapped into [0, L) if periodic, and its
+ * grid index (clamped to the edge layer if bounded). */
+static inline double bin_coord(double xv, double o, double L, double w, int n,
+                               int per, int *ic) {
+  double u = xv - o;
+  if (per) {
+    u -= L * floor(u / L);
+    if (u >= L) u -= L;
+    if (u < 0.0) u = 0.0; /* only after rounding at the boundary */
+  }
+  double c = floor(u / w);
+  int i = c < 0.0 ? 0 : (c >= (double)n ? n - 1 : (int)c);
+  *ic = i;
+  return u;
+}
+
+static inline double min_image(double d, double L, int per) {
+  if (per) {
+    if (d > 0.5 * L)
+      d -= L;
+    else if (d < -0.5 * L)
+      d += L;
+  }
+  return d;
+}
+
+/* The pair force coefficient a such that F_i = a * r_ij (r_ij = x_i - x_j),
+ * given r2 = d^2 with d_min <= d < r_c. */
+static inline double pair_coef(const mem_pairs_params_t *par, double r2,
+                               double d) {
+  double g = par->kappa_int * (1.0 / r2 - 1.0 / (par->cutoff * par->cutoff));
+  if (par->f_cap > 0.0 && g > par->f_cap) g = par->f_cap;
+  return g / d;
+}
+
+/* Applies one pair: r = x_i - x_j (minimum image), 0 <= |r| < r_c.  A pair
+ * below the guard d_min is recorded in `bad` and gets no force. */
+static inline void apply_pair(const mem_pairs_params_t *par, int gi, int gj,
+                              int ki, int kj, double rx, double ry, double rz,
+                              double r2, double *f, double *s_int,
+                              mem_pairs_stats_t *st, mem_pairs_stats_t *bad) {
+  double d = sqrt(r2);
+  st->npairs++;
+  if (d < st->min_dist) {
+    st->min_dist = d;
+    st->min_cell[0] = ki;
+    st->min_cell[1] = kj;
+    st->min_node[0] = gi;
+    st->min_node[1] = gj;
+  }
+  if (d < par->d_min) {
+    if (d < bad->min_dist) {
+      bad->min_dist = d;
+      bad->min_cell[0] = ki;
+      bad->min_cell[1] = kj;
+      bad->min_node[0] = gi;
+      bad->min_node[1] = gj;
+    }
+    bad->npairs++;
+    return;
+  }
+  double a = pair_coef(par, r2, d);
+  double fx = a * rx, fy = a * ry, fz = a * rz;
+  f[3 * gi] += fx;
+  f[3 * gi + 1] += fy;
+  f[3 * gi + 2] += fz;
+  f[3 * gj] -= fx;
+  f[3 * gj + 1] -= fy;
+  f[3 * gj + 2] -= fz;
+  if (s_int != NULL) {
+    /* W_ab = -F_i,a r_b = -a r_a r_b, half to each cell. */
+    double h = -0.5 * a;
+    double w6[6] = {h * rx * rx, h * rx * ry, h * rx * rz,
+                    h * ry * ry, h * ry * rz, h * rz * rz};
+    double *si = s_int + 9 * (size_t)ki, *sj = s_int + 9 * (size_t)kj;
+    si[0] += w6[0]; si[1] += w6[1]; si[2] += w6[2];
+    si[3] += w6[1]; si[4] += w6[3]; si[5] += w6[4];
+    si[6] += w6[2]; si[7] += w6[4]; si[8] += w6[5];
+    sj[0] += w6[0]; sj[1] += w6[1]; sj[2] += w6[2];
+    sj[3] += w6[1]; sj[4] += w6[3]; sj[5] += w6[4];
+    sj[6] += w6[2]; sj[7] += w6[4]; sj[8] += w6[5];
+  }
+}
+
+rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
+                            const double *x, double *f, double *s_int,
+                            mem_pairs_stats_t *stats) {
+  if (p == NULL) return rc_error(RC_EINPUT, "mem_pairs_compute: handle is NULL");
+  mem_pairs_stats_t st, bad;
+  stats_reset(&st);
+  stats_reset(&bad);
+  if (stats) *stats = st;
+  RC_TRY(check_cells(ncell, off, x, f));
+  if (ncell <= 1) return RC_OK;
+
+  const mem_pairs_params_t *par = &p->par;
+  const int base = off[0];
+  const size_t n = (size_t)(off[ncell] - base);
+  RC_TRY(reserve(p, n));
+
+  const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
+  const size_t ncg = p->ncg;
+  int *start = p->start, *cursor = p->cursor, *gcell = p->gcell;
+
+  /* 1. Bin: count, prefix sum, stable scatter. */
+  for (size_t c = 0; c <= ncg; c++) start[c] = 0;
+  for (int k = 0; k < ncell; k++) {
+    for (int i = off[k]; i < off[k + 1]; i++) {
+      const double *xi = x + 3 * (size_t)i;
+      if (!(isfinite(xi[0]) && isfinite(xi[1]) && isfinite(xi[2])))
+        return bad_position(k, i, off, x);
+      int ic[3];
+      for (int d = 0; d < 3; d++)
+        (void)bin_coord(xi[d], par->origin[d], par->box[d], p->w[d], p->ng[d],
+                        par->periodic[d], &ic[d]);
+      int c = ic[0] + nx * (ic[1] + ny * ic[2]);
+      gcell[i - base] = c;
+      start[c + 1]++;
+    }
+  }
+  for (size_t c = 0; c < ncg; c++) {
+    start[c + 1] += start[c];
+    cursor[c] = start[c];
+  }
+  for (int k = 0; k < ncell; k++) {
+    for (int i = off[k]; i < off[k + 1]; i++) {
+      const double *xi = x + 3 * (size_t)i;
+      int t = cursor[gcell[i - base]]++, ic;
+      p->sx[t] = bin_coord(xi[0], par->origin[0], par->box[0], p->w[0], nx,
+                           par->periodic[0], &ic);
+      p->sy[t] = bin_coord(xi[1], par->origin[1], par->box[1], p->w[1], ny,
+                           par->periodic[1], &ic);
+      p->sz[t] = bin_coord(xi[2], par->origin[2], par->box[2], p->w[2], nz,
+                           par->periodic[2], &ic);
+      p->sidx[t] = i;
+      p->scap[t] = k;
+    }
+  }
+
+  /* 2.-3. Pairs. */
+  const double rc2 = par->cutoff * par->cutoff;
+  const double Lx = par->box[0], Ly = par->box[1], Lz = par->box[2];
+  const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
+  const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
+  const int *sidx = p->sidx, *scap = p->scap;
+  for (int iz = 0; iz < nz; iz++) {
+    for (int iy = 0; iy < ny; iy++) {
+      for (int ix = 0; ix < nx; ix++) {
+        const int c = ix + nx * (iy + ny * iz);
+        if (start[c] == start[c + 1]) continue;
+        int nb[27], nnb = 0;
+        for (int dz = -1; dz <= 1; dz++) {
+          int jz = iz + dz;
+          if (jz < 0 || jz >= nz) {
+            if (!pz) continue;
+            jz = (jz + nz) % nz;
+          }
+          for (int dy = -1; dy <= 1; dy++) {
+            int jy = iy + dy;
+            if (jy < 0 || jy >= ny) {
+              if (!py) continue;
+              jy = (jy + ny) % ny;
+            }
+            for (int dx = -1; dx <= 1; dx++) {
+              int jx = ix + dx;
+              if (jx < 0 || jx >= nx) {
+                if (!px) continue;
+                jx = (jx + nx) % nx;
+              }
+              int cc = jx + nx * (jy + ny * jz);
+              if (cc < c) continue;
+              int dup = 0;
+              for (int q = 0; q < nnb; q++) dup |= (nb[q] == cc);
+              if (!dup) nb[nnb++] = cc;
+            }
+          }
+        }
+        for (int q = 0; q < nnb; q++) {
+          const int cc = nb[q];
+          for (int a = start[c]; a < start[c + 1]; a++) {
+            const double xa = sx[a], ya = sy[a], za = sz[a];
+            const int ka = scap[a];
+            const int b0 = (cc == c) ? a + 1 : start[cc];
+            for (int b = b0; b < start[cc + 1]; b++) {
+              if (scap[b] == ka) continue;
+              double rx = min_image(xa - sx[b], Lx, px);
+              double ry = min_image(ya - sy[b], Ly, py);
+              double rz = min_image(za - sz[b], Lz, pz);
+              double r2 = rx * rx + ry * ry + rz * rz;
+              if (r2 >= rc2) continue;
+              apply_pair(par, sidx[a], sidx[b], ka, scap[b], rx, ry, rz, r2, f,
+                         s_int, &st, &bad);
+            }
+          }
+        }
+      }
+    }
+  }
+  if (stats) *stats = st;
+  if (bad.npairs > 0) return too_close(&bad);
+  return RC_OK;
+}
+
+rc_status mem_pairs_brute(const mem_pairs_params_t *params, int ncell,
+                          const int *off, const double *x, double *f,
+                          double *s_int, mem_pairs_stats_t *stats) {
+  mem_pairs_stats_t st, bad;
+  stats_reset(&st);
+  stats_reset(&bad);
+  if (stats) *stats = st;
+  RC_TRY(check_params(params));
+  RC_TRY(check_cells(ncell, off, x, f));
+  if (ncell <= 1) return RC_OK;
+  for (int k = 0; k < ncell; k++)
+    for (int i = off[k]; i < off[k + 1]; i++)
+      for (int d = 0; d < 3; d++)
+        if (!isfinite(x[3 * (size_t)i + d])) return bad_position(k, i, off, x);
+  const double rc2 = params->cutoff * params->cutoff;
+  for (int k = 0; k < ncell; k++) {
+    for (int l = k + 1; l < ncell; l++) {
+      for (int i = off[k]; i < off[k + 1]; i++) {
+        for (int j = off[l]; j < off[l + 1]; j++) {
+          double r[3];
+          for (int d = 0; d < 3; d++) {
+            r[d] = x[3 * (size_t)i + d] - x[3 * (size_t)j + d];
+            if (params->periodic[d])
+              r[d] -= params->box[d] * nearbyint(r[d] / params->box[d]);
+          }
+          double r2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+          if (r2 >= rc2) continue;
+          apply_pair(params, i, j, k, l, r[0], r[1], r[2], r2, f, s_int, &st,
+                     &bad);
+        }
+      }
+    }
+  }
+  if (stats) *stats = st;
+  if (bad.npairs > 0) return too_close(&bad);
+  return RC_OK;
+}
+
+rc_status mem_pairs_force_magnitude(const mem_pairs_params_t *params, double d,
+                                    double *fmag) {
+  RC_TRY(check_params(params));
+  if (fmag == NULL)
+    return rc_error(RC_EINPUT, "mem_pairs_force_magnitude: fmag is NULL");
+  if (!(isfinite(d) && d > 0.0))
+    return rc_error(RC_EINPUT, "mem_pairs_force_magnitude: d = %g must be > 0",
+                    d);
+  *fmag = 0.0;
+  if (d < params->cutoff) *fmag = pair_coef(params, d * d, d) * d;
+  return RC_OK;
+}
