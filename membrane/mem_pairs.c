@@ -37,7 +37,10 @@ struct mem_pairs_s {
   int *gcell;        /* grid cell of each (local) node */
   int *sidx;         /* sorted -> global node index */
   int *scap;         /* sorted -> capsule index */
+  int *srun;         /* sorted -> one past the end of its run of nodes of
+                        the same capsule within its grid cell */
   double *sx, *sy, *sz; /* sorted, wrapped positions relative to origin */
+  double *wbuf;      /* 3 * cap: wrapped positions in input order */
 };
 
 mem_pairs_params_t mem_pairs_params_default(void) {
@@ -181,9 +184,11 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->gcell);
   free(p->sidx);
   free(p->scap);
+  free(p->srun);
   free(p->sx);
   free(p->sy);
   free(p->sz);
+  free(p->wbuf);
   free(p);
 }
 
@@ -202,16 +207,21 @@ static rc_status reserve(mem_pairs_t *p, size_t n) {
   free(p->gcell);
   free(p->sidx);
   free(p->scap);
+  free(p->srun);
   free(p->sx);
   free(p->sy);
   free(p->sz);
+  free(p->wbuf);
+  p->srun = malloc(cap * sizeof(int));
+  p->wbuf = malloc(3 * cap * sizeof(double));
   p->gcell = malloc(cap * sizeof(int));
   p->sidx = malloc(cap * sizeof(int));
   p->scap = malloc(cap * sizeof(int));
   p->sx = malloc(cap * sizeof(double));
   p->sy = malloc(cap * sizeof(double));
   p->sz = malloc(cap * sizeof(double));
-  if (!p->gcell || !p->sidx || !p->scap || !p->sx || !p->sy || !p->sz) {
+  if (!p->gcell || !p->sidx || !p->scap || !p->sx || !p->sy || !p->sz ||
+      !p->wbuf || !p->srun) {
     p->cap = 0;
     return rc_error(RC_ENOMEM, "mem_pairs: no memory for %zu nodes", n);
   }
@@ -220,19 +230,38 @@ static rc_status reserve(mem_pairs_t *p, size_t n) {
 }
 
 /* Coordinate relative to the origin, wrapped into [0, L) if periodic, and its
- * grid index (clamped to the edge layer if bounded). */
-static inline double bin_coord(double xv, double o, double L, double w, int n,
-                               int per, int *ic) {
+ * grid index (clamped to the edge layer if bounded).  inv_L = 1/L and
+ * inv_w = 1/w avoid divisions in this per-node loop. */
+static inline double bin_coord(double xv, double o, double L, double inv_L,
+                               double inv_w, int n, int per, int *ic) {
   double u = xv - o;
   if (per) {
-    u -= L * floor(u / L);
+    u -= L * floor(u * inv_L);
     if (u >= L) u -= L;
     if (u < 0.0) u = 0.0; /* only after rounding at the boundary */
   }
-  double c = floor(u / w);
-  int i = c < 0.0 ? 0 : (c >= (double)n ? n - 1 : (int)c);
-  *ic = i;
+  double c = floor(u * inv_w);
+  *ic = c < 0.0 ? 0 : (c >= (double)n ? n - 1 : (int)c);
   return u;
+}
+
+/* The distinct neighbour indices of grid index i in one direction (1 to 3
+ * of them: with one or two periodic cells the -1 and +1 neighbours
+ * coincide).  The 3D neighbour set is the product of these sets, hence
+ * free of duplicates. */
+static inline int neighbours_1d(int i, int n, int per, int out[3]) {
+  int cnt = 0;
+  for (int d = -1; d <= 1; d++) {
+    int j = i + d;
+    if (j < 0 || j >= n) {
+      if (!per) continue;
+      j = (j + n) % n;
+    }
+    int dup = 0;
+    for (int q = 0; q < cnt; q++) dup |= (out[q] == j);
+    if (!dup) out[cnt++] = j;
+  }
+  return cnt;
 }
 
 static inline double min_image(double d, double L, int per) {
@@ -324,6 +353,12 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   int *start = p->start, *cursor = p->cursor, *gcell = p->gcell;
 
   /* 1. Bin: count, prefix sum, stable scatter. */
+  double inv_L[3], inv_w[3];
+  for (int d = 0; d < 3; d++) {
+    inv_L[d] = 1.0 / par->box[d];
+    inv_w[d] = 1.0 / p->w[d];
+  }
+  double *wb = p->wbuf;
   for (size_t c = 0; c <= ncg; c++) start[c] = 0;
   for (int k = 0; k < ncell; k++) {
     for (int i = off[k]; i < off[k + 1]; i++) {
@@ -331,9 +366,10 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
       if (!(isfinite(xi[0]) && isfinite(xi[1]) && isfinite(xi[2])))
         return bad_position(k, i, off, x);
       int ic[3];
+      double *wi = wb + 3 * (size_t)(i - base);
       for (int d = 0; d < 3; d++)
-        (void)bin_coord(xi[d], par->origin[d], par->box[d], p->w[d], p->ng[d],
-                        par->periodic[d], &ic[d]);
+        wi[d] = bin_coord(xi[d], par->origin[d], par->box[d], inv_L[d],
+                          inv_w[d], p->ng[d], par->periodic[d], &ic[d]);
       int c = ic[0] + nx * (ic[1] + ny * ic[2]);
       gcell[i - base] = c;
       start[c + 1]++;
@@ -345,17 +381,24 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   }
   for (int k = 0; k < ncell; k++) {
     for (int i = off[k]; i < off[k + 1]; i++) {
-      const double *xi = x + 3 * (size_t)i;
-      int t = cursor[gcell[i - base]]++, ic;
-      p->sx[t] = bin_coord(xi[0], par->origin[0], par->box[0], p->w[0], nx,
-                           par->periodic[0], &ic);
-      p->sy[t] = bin_coord(xi[1], par->origin[1], par->box[1], p->w[1], ny,
-                           par->periodic[1], &ic);
-      p->sz[t] = bin_coord(xi[2], par->origin[2], par->box[2], p->w[2], nz,
-                           par->periodic[2], &ic);
+      const double *wi = wb + 3 * (size_t)(i - base);
+      int t = cursor[gcell[i - base]]++;
+      p->sx[t] = wi[0];
+      p->sy[t] = wi[1];
+      p->sz[t] = wi[2];
       p->sidx[t] = i;
       p->scap[t] = k;
     }
+  }
+  /* The scatter is stable and the input is ordered by capsule, so within a
+   * grid cell the nodes of one capsule are contiguous: the pair loop skips
+   * a whole run of same-capsule nodes at once (in a dense suspension most
+   * neighbours of a node belong to its own capsule). */
+  for (size_t c = 0; c < ncg; c++) {
+    const int e = start[c + 1];
+    for (int t = e - 1; t >= start[c]; t--)
+      p->srun[t] = (t + 1 < e && p->scap[t + 1] == p->scap[t]) ? p->srun[t + 1]
+                                                                : t + 1;
   }
 
   /* 2.-3. Pairs. */
@@ -363,39 +406,22 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   const double Lx = par->box[0], Ly = par->box[1], Lz = par->box[2];
   const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
   const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
-  const int *sidx = p->sidx, *scap = p->scap;
+  const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
   for (int iz = 0; iz < nz; iz++) {
     for (int iy = 0; iy < ny; iy++) {
       for (int ix = 0; ix < nx; ix++) {
         const int c = ix + nx * (iy + ny * iz);
         if (start[c] == start[c + 1]) continue;
-        int nb[27], nnb = 0;
-        for (int dz = -1; dz <= 1; dz++) {
-          int jz = iz + dz;
-          if (jz < 0 || jz >= nz) {
-            if (!pz) continue;
-            jz = (jz + nz) % nz;
-          }
-          for (int dy = -1; dy <= 1; dy++) {
-            int jy = iy + dy;
-            if (jy < 0 || jy >= ny) {
-              if (!py) continue;
-              jy = (jy + ny) % ny;
+        int nb[27], nnb = 0, jx[3], jy[3], jz[3];
+        const int mx = neighbours_1d(ix, nx, px, jx);
+        const int my = neighbours_1d(iy, ny, py, jy);
+        const int mz = neighbours_1d(iz, nz, pz, jz);
+        for (int qz = 0; qz < mz; qz++)
+          for (int qy = 0; qy < my; qy++)
+            for (int qx = 0; qx < mx; qx++) {
+              int cc = jx[qx] + nx * (jy[qy] + ny * jz[qz]);
+              if (cc >= c) nb[nnb++] = cc;
             }
-            for (int dx = -1; dx <= 1; dx++) {
-              int jx = ix + dx;
-              if (jx < 0 || jx >= nx) {
-                if (!px) continue;
-                jx = (jx + nx) % nx;
-              }
-              int cc = jx + nx * (jy + ny * jz);
-              if (cc < c) continue;
-              int dup = 0;
-              for (int q = 0; q < nnb; q++) dup |= (nb[q] == cc);
-              if (!dup) nb[nnb++] = cc;
-            }
-          }
-        }
         for (int q = 0; q < nnb; q++) {
           const int cc = nb[q];
           for (int a = start[c]; a < start[c + 1]; a++) {
@@ -403,7 +429,10 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
             const int ka = scap[a];
             const int b0 = (cc == c) ? a + 1 : start[cc];
             for (int b = b0; b < start[cc + 1]; b++) {
-              if (scap[b] == ka) continue;
+              if (scap[b] == ka) {
+                b = srun[b] - 1;
+                continue;
+              }
               double rx = min_image(xa - sx[b], Lx, px);
               double ry = min_image(ya - sy[b], Ly, py);
               double rz = min_image(za - sz[b], Lz, pz);
