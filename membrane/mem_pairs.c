@@ -13,14 +13,26 @@
  *   3. for node pairs of different capsules within r_c: force, virial,
  *      closest approach.
  * The buffers live in the handle and only grow, so a steady run does not
- * allocate.  The pair loop is serial: the scatter into f and into the
- * per-capsule stresslets would race under a naive OpenMP loop (a colouring
- * of grid cells or per-thread force buffers would be the way to go). */
+ * allocate.
+ *
+ * Two pair loops give the same result (to rounding):
+ *   - serial (nthreads = 1): half stencil, each pair once, Newton's third
+ *     law applied directly;
+ *   - OpenMP (nthreads > 1): "gather" over the full stencil, each pair seen
+ *     from both sides and each visit writes only the force on its own node
+ *     and half the pair virial into a per-thread stresslet buffer, so there
+ *     are no races and no atomics; twice the pair arithmetic, but it scales.
+ *     The grid cells are split statically, so for a fixed thread count the
+ *     results are reproducible bit for bit; forces do not even depend on
+ *     the thread count, as each node's sum runs in the same order. */
 #include "mem_pairs.h"
 
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 /* Grids larger than this are refused: the box is then far too large for the
  * cutoff (or the cutoff far too small), which is an input mistake. */
@@ -41,6 +53,8 @@ struct mem_pairs_s {
                         the same capsule within its grid cell */
   double *sx, *sy, *sz; /* sorted, wrapped positions relative to origin */
   double *wbuf;      /* 3 * cap: wrapped positions in input order */
+  double *tbuf;      /* per-thread stresslet buffers (OpenMP path) */
+  size_t tcap;       /* capacity of tbuf in doubles */
 };
 
 mem_pairs_params_t mem_pairs_params_default(void) {
@@ -56,6 +70,7 @@ mem_pairs_params_t mem_pairs_params_default(void) {
   p.kappa_int = 1.0;
   p.d_min = 1e-6;
   p.f_cap = 0.0;
+  p.nthreads = 0;
   return p;
 }
 
@@ -74,6 +89,10 @@ static rc_status check_params(const mem_pairs_params_t *p) {
     return rc_error(RC_EINPUT,
                     "mem_pairs: d_min = %g must be in [0, cutoff = %g)",
                     p->d_min, p->cutoff);
+  if (p->nthreads < 0)
+    return rc_error(RC_EINPUT,
+                    "mem_pairs: nthreads = %d must be >= 0 (0: OpenMP default)",
+                    p->nthreads);
   if (!(isfinite(p->f_cap) && p->f_cap >= 0.0))
     return rc_error(RC_EINPUT, "mem_pairs: f_cap = %g must be >= 0 (0: off)",
                     p->f_cap);
@@ -189,6 +208,7 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->sy);
   free(p->sz);
   free(p->wbuf);
+  free(p->tbuf);
   free(p);
 }
 
@@ -332,6 +352,154 @@ static inline void apply_pair(const mem_pairs_params_t *par, int gi, int gj,
   }
 }
 
+/* Keeps the closer of two candidate closest pairs (ties: lower node). */
+static void stats_merge(mem_pairs_stats_t *into, const mem_pairs_stats_t *from) {
+  into->npairs += from->npairs;
+  if (from->min_dist < into->min_dist ||
+      (from->min_dist == into->min_dist && from->min_node[0] >= 0 &&
+       (into->min_node[0] < 0 || from->min_node[0] < into->min_node[0]))) {
+    into->min_dist = from->min_dist;
+    into->min_cell[0] = from->min_cell[0];
+    into->min_cell[1] = from->min_cell[1];
+    into->min_node[0] = from->min_node[0];
+    into->min_node[1] = from->min_node[1];
+  }
+}
+
+static inline void note_pair(mem_pairs_stats_t *st, double d, int gi, int gj,
+                             int ki, int kj) {
+  st->npairs++;
+  if (d < st->min_dist) {
+    st->min_dist = d;
+    st->min_cell[0] = ki;
+    st->min_cell[1] = kj;
+    st->min_node[0] = gi;
+    st->min_node[1] = gj;
+  }
+}
+
+/* OpenMP pair loop over the full stencil (see the file comment). */
+static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
+                              double *s_int, int nthr, mem_pairs_stats_t *st,
+                              mem_pairs_stats_t *bad) {
+  const size_t per = 9 * (size_t)ncell;
+  if (s_int != NULL && p->tcap < per * (size_t)nthr) {
+    free(p->tbuf);
+    p->tcap = 0;
+    p->tbuf = malloc(per * (size_t)nthr * sizeof(double));
+    if (p->tbuf == NULL)
+      return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d x %zu stresslets",
+                      nthr, per);
+    p->tcap = per * (size_t)nthr;
+  }
+  const mem_pairs_params_t *par = &p->par;
+  const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
+  const long ncg = (long)p->ncg;
+  const int *start = p->start;
+  const double rc2 = par->cutoff * par->cutoff;
+  const double Lx = par->box[0], Ly = par->box[1], Lz = par->box[2];
+  const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
+  const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
+  const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
+  double *tbuf = p->tbuf;
+  mem_pairs_stats_t tst[nthr > 0 ? nthr : 1], tbad[nthr > 0 ? nthr : 1];
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nthr)
+#endif
+  {
+#ifdef _OPENMP
+    const int tid = omp_get_thread_num();
+#else
+    const int tid = 0;
+#endif
+    mem_pairs_stats_t lst, lbad;
+    stats_reset(&lst);
+    stats_reset(&lbad);
+    double *sb = s_int ? tbuf + per * (size_t)tid : NULL;
+    if (sb)
+      for (size_t q = 0; q < per; q++) sb[q] = 0.0;
+#ifdef _OPENMP
+#pragma omp for schedule(static)
+#endif
+    for (long c = 0; c < ncg; c++) {
+      if (start[c] == start[c + 1]) continue;
+      const int ix = (int)(c % nx), iy = (int)((c / nx) % ny),
+                iz = (int)(c / ((long)nx * ny));
+      int nb[27], nnb = 0, jx[3], jy[3], jz[3];
+      const int mx = neighbours_1d(ix, nx, px, jx);
+      const int my = neighbours_1d(iy, ny, py, jy);
+      const int mz = neighbours_1d(iz, nz, pz, jz);
+      for (int qz = 0; qz < mz; qz++)
+        for (int qy = 0; qy < my; qy++)
+          for (int qx = 0; qx < mx; qx++)
+            nb[nnb++] = jx[qx] + nx * (jy[qy] + ny * jz[qz]);
+      for (int a = start[c]; a < start[c + 1]; a++) {
+        const double xa = sx[a], ya = sy[a], za = sz[a];
+        const int ka = scap[a], ga = sidx[a];
+        double fx = 0.0, fy = 0.0, fz = 0.0;
+        double w[6] = {0, 0, 0, 0, 0, 0};
+        for (int q = 0; q < nnb; q++) {
+          const int cc = nb[q];
+          /* b == a is skipped with its own capsule's run. */
+          for (int b = start[cc]; b < start[cc + 1]; b++) {
+            if (scap[b] == ka) {
+              b = srun[b] - 1;
+              continue;
+            }
+            double rx = min_image(xa - sx[b], Lx, px);
+            double ry = min_image(ya - sy[b], Ly, py);
+            double rz = min_image(za - sz[b], Lz, pz);
+            double r2 = rx * rx + ry * ry + rz * rz;
+            if (r2 >= rc2) continue;
+            const double d = sqrt(r2);
+            const int gb = sidx[b];
+            if (ga < gb) note_pair(&lst, d, ga, gb, ka, scap[b]);
+            if (d < par->d_min) {
+              if (ga < gb) note_pair(&lbad, d, ga, gb, ka, scap[b]);
+              continue;
+            }
+            const double co = pair_coef(par, r2, d);
+            fx += co * rx;
+            fy += co * ry;
+            fz += co * rz;
+            if (sb) {
+              const double h = -0.5 * co;
+              w[0] += h * rx * rx;
+              w[1] += h * rx * ry;
+              w[2] += h * rx * rz;
+              w[3] += h * ry * ry;
+              w[4] += h * ry * rz;
+              w[5] += h * rz * rz;
+            }
+          }
+        }
+        f[3 * (size_t)ga] += fx;
+        f[3 * (size_t)ga + 1] += fy;
+        f[3 * (size_t)ga + 2] += fz;
+        if (sb) {
+          double *sk = sb + 9 * (size_t)ka;
+          sk[0] += w[0]; sk[1] += w[1]; sk[2] += w[2];
+          sk[3] += w[1]; sk[4] += w[3]; sk[5] += w[4];
+          sk[6] += w[2]; sk[7] += w[4]; sk[8] += w[5];
+        }
+      }
+    }
+    tst[tid] = lst;
+    tbad[tid] = lbad;
+  }
+  for (int t = 0; t < nthr; t++) {
+    stats_merge(st, &tst[t]);
+    stats_merge(bad, &tbad[t]);
+  }
+  if (s_int)
+    for (size_t q = 0; q < per; q++) {
+      double sum = 0.0;
+      for (int t = 0; t < nthr; t++) sum += tbuf[per * (size_t)t + q];
+      s_int[q] += sum;
+    }
+  return RC_OK;
+}
+
 rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
                             const double *x, double *f, double *s_int,
                             mem_pairs_stats_t *stats) {
@@ -402,6 +570,16 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   }
 
   /* 2.-3. Pairs. */
+  int nthr = 1;
+#ifdef _OPENMP
+  nthr = par->nthreads > 0 ? par->nthreads : omp_get_max_threads();
+#endif
+  if (nthr > 1) {
+    RC_TRY(pairs_gather(p, ncell, f, s_int, nthr, &st, &bad));
+    if (stats) *stats = st;
+    if (bad.npairs > 0) return too_close(&bad);
+    return RC_OK;
+  }
   const double rc2 = par->cutoff * par->cutoff;
   const double Lx = par->box[0], Ly = par->box[1], Lz = par->box[2];
   const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];

@@ -43,6 +43,9 @@ typedef struct {
                          error, RC_EUNSTABLE (default 1e-6) */
   double f_cap;       /* if > 0, the pair force magnitude is capped at this
                          value (default 0: no cap) */
+  int nthreads;       /* OpenMP threads for the pair loop: 0 = OpenMP's
+                         default (omp_get_max_threads), 1 = serial half-
+                         stencil loop; results agree to rounding */
 } mem_pairs_params_t;
 
 /* Closest approach seen in one call (pairs with d < r_c only). */
@@ -54,7 +57,7 @@ typedef struct {
 } mem_pairs_stats_t;
 
 /* Defaults: box 0 (must be set), origin 0, periodic x and y, bounded z,
- * cutoff 1, kappa_int 1, d_min 1e-6, no cap. */
+ * cutoff 1, kappa_int 1, d_min 1e-6, no cap, nthreads 0. */
 mem_pairs_params_t mem_pairs_params_default(void);
 
 /* Validates the parameters (RC_EINPUT with a message otherwise).  Cheap:

@@ -105,6 +105,38 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
   }
   printf("  %-34s %6d nodes %7ld pairs  d_min %.4f  err f %.1e  s %.1e\n",
          what, c->n, st1.npairs, st1.min_dist, ef, es);
+  /* The serial half-stencil loop and the OpenMP gather loop with 2 and 3
+   * threads: all equal to brute force; the gather forces do not depend on
+   * the thread count at all (each node sums in the same order). */
+  double *fg[2] = {NULL, NULL};
+  const int thr[3] = {1, 2, 3};
+  for (int t = 0; t < 3; t++) {
+    mem_pairs_params_t pt = *par;
+    pt.nthreads = thr[t];
+    mem_pairs_t *ht = NULL;
+    CHECK(mem_pairs_create(&pt, &ht) == RC_OK, "create: %s", rc_last_error());
+    double *ft = calloc(nf, sizeof(double)), *stt = calloc(ns, sizeof(double));
+    mem_pairs_stats_t sn;
+    CHECK(mem_pairs_compute(ht, c->ncell, c->off, c->x, ft, stt, &sn) == RC_OK,
+          "%s", rc_last_error());
+    double eft = maxdiff(ft, f2, nf) / (fs > 0 ? fs : 1.0);
+    double est = maxdiff(stt, s2, ns) / (ss > 0 ? ss : 1.0);
+    CHECK(eft <= 1e-12 && est <= 1e-12,
+          "%s, nthreads %d: f err %.3g, s err %.3g", what, thr[t], eft, est);
+    CHECK(sn.npairs == st2.npairs && sn.min_dist == st1.min_dist,
+          "%s, nthreads %d: %ld pairs, d_min %.17g vs %.17g", what, thr[t],
+          sn.npairs, sn.min_dist, st1.min_dist);
+    if (t > 0)
+      fg[t - 1] = ft;
+    else
+      free(ft);
+    free(stt);
+    mem_pairs_free(ht);
+  }
+  CHECK(memcmp(fg[0], fg[1], nf * sizeof(double)) == 0,
+        "%s: gather forces identical for 2 and 3 threads", what);
+  free(fg[0]);
+  free(fg[1]);
   free(f1);
   free(f2);
   free(s1);
@@ -478,26 +510,32 @@ static void test_timing(void) {
   c.off[ncell] = c.n;
   double *f = calloc(3 * (size_t)c.n, sizeof(double));
   double *s = calloc(9 * (size_t)ncell, sizeof(double));
-  mem_pairs_t *h = NULL;
-  mem_pairs_create(&par, &h);
-  mem_pairs_stats_t st;
-  double best = INFINITY;
-  for (int rep = 0; rep < 5; rep++) {
-    struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
-    rc_status r = mem_pairs_compute(h, ncell, c.off, c.x, f, s, &st);
-    clock_gettime(CLOCK_MONOTONIC, &t1);
-    CHECK(r == RC_OK, "timing run: %s", rc_last_error());
-    double dt = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
-    if (dt < best) best = dt;
+  const int thr[2] = {1, 0};
+  for (int t = 0; t < 2; t++) {
+    par.nthreads = thr[t];
+    mem_pairs_t *h = NULL;
+    mem_pairs_create(&par, &h);
+    mem_pairs_stats_t st;
+    double best = INFINITY;
+    for (int rep = 0; rep < 5; rep++) {
+      struct timespec t0, t1;
+      clock_gettime(CLOCK_MONOTONIC, &t0);
+      rc_status r = mem_pairs_compute(h, ncell, c.off, c.x, f, s, &st);
+      clock_gettime(CLOCK_MONOTONIC, &t1);
+      CHECK(r == RC_OK, "timing run: %s", rc_last_error());
+      double dt =
+          (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+      if (dt < best) best = dt;
+    }
+    CHECK(st.npairs > 0, "the timing configuration has pairs");
+    printf("timing: %d cells x %d nodes, %ld pairs, nthreads %s: best of 5 "
+           "%.2f ms = %.1f ns/node (with stresslets)\n",
+           ncell, npc, st.npairs, thr[t] ? "1 (serial)" : "0 (OpenMP default)",
+           1e3 * best, 1e9 * best / c.n);
+    mem_pairs_free(h);
   }
-  CHECK(st.npairs > 0, "the timing configuration has pairs");
-  printf("timing: %d cells x %d nodes, %ld pairs, best of 5: %.2f ms = %.1f "
-         "ns/node (with stresslets)\n",
-         ncell, npc, st.npairs, 1e3 * best, 1e9 * best / c.n);
   free(f);
   free(s);
-  mem_pairs_free(h);
   config_free(&c);
 }
 
