@@ -55,6 +55,8 @@ struct mem_pairs_s {
   double *wbuf;      /* 3 * cap: wrapped positions in input order */
   double *tbuf;      /* per-thread stresslet buffers (OpenMP path) */
   size_t tcap;       /* capacity of tbuf in doubles */
+  mem_pairs_stats_t *tstat; /* 2 per thread: pairs and guard (OpenMP path) */
+  int tstat_cap;     /* threads tstat has room for */
 };
 
 mem_pairs_params_t mem_pairs_params_default(void) {
@@ -141,14 +143,15 @@ static rc_status bad_position(int k, int i, const int *off, const double *x) {
                   i - off[k], k, i, x[3 * i], x[3 * i + 1], x[3 * i + 2]);
 }
 
-static rc_status too_close(const mem_pairs_stats_t *bad) {
+static rc_status too_close(const mem_pairs_stats_t *bad, const int *off) {
+  const int k0 = bad->min_cell[0], k1 = bad->min_cell[1];
+  const int i0 = bad->min_node[0], i1 = bad->min_node[1];
   return rc_error(RC_EUNSTABLE,
-                  "mem_pairs: nodes of two cells overlap: cell %d node %d and "
-                  "cell %d node %d (global nodes) are %.3g apart, below the "
-                  "guard d_min; the repulsion diverges as d^-2 (reduce the "
-                  "time step or raise kappa_int)",
-                  bad->min_cell[0], bad->min_node[0], bad->min_cell[1],
-                  bad->min_node[1], bad->min_dist);
+                  "mem_pairs: nodes of two cells overlap: node %d of cell %d "
+                  "(global node %d) and node %d of cell %d (global node %d) "
+                  "are %.3g apart, below the guard d_min; the repulsion "
+                  "diverges as d^-2 (reduce the time step or raise kappa_int)",
+                  i0 - off[k0], k0, i0, i1 - off[k1], k1, i1, bad->min_dist);
 }
 
 static void stats_reset(mem_pairs_stats_t *s) {
@@ -209,6 +212,7 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->sz);
   free(p->wbuf);
   free(p->tbuf);
+  free(p->tstat);
   free(p);
 }
 
@@ -392,6 +396,14 @@ static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
                       nthr, per);
     p->tcap = per * (size_t)nthr;
   }
+  if (p->tstat_cap < nthr) {
+    free(p->tstat);
+    p->tstat_cap = 0;
+    p->tstat = malloc(2 * (size_t)nthr * sizeof *p->tstat);
+    if (p->tstat == NULL)
+      return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d threads", nthr);
+    p->tstat_cap = nthr;
+  }
   const mem_pairs_params_t *par = &p->par;
   const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
   const long ncg = (long)p->ncg;
@@ -402,7 +414,7 @@ static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
   const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
   const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
   double *tbuf = p->tbuf;
-  mem_pairs_stats_t tst[nthr > 0 ? nthr : 1], tbad[nthr > 0 ? nthr : 1];
+  mem_pairs_stats_t *tst = p->tstat, *tbad = p->tstat + nthr;
 #ifdef _OPENMP
 #pragma omp parallel num_threads(nthr)
 #endif
@@ -577,7 +589,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   if (nthr > 1) {
     RC_TRY(pairs_gather(p, ncell, f, s_int, nthr, &st, &bad));
     if (stats) *stats = st;
-    if (bad.npairs > 0) return too_close(&bad);
+    if (bad.npairs > 0) return too_close(&bad, off);
     return RC_OK;
   }
   const double rc2 = par->cutoff * par->cutoff;
@@ -625,7 +637,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
     }
   }
   if (stats) *stats = st;
-  if (bad.npairs > 0) return too_close(&bad);
+  if (bad.npairs > 0) return too_close(&bad, off);
   return RC_OK;
 }
 
@@ -663,7 +675,7 @@ rc_status mem_pairs_brute(const mem_pairs_params_t *params, int ncell,
     }
   }
   if (stats) *stats = st;
-  if (bad.npairs > 0) return too_close(&bad);
+  if (bad.npairs > 0) return too_close(&bad, off);
   return RC_OK;
 }
 

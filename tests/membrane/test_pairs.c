@@ -428,8 +428,8 @@ static void test_guard_and_input(void) {
   mem_pairs_stats_t st;
   rc_status r = mem_pairs_compute(h, 3, off, x, f, NULL, &st);
   CHECK(r == RC_EUNSTABLE, "overlapping nodes: status %d", r);
-  CHECK(strstr(rc_last_error(), "cell 1 node 3") != NULL &&
-            strstr(rc_last_error(), "cell 2 node 4") != NULL,
+  CHECK(strstr(rc_last_error(), "node 1 of cell 1 (global node 3)") != NULL &&
+            strstr(rc_last_error(), "node 0 of cell 2 (global node 4)") != NULL,
         "message names both cells and nodes: %s", rc_last_error());
   CHECK(st.min_dist == 0.0, "closest approach reported: %g", st.min_dist);
   int finite = 1;
