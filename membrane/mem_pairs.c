@@ -40,23 +40,23 @@
 
 struct mem_pairs_s {
   mem_pairs_params_t par;
-  int ng[3];         /* grid cells per direction */
-  double w[3];       /* grid cell widths, >= cutoff */
-  size_t ncg;        /* ng[0] * ng[1] * ng[2] */
-  int *start;        /* ncg + 1: first sorted node of each grid cell */
-  int *cursor;       /* ncg: scatter cursor */
-  size_t cap;        /* capacity of the node buffers */
-  int *gcell;        /* grid cell of each (local) node */
-  int *sidx;         /* sorted -> global node index */
-  int *scap;         /* sorted -> capsule index */
-  int *srun;         /* sorted -> one past the end of its run of nodes of
-                        the same capsule within its grid cell */
-  double *sx, *sy, *sz; /* sorted, wrapped positions relative to origin */
-  double *wbuf;      /* 3 * cap: wrapped positions in input order */
-  double *tbuf;      /* per-thread stresslet buffers (OpenMP path) */
-  size_t tcap;       /* capacity of tbuf in doubles */
+  int ng[3];                /* grid cells per direction */
+  double w[3];              /* grid cell widths, >= cutoff */
+  size_t ncg;               /* ng[0] * ng[1] * ng[2] */
+  int *start;               /* ncg + 1: first sorted node of each grid cell */
+  int *cursor;              /* ncg: scatter cursor */
+  size_t cap;               /* capacity of the node buffers */
+  int *gcell;               /* grid cell of each (local) node */
+  int *sidx;                /* sorted -> global node index */
+  int *scap;                /* sorted -> capsule index */
+  int *srun;                /* sorted -> one past the end of its run of nodes of
+                               the same capsule within its grid cell */
+  double *sx, *sy, *sz;     /* sorted, wrapped positions relative to origin */
+  double *wbuf;             /* 3 * cap: wrapped positions in input order */
+  double *tbuf;             /* per-thread stresslet buffers (OpenMP path) */
+  size_t tcap;              /* capacity of tbuf in doubles */
   mem_pairs_stats_t *tstat; /* 2 per thread: pairs and guard (OpenMP path) */
-  int tstat_cap;     /* threads tstat has room for */
+  int tstat_cap;            /* threads tstat has room for */
 };
 
 mem_pairs_params_t mem_pairs_params_default(void) {
@@ -112,9 +112,9 @@ static rc_status check_params(const mem_pairs_params_t *p) {
     /* Below 2 r_c a pair could interact through two images at once and the
      * minimum image would not be the whole story. */
     if (p->periodic[d] && p->box[d] < 2.0 * p->cutoff)
-      return rc_error(RC_EINPUT,
-                      "mem_pairs: periodic L_%c = %g must be >= 2 * cutoff = %g",
-                      axis[d], p->box[d], 2.0 * p->cutoff);
+      return rc_error(
+          RC_EINPUT, "mem_pairs: periodic L_%c = %g must be >= 2 * cutoff = %g",
+          axis[d], p->box[d], 2.0 * p->cutoff);
   }
   return RC_OK;
 }
@@ -161,7 +161,8 @@ static void stats_reset(mem_pairs_stats_t *s) {
   s->npairs = 0;
 }
 
-rc_status mem_pairs_create(const mem_pairs_params_t *params, mem_pairs_t **out) {
+rc_status mem_pairs_create(const mem_pairs_params_t *params,
+                           mem_pairs_t **out) {
   if (out == NULL) return rc_error(RC_EINPUT, "mem_pairs_create: out is NULL");
   *out = NULL;
   RC_TRY(check_params(params));
@@ -347,17 +348,30 @@ static inline void apply_pair(const mem_pairs_params_t *par, int gi, int gj,
     double w6[6] = {h * rx * rx, h * rx * ry, h * rx * rz,
                     h * ry * ry, h * ry * rz, h * rz * rz};
     double *si = s_int + 9 * (size_t)ki, *sj = s_int + 9 * (size_t)kj;
-    si[0] += w6[0]; si[1] += w6[1]; si[2] += w6[2];
-    si[3] += w6[1]; si[4] += w6[3]; si[5] += w6[4];
-    si[6] += w6[2]; si[7] += w6[4]; si[8] += w6[5];
-    sj[0] += w6[0]; sj[1] += w6[1]; sj[2] += w6[2];
-    sj[3] += w6[1]; sj[4] += w6[3]; sj[5] += w6[4];
-    sj[6] += w6[2]; sj[7] += w6[4]; sj[8] += w6[5];
+    si[0] += w6[0];
+    si[1] += w6[1];
+    si[2] += w6[2];
+    si[3] += w6[1];
+    si[4] += w6[3];
+    si[5] += w6[4];
+    si[6] += w6[2];
+    si[7] += w6[4];
+    si[8] += w6[5];
+    sj[0] += w6[0];
+    sj[1] += w6[1];
+    sj[2] += w6[2];
+    sj[3] += w6[1];
+    sj[4] += w6[3];
+    sj[5] += w6[4];
+    sj[6] += w6[2];
+    sj[7] += w6[4];
+    sj[8] += w6[5];
   }
 }
 
 /* Keeps the closer of two candidate closest pairs (ties: lower node). */
-static void stats_merge(mem_pairs_stats_t *into, const mem_pairs_stats_t *from) {
+static void stats_merge(mem_pairs_stats_t *into,
+                        const mem_pairs_stats_t *from) {
   into->npairs += from->npairs;
   if (from->min_dist < into->min_dist ||
       (from->min_dist == into->min_dist && from->min_node[0] >= 0 &&
@@ -437,7 +451,7 @@ static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
       if (start[c] == start[c + 1]) continue;
       const int ix = (int)(c % nx), iy = (int)((c / nx) % ny),
                 iz = (int)(c / ((long)nx * ny));
-      int nb[27], nnb = 0, jx[3], jy[3], jz[3];
+      int nb[27], nnb = 0, jx[3] = {0}, jy[3] = {0}, jz[3] = {0};
       const int mx = neighbours_1d(ix, nx, px, jx);
       const int my = neighbours_1d(iy, ny, py, jy);
       const int mz = neighbours_1d(iz, nz, pz, jz);
@@ -490,9 +504,15 @@ static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
         f[3 * (size_t)ga + 2] += fz;
         if (sb) {
           double *sk = sb + 9 * (size_t)ka;
-          sk[0] += w[0]; sk[1] += w[1]; sk[2] += w[2];
-          sk[3] += w[1]; sk[4] += w[3]; sk[5] += w[4];
-          sk[6] += w[2]; sk[7] += w[4]; sk[8] += w[5];
+          sk[0] += w[0];
+          sk[1] += w[1];
+          sk[2] += w[2];
+          sk[3] += w[1];
+          sk[4] += w[3];
+          sk[5] += w[4];
+          sk[6] += w[2];
+          sk[7] += w[4];
+          sk[8] += w[5];
         }
       }
     }
@@ -515,7 +535,8 @@ static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
 rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
                             const double *x, double *f, double *s_int,
                             mem_pairs_stats_t *stats) {
-  if (p == NULL) return rc_error(RC_EINPUT, "mem_pairs_compute: handle is NULL");
+  if (p == NULL)
+    return rc_error(RC_EINPUT, "mem_pairs_compute: handle is NULL");
   mem_pairs_stats_t st, bad;
   stats_reset(&st);
   stats_reset(&bad);
@@ -577,8 +598,8 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   for (size_t c = 0; c < ncg; c++) {
     const int e = start[c + 1];
     for (int t = e - 1; t >= start[c]; t--)
-      p->srun[t] = (t + 1 < e && p->scap[t + 1] == p->scap[t]) ? p->srun[t + 1]
-                                                                : t + 1;
+      p->srun[t] =
+          (t + 1 < e && p->scap[t + 1] == p->scap[t]) ? p->srun[t + 1] : t + 1;
   }
 
   /* 2.-3. Pairs. */
@@ -602,7 +623,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
       for (int ix = 0; ix < nx; ix++) {
         const int c = ix + nx * (iy + ny * iz);
         if (start[c] == start[c + 1]) continue;
-        int nb[27], nnb = 0, jx[3], jy[3], jz[3];
+        int nb[27], nnb = 0, jx[3] = {0}, jy[3] = {0}, jz[3] = {0};
         const int mx = neighbours_1d(ix, nx, px, jx);
         const int my = neighbours_1d(iy, ny, py, jy);
         const int mz = neighbours_1d(iz, nz, pz, jz);

@@ -34,26 +34,26 @@
 typedef struct mem_pairs_s mem_pairs_t;
 
 typedef struct {
-  double box[3];      /* box lengths L_x, L_y, L_z (l.u.), > 0 */
-  double origin[3];   /* lower corner of the box (default 0) */
-  int periodic[3];    /* 1: periodic (minimum image), 0: bounded */
-  double cutoff;      /* r_c (default 1 l.u.); periodic L must be >= 2 r_c */
-  double kappa_int;   /* kappa_int of eq_mem_force_int (default 1) */
-  double d_min;       /* stability guard: a pair closer than this is an
-                         error, RC_EUNSTABLE (default 1e-6) */
-  double f_cap;       /* if > 0, the pair force magnitude is capped at this
-                         value (default 0: no cap) */
-  int nthreads;       /* OpenMP threads for the pair loop: 0 = OpenMP's
-                         default (omp_get_max_threads), 1 = serial half-
-                         stencil loop; results agree to rounding */
+  double box[3];    /* box lengths L_x, L_y, L_z (l.u.), > 0 */
+  double origin[3]; /* lower corner of the box (default 0) */
+  int periodic[3];  /* 1: periodic (minimum image), 0: bounded */
+  double cutoff;    /* r_c (default 1 l.u.); periodic L must be >= 2 r_c */
+  double kappa_int; /* kappa_int of eq_mem_force_int (default 1) */
+  double d_min;     /* stability guard: a pair closer than this is an
+                       error, RC_EUNSTABLE (default 1e-6) */
+  double f_cap;     /* if > 0, the pair force magnitude is capped at this
+                       value (default 0: no cap) */
+  int nthreads;     /* OpenMP threads for the pair loop: 0 = OpenMP's
+                       default (omp_get_max_threads), 1 = serial half-
+                       stencil loop; results agree to rounding */
 } mem_pairs_params_t;
 
 /* Closest approach seen in one call (pairs with d < r_c only). */
 typedef struct {
-  double min_dist;    /* INFINITY if no pair is within the cutoff */
-  int min_cell[2];    /* the two cells of the closest pair (-1 if none) */
-  int min_node[2];    /* their global node indices (-1 if none) */
-  long npairs;        /* number of interacting pairs (d < r_c) */
+  double min_dist; /* INFINITY if no pair is within the cutoff */
+  int min_cell[2]; /* the two cells of the closest pair (-1 if none) */
+  int min_node[2]; /* their global node indices (-1 if none) */
+  long npairs;     /* number of interacting pairs (d < r_c) */
 } mem_pairs_stats_t;
 
 /* Defaults: box 0 (must be set), origin 0, periodic x and y, bounded z,

@@ -81,9 +81,9 @@ static rc_status integrate(int n, const double *x, int m, const int *tri,
     if (want_m2)
       for (int a = 0; a < 3; a++)
         for (int b = a; b < 3; b++)
-          vm->m2[3 * a + b] += det / 120.0 *
-                               (A[a] * A[b] + B[a] * B[b] + C[a] * C[b] +
-                                S[a] * S[b]);
+          vm->m2[3 * a + b] +=
+              det / 120.0 *
+              (A[a] * A[b] + B[a] * B[b] + C[a] * C[b] + S[a] * S[b]);
   }
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < a; b++) vm->m2[3 * a + b] = vm->m2[3 * b + a];
@@ -147,11 +147,13 @@ rc_status mem_shape_compute(int n, const double *x, int m, const int *tri,
   /* Parallel-axis shift to the centroid. */
   double *S = out->second;
   for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 3; b++) S[3 * a + b] = vm.m2[3 * a + b] - vol * c[a] * c[b];
+    for (int b = 0; b < 3; b++)
+      S[3 * a + b] = vm.m2[3 * a + b] - vol * c[a] * c[b];
   double tr = S[0] + S[4] + S[8];
   double *J = out->inertia;
   for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 3; b++) J[3 * a + b] = (a == b ? tr : 0.0) - S[3 * a + b];
+    for (int b = 0; b < 3; b++)
+      J[3 * a + b] = (a == b ? tr : 0.0) - S[3 * a + b];
 
   double evec[9], w[3];
   for (int q = 0; q < 9; q++) evec[q] = J[q];

@@ -28,23 +28,23 @@
 #include "rc_status.h"
 
 typedef struct {
-  double volume;       /* enclosed volume (> 0 for outward faces) */
-  double centroid[3];  /* volume centroid (the image nearest node 0) */
-  double second[9];    /* second moment S_ab = int (x-c)_a (x-c)_b dV */
-  double inertia[9];   /* J = tr(S) 1 - S about the centroid, unit density */
-  double moments[3];   /* principal moments J1 <= J2 <= J3 */
-  double semi[3];      /* equivalent-ellipsoid semi-axes a >= b >= c */
-  double rot[9];       /* rotation matrix, row-major; COLUMN k is the unit
-                          direction of semi-axis k (a, b, c); det = +1,
-                          sign fixed so that e_a.x >= 0 and e_b.y >= 0 (ties
-                          broken by the next component) */
-  double taylor;       /* D = (a - c)/(a + c) */
-  double incl;         /* inclination of the major axis e_a in the x-z plane,
-                          atan2(e_a.z, e_a.x) folded into (-pi/2, pi/2]: the
-                          angle from the flow direction towards the gradient
-                          direction (+pi/4 at small Ca in u = gd z x) */
-  double taylor_xz;    /* (L - B)/(L + B) from the x-z block of S */
-  double incl_xz;      /* inclination of L in the x-z plane, (-pi/2, pi/2] */
+  double volume;      /* enclosed volume (> 0 for outward faces) */
+  double centroid[3]; /* volume centroid (the image nearest node 0) */
+  double second[9];   /* second moment S_ab = int (x-c)_a (x-c)_b dV */
+  double inertia[9];  /* J = tr(S) 1 - S about the centroid, unit density */
+  double moments[3];  /* principal moments J1 <= J2 <= J3 */
+  double semi[3];     /* equivalent-ellipsoid semi-axes a >= b >= c */
+  double rot[9];      /* rotation matrix, row-major; COLUMN k is the unit
+                         direction of semi-axis k (a, b, c); det = +1,
+                         sign fixed so that e_a.x >= 0 and e_b.y >= 0 (ties
+                         broken by the next component) */
+  double taylor;      /* D = (a - c)/(a + c) */
+  double incl;        /* inclination of the major axis e_a in the x-z plane,
+                         atan2(e_a.z, e_a.x) folded into (-pi/2, pi/2]: the
+                         angle from the flow direction towards the gradient
+                         direction (+pi/4 at small Ca in u = gd z x) */
+  double taylor_xz;   /* (L - B)/(L + B) from the x-z block of S */
+  double incl_xz;     /* inclination of L in the x-z plane, (-pi/2, pi/2] */
 } mem_shape_t;
 
 /* Full analysis of one cell.  RC_EINPUT for a non-finite position (names the
@@ -73,9 +73,9 @@ rc_status mem_shape_node_angle(const double *xn, const double *xc,
  * needs samples closer than half a revolution apart.  The tank-treading
  * frequency is (phase(t2) - phase(t1)) / (2 pi (t2 - t1)). */
 typedef struct {
-  double phase;  /* accumulated phase (starts at the first angle) */
-  double last;   /* last angle seen */
-  long nupdate;  /* number of updates so far */
+  double phase; /* accumulated phase (starts at the first angle) */
+  double last;  /* last angle seen */
+  long nupdate; /* number of updates so far */
 } mem_phase_t;
 
 rc_status mem_phase_reset(mem_phase_t *ph);

@@ -15,9 +15,9 @@ static rc_status check_box(const double *box, const int *periodic) {
   if (box == NULL || periodic == NULL) return RC_OK;
   for (int a = 0; a < 3; a++)
     if (periodic[a] && !(isfinite(box[a]) && box[a] > 0.0))
-      return rc_error(RC_EINPUT,
-                      "mem_stresslet: periodic box length %d is %g, must be > 0",
-                      a, box[a]);
+      return rc_error(
+          RC_EINPUT, "mem_stresslet: periodic box length %d is %g, must be > 0",
+          a, box[a]);
   return RC_OK;
 }
 
@@ -29,8 +29,7 @@ typedef struct {
 } moments_t;
 
 static rc_status cell_moments(int cell, int n, const double *x, const double *f,
-                              const double *box, const int *per,
-                              moments_t *m) {
+                              const double *box, const int *per, moments_t *m) {
   for (int q = 0; q < 9; q++) m->fd[q] = 0.0;
   for (int a = 0; a < 3; a++) m->fsum[a] = m->dsum[a] = 0.0;
   if (n <= 0)
@@ -105,8 +104,7 @@ rc_status mem_stresslet_centre(int n, const double *x, const double *box,
                                const int *periodic, double xc[3]) {
   if (!x || !xc)
     return rc_error(RC_EINPUT, "mem_stresslet_centre: NULL argument");
-  if (n <= 0)
-    return rc_error(RC_EINPUT, "mem_stresslet_centre: %d nodes", n);
+  if (n <= 0) return rc_error(RC_EINPUT, "mem_stresslet_centre: %d nodes", n);
   RC_TRY(check_box(box, periodic));
   double sum[3] = {0.0, 0.0, 0.0};
   for (int i = 0; i < n; i++)

@@ -90,10 +90,14 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
   double fs = maxabs(f2, nf), ss = maxabs(s2, ns);
   double ef = maxdiff(f1, f2, nf) / (fs > 0 ? fs : 1.0);
   double es = maxdiff(s1, s2, ns) / (ss > 0 ? ss : 1.0);
-  CHECK(ef <= 1e-12, "%s: cell-list forces differ from brute force by %.3g "
-        "(relative to max |f|)", what, ef);
-  CHECK(es <= 1e-12, "%s: cell-list stresslets differ from brute force by "
-        "%.3g (relative to max |s|)", what, es);
+  CHECK(ef <= 1e-12,
+        "%s: cell-list forces differ from brute force by %.3g "
+        "(relative to max |f|)",
+        what, ef);
+  CHECK(es <= 1e-12,
+        "%s: cell-list stresslets differ from brute force by "
+        "%.3g (relative to max |s|)",
+        what, es);
   CHECK(st1.npairs == st2.npairs, "%s: %ld pairs vs %ld (brute)", what,
         st1.npairs, st2.npairs);
   if (st2.npairs > 0) {
@@ -103,8 +107,8 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
   } else {
     CHECK(isinf(st1.min_dist), "%s: no pairs, min_dist inf", what);
   }
-  printf("  %-34s %6d nodes %7ld pairs  d_min %.4f  err f %.1e  s %.1e\n",
-         what, c->n, st1.npairs, st1.min_dist, ef, es);
+  printf("  %-34s %6d nodes %7ld pairs  d_min %.4f  err f %.1e  s %.1e\n", what,
+         c->n, st1.npairs, st1.min_dist, ef, es);
   /* The serial half-stencil loop and the OpenMP gather loop with 2 and 3
    * threads: all equal to brute force; the gather forces do not depend on
    * the thread count at all (each node sums in the same order). */
@@ -156,7 +160,7 @@ static void test_force_law(void) {
     double e[3] = {0.48, -0.6, 0.64};
     if (d >= 1.0) e[0] = 1.0, e[1] = e[2] = 0.0;
     int off[3] = {0, 1, 2};
-    double x[6] = {5.0, 5.0, 5.0, 5.0 - d * e[0], 5.0 - d * e[1],
+    double x[6] = {5.0,           5.0, 5.0, 5.0 - d * e[0], 5.0 - d * e[1],
                    5.0 - d * e[2]};
     /* Expected values from the distance actually represented, since
      * d^-2 - 1 loses digits near the cutoff. */
@@ -388,7 +392,8 @@ static void test_reuse(void) {
   for (int t = 0; t < 3; t++) {
     /* The last system is packed near the z wall to have pairs. */
     double lo[3] = {0, 0, 1}, hi[3] = {15, 15, 9};
-    if (t == 2) lo[0] = 12.0, hi[0] = 17.0, lo[1] = 6.0, hi[1] = 9.0, hi[2] = 3.0;
+    if (t == 2)
+      lo[0] = 12.0, hi[0] = 17.0, lo[1] = 6.0, hi[1] = 9.0, hi[2] = 3.0;
     config_t c = make_blobs(nc[t], npc[t], 1.3, lo, hi);
     char what[64];
     snprintf(what, sizeof what, "reuse %d: %d cells", t, nc[t]);
@@ -523,15 +528,16 @@ static void test_timing(void) {
       rc_status r = mem_pairs_compute(h, ncell, c.off, c.x, f, s, &st);
       clock_gettime(CLOCK_MONOTONIC, &t1);
       CHECK(r == RC_OK, "timing run: %s", rc_last_error());
-      double dt =
-          (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+      double dt = (double)(t1.tv_sec - t0.tv_sec) +
+                  1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
       if (dt < best) best = dt;
     }
     CHECK(st.npairs > 0, "the timing configuration has pairs");
-    printf("timing: %d cells x %d nodes, %ld pairs, nthreads %s: best of 5 "
-           "%.2f ms = %.1f ns/node (with stresslets)\n",
-           ncell, npc, st.npairs, thr[t] ? "1 (serial)" : "0 (OpenMP default)",
-           1e3 * best, 1e9 * best / c.n);
+    printf(
+        "timing: %d cells x %d nodes, %ld pairs, nthreads %s: best of 5 "
+        "%.2f ms = %.1f ns/node (with stresslets)\n",
+        ncell, npc, st.npairs, thr[t] ? "1 (serial)" : "0 (OpenMP default)",
+        1e3 * best, 1e9 * best / c.n);
     mem_pairs_free(h);
   }
   free(f);

@@ -43,7 +43,7 @@ static mesh_t latlon_ellipsoid(int nlat, double a, double b, double c) {
   M.x[3 * south] = 0.0;
   M.x[3 * south + 1] = 0.0;
   M.x[3 * south + 2] = -c;
-#define RING(i, j) (1 + ((i) - 1) * nlon + ((j) % nlon))
+#define RING(i, j) (1 + ((i)-1) * nlon + ((j) % nlon))
   int t = 0;
   /* (theta_i, phi_j), (theta_i+1, phi_j), (theta_i+1, phi_j+1) is outward:
    * d/dtheta x d/dphi points out. */
@@ -112,10 +112,12 @@ static void test_sphere(void) {
     ej[q] = 0.0;
     for (int a = 0; a < 3; a++)
       for (int b = 0; b < 3; b++)
-        ej[q] = fmax(ej[q], fabs(s.inertia[3 * a + b] - (a == b ? Jc : 0)) / Jc);
-    printf("  sphere n %2d: %5d nodes  volume err %.3e  inertia err %.3e  D "
-           "%.2e\n",
-           ns[q], M.n, ev[q], ej[q], s.taylor);
+        ej[q] =
+            fmax(ej[q], fabs(s.inertia[3 * a + b] - (a == b ? Jc : 0)) / Jc);
+    printf(
+        "  sphere n %2d: %5d nodes  volume err %.3e  inertia err %.3e  D "
+        "%.2e\n",
+        ns[q], M.n, ev[q], ej[q], s.taylor);
     mesh_free(&M);
   }
   CHECK(ev[3] < 2e-3 && ej[3] < 4e-3, "sphere n=64: volume %.3g, inertia %.3g",
@@ -150,9 +152,10 @@ static void test_ellipsoid(void) {
                      fabs(s.inertia[3 * a + b] - (a == b ? J[a] : 0)) / J[0]);
     eA[q] = fmax(fabs(s.semi[0] - az) / az,
                  fmax(fabs(s.semi[1] - ay) / ay, fabs(s.semi[2] - ax) / ax));
-    printf("  ellipsoid n %3d: D %.10f (exact %.10f) err %.3e  inertia err "
-           "%.3e  axes err %.3e\n",
-           ns[q], s.taylor, D, eD[q], eJ[q], eA[q]);
+    printf(
+        "  ellipsoid n %3d: D %.10f (exact %.10f) err %.3e  inertia err "
+        "%.3e  axes err %.3e\n",
+        ns[q], s.taylor, D, eD[q], eJ[q], eA[q]);
     if (q == 4) {
       CHECK(fabs(s.rot[6]) > 1.0 - 1e-12 && fabs(s.rot[2]) > 1.0 - 1e-12,
             "major axis along z, minor along x");

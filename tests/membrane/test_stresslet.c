@@ -35,8 +35,8 @@ static double maxdiff(const double *a, const double *b, int n) {
 /* Two forces F and -F at p1 and p2 (plus force-free bystander nodes that
  * move the node mean): S = -F (x) (p1 - p2). */
 static void test_force_pair(void) {
-  double x[3 * 5] = {1.0, 2.0, 3.0,  1.7, 1.1, 2.2, 0.0, 0.0, 0.0,
-                     5.0, -1.0, 2.0, 3.0, 3.0, 3.0};
+  double x[3 * 5] = {1.0, 2.0, 3.0,  1.7, 1.1, 2.2, 0.0, 0.0,
+                     0.0, 5.0, -1.0, 2.0, 3.0, 3.0, 3.0};
   double f[3 * 5] = {0};
   double F[3] = {0.3, -1.2, 0.7};
   for (int a = 0; a < 3; a++) {
@@ -195,7 +195,8 @@ static void test_periodic(void) {
 static void test_tension_sign(void) {
   const int n = 200;
   const double R = 2.0, T = 0.1;
-  double *x = malloc(sizeof(double) * 3 * n), *f = malloc(sizeof(double) * 3 * n);
+  double *x = malloc(sizeof(double) * 3 * n),
+         *f = malloc(sizeof(double) * 3 * n);
   for (int i = 0; i < n; i++) {
     double zz = 1.0 - (2.0 * i + 1.0) / n, rr = sqrt(1.0 - zz * zz);
     double ph = 2.399963229728653 * i;
@@ -264,8 +265,8 @@ static void test_bad_input(void) {
   f[3 * 3 + 1] = 0.0;
   int off_empty[3] = {0, 4, 4};
   r = mem_stresslet_cells(2, off_empty, x, f, NULL, NULL, s);
-  CHECK(r == RC_EINPUT && strstr(rc_last_error(), "cell 1"),
-        "empty cell: %s", rc_last_error());
+  CHECK(r == RC_EINPUT && strstr(rc_last_error(), "cell 1"), "empty cell: %s",
+        rc_last_error());
   const double box[3] = {0, 1, 1};
   const int per[3] = {1, 0, 0};
   CHECK(mem_stresslet_cells(2, off, x, f, box, per, s) == RC_EINPUT,
