@@ -9,6 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 
 #include "mem_pairs.h"
 #include "mem_stresslet.h"
@@ -403,6 +406,51 @@ static void test_reuse(void) {
   mem_pairs_free(h);
 }
 
+/* No allocation in steady state: after the first call, further calls with
+ * the same or fewer nodes leave the heap untouched (glibc mallinfo2; under
+ * the sanitizers the count may read 0, which passes trivially). */
+static size_t heap_in_use(void) {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || __GLIBC_MINOR__ >= 33)
+  struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+#else
+  return 0;
+#endif
+}
+
+static void test_no_steady_allocation(void) {
+  const int thr[2] = {1, 2};
+  for (int t = 0; t < 2; t++) {
+    mem_pairs_params_t par = mem_pairs_params_default();
+    par.box[0] = par.box[1] = 12.0;
+    par.box[2] = 8.0;
+    par.nthreads = thr[t];
+    double lo[3] = {0, 0, 1}, hi[3] = {12, 12, 7};
+    config_t c = make_blobs(30, 40, 1.5, lo, hi);
+    double *f = calloc(3 * (size_t)c.n, sizeof(double));
+    double *s = calloc(9 * (size_t)c.ncell, sizeof(double));
+    mem_pairs_t *h = NULL;
+    mem_pairs_create(&par, &h);
+    mem_pairs_compute(h, c.ncell, c.off, c.x, f, s, NULL);
+    size_t before = heap_in_use();
+    for (int rep = 0; rep < 3; rep++) {
+      CHECK(mem_pairs_compute(h, c.ncell, c.off, c.x, f, s, NULL) == RC_OK,
+            "%s", rc_last_error());
+      /* fewer cells: still no allocation */
+      CHECK(mem_pairs_compute(h, c.ncell / 2, c.off, c.x, f, s, NULL) == RC_OK,
+            "%s", rc_last_error());
+    }
+    size_t after = heap_in_use();
+    CHECK(after == before,
+          "nthreads %d: steady-state calls allocate (%zu -> %zu bytes)",
+          thr[t], before, after);
+    free(f);
+    free(s);
+    mem_pairs_free(h);
+    config_free(&c);
+  }
+}
+
 static void test_one_cell(void) {
   mem_pairs_params_t par = mem_pairs_params_default();
   par.box[0] = par.box[1] = par.box[2] = 5.0;
@@ -550,6 +598,7 @@ int main(void) {
   test_vs_brute();
   test_conservation();
   test_reuse();
+  test_no_steady_allocation();
   test_one_cell();
   test_guard_and_input();
   test_timing();
