@@ -15,16 +15,14 @@
  * The buffers live in the handle and only grow, so a steady run does not
  * allocate.
  *
- * Two pair loops give the same result (to rounding):
- *   - serial (nthreads = 1): half stencil, each pair once, Newton's third
- *     law applied directly;
- *   - OpenMP (nthreads > 1): "gather" over the full stencil, each pair seen
- *     from both sides and each visit writes only the force on its own node
- *     and half the pair virial into a per-thread stresslet buffer, so there
- *     are no races and no atomics; twice the pair arithmetic, but it scales.
- *     The grid cells are split statically, so for a fixed thread count the
- *     results are reproducible bit for bit; forces do not even depend on
- *     the thread count, as each node's sum runs in the same order. */
+ * Threads: the z layers of the grid are processed in three phases (even
+ * layers, odd layers, then layer 0 if z is periodic) such that no two layers
+ * of a phase write to the same node, so OpenMP splits each phase over
+ * layers without atomics; the interaction stresslet goes to one buffer per
+ * thread (a capsule spans several layers) summed at the end.  The serial
+ * loop runs the same phases, so the forces are identical bit for bit for
+ * every thread count, and the stresslets for a given thread count.  Useful
+ * parallelism is at most about nz/2 threads. */
 #include "mem_pairs.h"
 
 #include <math.h>
@@ -56,6 +54,7 @@ struct mem_pairs_s {
   double *tbuf;             /* per-thread stresslet buffers (OpenMP path) */
   size_t tcap;              /* capacity of tbuf in doubles */
   mem_pairs_stats_t *tstat; /* 2 per thread: pairs and guard (OpenMP path) */
+  int *layers;       /* nz: z layers in phase order */
   int tstat_cap;            /* threads tstat has room for */
 };
 
@@ -214,6 +213,7 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->wbuf);
   free(p->tbuf);
   free(p->tstat);
+  free(p->layers);
   free(p);
 }
 
@@ -384,22 +384,100 @@ static void stats_merge(mem_pairs_stats_t *into,
   }
 }
 
-static inline void note_pair(mem_pairs_stats_t *st, double d, int gi, int gj,
-                             int ki, int kj) {
-  st->npairs++;
-  if (d < st->min_dist) {
-    st->min_dist = d;
-    st->min_cell[0] = ki;
-    st->min_cell[1] = kj;
-    st->min_node[0] = gi;
-    st->min_node[1] = gj;
+/* All pairs found from the grid cells of layer iz (half stencil: neighbour
+ * cells cc >= c only, so each unordered pair of grid cells once). */
+static void pair_layer(const mem_pairs_t *p, int iz, double *f, double *s,
+                       mem_pairs_stats_t *st, mem_pairs_stats_t *bad) {
+  const mem_pairs_params_t *par = &p->par;
+  const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
+  const int *start = p->start;
+  const double rc2 = par->cutoff * par->cutoff;
+  const double Lx = par->box[0], Ly = par->box[1], Lz = par->box[2];
+  const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
+  const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
+  const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
+  int jz[3] = {0, 0, 0};
+  const int mz = neighbours_1d(iz, nz, pz, jz);
+  for (int iy = 0; iy < ny; iy++) {
+    int jy[3] = {0, 0, 0};
+    const int my = neighbours_1d(iy, ny, py, jy);
+    for (int ix = 0; ix < nx; ix++) {
+      const int c = ix + nx * (iy + ny * iz);
+      if (start[c] == start[c + 1]) continue;
+      int nb[27], nnb = 0, jx[3] = {0, 0, 0};
+      const int mx = neighbours_1d(ix, nx, px, jx);
+      for (int qz = 0; qz < mz; qz++)
+        for (int qy = 0; qy < my; qy++)
+          for (int qx = 0; qx < mx; qx++) {
+            int cc = jx[qx] + nx * (jy[qy] + ny * jz[qz]);
+            if (cc >= c) nb[nnb++] = cc;
+          }
+      for (int q = 0; q < nnb; q++) {
+        const int cc = nb[q];
+        for (int a = start[c]; a < start[c + 1]; a++) {
+          const double xa = sx[a], ya = sy[a], za = sz[a];
+          const int ka = scap[a];
+          const int b0 = (cc == c) ? a + 1 : start[cc];
+          for (int b = b0; b < start[cc + 1]; b++) {
+            if (scap[b] == ka) {
+              b = srun[b] - 1;
+              continue;
+            }
+            double rx = min_image(xa - sx[b], Lx, px);
+            double ry = min_image(ya - sy[b], Ly, py);
+            double rz = min_image(za - sz[b], Lz, pz);
+            double r2 = rx * rx + ry * ry + rz * rz;
+            if (r2 >= rc2) continue;
+            apply_pair(par, sidx[a], sidx[b], ka, scap[b], rx, ry, rz, r2, f,
+                       s, st, bad);
+          }
+        }
+      }
+    }
   }
 }
 
-/* OpenMP pair loop over the full stencil (see the file comment). */
-static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
-                              double *s_int, int nthr, mem_pairs_stats_t *st,
-                              mem_pairs_stats_t *bad) {
+/* Layers of z-slab phase ph (0, 1, 2) in order, written to out; returns
+ * their number.  Layer iz writes forces only to nodes of layers iz and iz+1
+ * (the half stencil has jz >= iz), and layer 0 of a periodic z also to layer
+ * nz-1.  So the layers of one phase never write the same node:
+ *   phase 0: even layers (without layer 0 if z is periodic),
+ *   phase 1: odd layers,
+ *   phase 2: layer 0 if z is periodic.
+ * The serial loop runs the same phases, so forces are identical, bit for
+ * bit, for any thread count. */
+static int phase_layers(int ph, int nz, int pz, int *out) {
+  int cnt = 0;
+  if (ph == 2) {
+    if (pz) out[cnt++] = 0;
+    return cnt;
+  }
+  for (int iz = ph; iz < nz; iz += 2)
+    if (!(pz && iz == 0)) out[cnt++] = iz;
+  return cnt;
+}
+
+/* The pair loop: serial, or OpenMP over the layers of each phase with a
+ * stresslet buffer per thread (capsules span many layers). */
+static rc_status pairs_loop(mem_pairs_t *p, int ncell, double *f,
+                            double *s_int, int nthr, mem_pairs_stats_t *st,
+                            mem_pairs_stats_t *bad) {
+  const int nz = p->ng[2], pz = p->par.periodic[2];
+  if (p->layers == NULL) {
+    p->layers = malloc((size_t)nz * sizeof *p->layers);
+    if (p->layers == NULL)
+      return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d layers", nz);
+  }
+  int *layers = p->layers;
+  if (nthr > (nz + 1) / 2) nthr = (nz + 1) / 2;
+  if (nthr < 1) nthr = 1;
+  if (nthr == 1) {
+    for (int ph = 0; ph < 3; ph++) {
+      int nl = phase_layers(ph, nz, pz, layers);
+      for (int l = 0; l < nl; l++) pair_layer(p, layers[l], f, s_int, st, bad);
+    }
+    return RC_OK;
+  }
   const size_t per = 9 * (size_t)ncell;
   if (s_int != NULL && p->tcap < per * (size_t)nthr) {
     free(p->tbuf);
@@ -418,17 +496,15 @@ static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
       return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d threads", nthr);
     p->tstat_cap = nthr;
   }
-  const mem_pairs_params_t *par = &p->par;
-  const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
-  const long ncg = (long)p->ncg;
-  const int *start = p->start;
-  const double rc2 = par->cutoff * par->cutoff;
-  const double Lx = par->box[0], Ly = par->box[1], Lz = par->box[2];
-  const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
-  const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
-  const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
   double *tbuf = p->tbuf;
   mem_pairs_stats_t *tst = p->tstat, *tbad = p->tstat + nthr;
+  int nl[3], *lay[3];
+  lay[0] = layers;
+  nl[0] = phase_layers(0, nz, pz, lay[0]);
+  lay[1] = lay[0] + nl[0];
+  nl[1] = phase_layers(1, nz, pz, lay[1]);
+  lay[2] = lay[1] + nl[1];
+  nl[2] = phase_layers(2, nz, pz, lay[2]);
 #ifdef _OPENMP
 #pragma omp parallel num_threads(nthr)
 #endif
@@ -444,77 +520,13 @@ static rc_status pairs_gather(mem_pairs_t *p, int ncell, double *f,
     double *sb = s_int ? tbuf + per * (size_t)tid : NULL;
     if (sb)
       for (size_t q = 0; q < per; q++) sb[q] = 0.0;
+    for (int ph = 0; ph < 3; ph++) {
+      /* The implicit barrier at the end of each loop separates phases. */
 #ifdef _OPENMP
 #pragma omp for schedule(static)
 #endif
-    for (long c = 0; c < ncg; c++) {
-      if (start[c] == start[c + 1]) continue;
-      const int ix = (int)(c % nx), iy = (int)((c / nx) % ny),
-                iz = (int)(c / ((long)nx * ny));
-      int nb[27], nnb = 0, jx[3] = {0}, jy[3] = {0}, jz[3] = {0};
-      const int mx = neighbours_1d(ix, nx, px, jx);
-      const int my = neighbours_1d(iy, ny, py, jy);
-      const int mz = neighbours_1d(iz, nz, pz, jz);
-      for (int qz = 0; qz < mz; qz++)
-        for (int qy = 0; qy < my; qy++)
-          for (int qx = 0; qx < mx; qx++)
-            nb[nnb++] = jx[qx] + nx * (jy[qy] + ny * jz[qz]);
-      for (int a = start[c]; a < start[c + 1]; a++) {
-        const double xa = sx[a], ya = sy[a], za = sz[a];
-        const int ka = scap[a], ga = sidx[a];
-        double fx = 0.0, fy = 0.0, fz = 0.0;
-        double w[6] = {0, 0, 0, 0, 0, 0};
-        for (int q = 0; q < nnb; q++) {
-          const int cc = nb[q];
-          /* b == a is skipped with its own capsule's run. */
-          for (int b = start[cc]; b < start[cc + 1]; b++) {
-            if (scap[b] == ka) {
-              b = srun[b] - 1;
-              continue;
-            }
-            double rx = min_image(xa - sx[b], Lx, px);
-            double ry = min_image(ya - sy[b], Ly, py);
-            double rz = min_image(za - sz[b], Lz, pz);
-            double r2 = rx * rx + ry * ry + rz * rz;
-            if (r2 >= rc2) continue;
-            const double d = sqrt(r2);
-            const int gb = sidx[b];
-            if (ga < gb) note_pair(&lst, d, ga, gb, ka, scap[b]);
-            if (d < par->d_min) {
-              if (ga < gb) note_pair(&lbad, d, ga, gb, ka, scap[b]);
-              continue;
-            }
-            const double co = pair_coef(par, r2, d);
-            fx += co * rx;
-            fy += co * ry;
-            fz += co * rz;
-            if (sb) {
-              const double h = -0.5 * co;
-              w[0] += h * rx * rx;
-              w[1] += h * rx * ry;
-              w[2] += h * rx * rz;
-              w[3] += h * ry * ry;
-              w[4] += h * ry * rz;
-              w[5] += h * rz * rz;
-            }
-          }
-        }
-        f[3 * (size_t)ga] += fx;
-        f[3 * (size_t)ga + 1] += fy;
-        f[3 * (size_t)ga + 2] += fz;
-        if (sb) {
-          double *sk = sb + 9 * (size_t)ka;
-          sk[0] += w[0];
-          sk[1] += w[1];
-          sk[2] += w[2];
-          sk[3] += w[1];
-          sk[4] += w[3];
-          sk[5] += w[4];
-          sk[6] += w[2];
-          sk[7] += w[4];
-          sk[8] += w[5];
-        }
-      }
+      for (int l = 0; l < nl[ph]; l++)
+        pair_layer(p, lay[ph][l], f, sb, &lst, &lbad);
     }
     tst[tid] = lst;
     tbad[tid] = lbad;
@@ -549,7 +561,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   const size_t n = (size_t)(off[ncell] - base);
   RC_TRY(reserve(p, n));
 
-  const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
+  const int nx = p->ng[0], ny = p->ng[1];
   const size_t ncg = p->ncg;
   int *start = p->start, *cursor = p->cursor, *gcell = p->gcell;
 
@@ -607,56 +619,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
 #ifdef _OPENMP
   nthr = par->nthreads > 0 ? par->nthreads : omp_get_max_threads();
 #endif
-  if (nthr > 1) {
-    RC_TRY(pairs_gather(p, ncell, f, s_int, nthr, &st, &bad));
-    if (stats) *stats = st;
-    if (bad.npairs > 0) return too_close(&bad, off);
-    return RC_OK;
-  }
-  const double rc2 = par->cutoff * par->cutoff;
-  const double Lx = par->box[0], Ly = par->box[1], Lz = par->box[2];
-  const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
-  const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
-  const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
-  for (int iz = 0; iz < nz; iz++) {
-    for (int iy = 0; iy < ny; iy++) {
-      for (int ix = 0; ix < nx; ix++) {
-        const int c = ix + nx * (iy + ny * iz);
-        if (start[c] == start[c + 1]) continue;
-        int nb[27], nnb = 0, jx[3] = {0}, jy[3] = {0}, jz[3] = {0};
-        const int mx = neighbours_1d(ix, nx, px, jx);
-        const int my = neighbours_1d(iy, ny, py, jy);
-        const int mz = neighbours_1d(iz, nz, pz, jz);
-        for (int qz = 0; qz < mz; qz++)
-          for (int qy = 0; qy < my; qy++)
-            for (int qx = 0; qx < mx; qx++) {
-              int cc = jx[qx] + nx * (jy[qy] + ny * jz[qz]);
-              if (cc >= c) nb[nnb++] = cc;
-            }
-        for (int q = 0; q < nnb; q++) {
-          const int cc = nb[q];
-          for (int a = start[c]; a < start[c + 1]; a++) {
-            const double xa = sx[a], ya = sy[a], za = sz[a];
-            const int ka = scap[a];
-            const int b0 = (cc == c) ? a + 1 : start[cc];
-            for (int b = b0; b < start[cc + 1]; b++) {
-              if (scap[b] == ka) {
-                b = srun[b] - 1;
-                continue;
-              }
-              double rx = min_image(xa - sx[b], Lx, px);
-              double ry = min_image(ya - sy[b], Ly, py);
-              double rz = min_image(za - sz[b], Lz, pz);
-              double r2 = rx * rx + ry * ry + rz * rz;
-              if (r2 >= rc2) continue;
-              apply_pair(par, sidx[a], sidx[b], ka, scap[b], rx, ry, rz, r2, f,
-                         s_int, &st, &bad);
-            }
-          }
-        }
-      }
-    }
-  }
+  RC_TRY(pairs_loop(p, ncell, f, s_int, nthr, &st, &bad));
   if (stats) *stats = st;
   if (bad.npairs > 0) return too_close(&bad, off);
   return RC_OK;

@@ -44,8 +44,8 @@ typedef struct {
   double f_cap;     /* if > 0, the pair force magnitude is capped at this
                        value (default 0: no cap) */
   int nthreads;     /* OpenMP threads for the pair loop: 0 = OpenMP's
-                       default (omp_get_max_threads), 1 = serial half-
-                       stencil loop; results agree to rounding */
+                       default (omp_get_max_threads), 1 = serial; the
+                       forces are identical for any value */
 } mem_pairs_params_t;
 
 /* Closest approach seen in one call (pairs with d < r_c only). */

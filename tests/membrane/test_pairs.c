@@ -112,10 +112,10 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
   }
   printf("  %-34s %6d nodes %7ld pairs  d_min %.4f  err f %.1e  s %.1e\n", what,
          c->n, st1.npairs, st1.min_dist, ef, es);
-  /* The serial half-stencil loop and the OpenMP gather loop with 2 and 3
-   * threads: all equal to brute force; the gather forces do not depend on
-   * the thread count at all (each node sums in the same order). */
-  double *fg[2] = {NULL, NULL};
+  /* The serial loop and the OpenMP loop with 2 and 3 threads: all equal to
+   * brute force, and the forces identical bit for bit (the same z-layer
+   * phases run in every case, each node summing in the same order). */
+  double *fg[3] = {NULL, NULL, NULL};
   const int thr[3] = {1, 2, 3};
   for (int t = 0; t < 3; t++) {
     mem_pairs_params_t pt = *par;
@@ -133,17 +133,14 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
     CHECK(sn.npairs == st2.npairs && sn.min_dist == st1.min_dist,
           "%s, nthreads %d: %ld pairs, d_min %.17g vs %.17g", what, thr[t],
           sn.npairs, sn.min_dist, st1.min_dist);
-    if (t > 0)
-      fg[t - 1] = ft;
-    else
-      free(ft);
+    fg[t] = ft;
     free(stt);
     mem_pairs_free(ht);
   }
-  CHECK(memcmp(fg[0], fg[1], nf * sizeof(double)) == 0,
-        "%s: gather forces identical for 2 and 3 threads", what);
-  free(fg[0]);
-  free(fg[1]);
+  CHECK(memcmp(fg[0], fg[1], nf * sizeof(double)) == 0 &&
+            memcmp(fg[1], fg[2], nf * sizeof(double)) == 0,
+        "%s: forces identical for 1, 2 and 3 threads", what);
+  for (int t = 0; t < 3; t++) free(fg[t]);
   free(f1);
   free(f2);
   free(s1);
@@ -569,23 +566,30 @@ static void test_timing(void) {
     mem_pairs_t *h = NULL;
     mem_pairs_create(&par, &h);
     mem_pairs_stats_t st;
-    double best = INFINITY;
+    /* Wall time, and the process CPU time (all threads), which is less
+     * disturbed by other jobs on a shared machine. */
+    double best = INFINITY, best_cpu = INFINITY;
     for (int rep = 0; rep < 5; rep++) {
-      struct timespec t0, t1;
+      struct timespec t0, t1, c0, c1;
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
       clock_gettime(CLOCK_MONOTONIC, &t0);
       rc_status r = mem_pairs_compute(h, ncell, c.off, c.x, f, s, &st);
       clock_gettime(CLOCK_MONOTONIC, &t1);
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
       CHECK(r == RC_OK, "timing run: %s", rc_last_error());
       double dt = (double)(t1.tv_sec - t0.tv_sec) +
                   1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+      double dc = (double)(c1.tv_sec - c0.tv_sec) +
+                  1e-9 * (double)(c1.tv_nsec - c0.tv_nsec);
       if (dt < best) best = dt;
+      if (dc < best_cpu) best_cpu = dc;
     }
     CHECK(st.npairs > 0, "the timing configuration has pairs");
     printf(
         "timing: %d cells x %d nodes, %ld pairs, nthreads %s: best of 5 "
-        "%.2f ms = %.1f ns/node (with stresslets)\n",
+        "wall %.2f ms = %.1f ns/node, cpu %.1f ns/node (with stresslets)\n",
         ncell, npc, st.npairs, thr[t] ? "1 (serial)" : "0 (OpenMP default)",
-        1e3 * best, 1e9 * best / c.n);
+        1e3 * best, 1e9 * best / c.n, 1e9 * best_cpu / c.n);
     mem_pairs_free(h);
   }
   free(f);
