@@ -194,6 +194,25 @@ static void test_orientation(void) {
     CHECK_ABS(s.centroid[2], 5.0, 1e-12, "centroid z");
     mesh_free(&M);
   }
+  /* Oblate spheroid (a discocyte stand-in): the two large axes are equal,
+   * so e_a is arbitrary within the disc plane, but the x-z section still
+   * has a well-defined major direction: incl_xz = theta. */
+  for (size_t q = 0; q < sizeof th / sizeof th[0]; q++) {
+    mesh_t M = latlon_ellipsoid(24, 1.0, 1.0, 0.35);
+    double R[9], t[3] = {0.0, 0.0, 0.0};
+    rot_y(-th[q], R);
+    transform(&M, R, t);
+    mem_shape_t s;
+    mem_shape_compute(M.n, M.x, M.m, M.tri, NULL, NULL, &s);
+    CHECK_ABS(s.incl_xz, th[q], 1e-12, "oblate: inclination of x-z section");
+    CHECK_REL(s.semi[0], s.semi[1], 1e-12, "oblate: a = b");
+    CHECK_REL(s.taylor, s.taylor_xz, 1e-12, "oblate: D = D_xz");
+    /* the disc normal is the minor axis, tilted by theta from z */
+    double nz =
+        fabs(s.rot[3 * 0 + 2] * -sin(th[q]) + s.rot[3 * 2 + 2] * cos(th[q]));
+    CHECK_ABS(nz, 1.0, 1e-12, "oblate: minor axis = rotated disc normal");
+    mesh_free(&M);
+  }
   /* General rotation: R = Rz(0.4) Rx(0.9) Ry(-0.5). */
   double c1 = cos(0.4), s1 = sin(0.4), c2 = cos(0.9), s2 = sin(0.9),
          c3 = cos(-0.5), s3 = sin(-0.5);
