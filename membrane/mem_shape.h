@@ -42,7 +42,9 @@ typedef struct {
   double incl;        /* inclination of the major axis e_a in the x-z plane,
                          atan2(e_a.z, e_a.x) folded into (-pi/2, pi/2]: the
                          angle from the flow direction towards the gradient
-                         direction (+pi/4 at small Ca in u = gd z x) */
+                         direction (+pi/4 at small Ca in u = gd z x);
+                         arbitrary if a == b (discocyte at rest): use
+                         incl_xz or the disc normal, column 2 of rot */
   double taylor_xz;   /* (L - B)/(L + B) from the x-z block of S */
   double incl_xz;     /* inclination of L in the x-z plane, (-pi/2, pi/2] */
 } mem_shape_t;
