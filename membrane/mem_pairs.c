@@ -54,7 +54,7 @@ struct mem_pairs_s {
   double *tbuf;             /* per-thread stresslet buffers (OpenMP path) */
   size_t tcap;              /* capacity of tbuf in doubles */
   mem_pairs_stats_t *tstat; /* 2 per thread: pairs and guard (OpenMP path) */
-  int *layers;       /* nz: z layers in phase order */
+  int *layers;              /* nz: z layers in phase order */
   int tstat_cap;            /* threads tstat has room for */
 };
 
@@ -428,8 +428,8 @@ static void pair_layer(const mem_pairs_t *p, int iz, double *f, double *s,
             double rz = min_image(za - sz[b], Lz, pz);
             double r2 = rx * rx + ry * ry + rz * rz;
             if (r2 >= rc2) continue;
-            apply_pair(par, sidx[a], sidx[b], ka, scap[b], rx, ry, rz, r2, f,
-                       s, st, bad);
+            apply_pair(par, sidx[a], sidx[b], ka, scap[b], rx, ry, rz, r2, f, s,
+                       st, bad);
           }
         }
       }
@@ -459,8 +459,8 @@ static int phase_layers(int ph, int nz, int pz, int *out) {
 
 /* The pair loop: serial, or OpenMP over the layers of each phase with a
  * stresslet buffer per thread (capsules span many layers). */
-static rc_status pairs_loop(mem_pairs_t *p, int ncell, double *f,
-                            double *s_int, int nthr, mem_pairs_stats_t *st,
+static rc_status pairs_loop(mem_pairs_t *p, int ncell, double *f, double *s_int,
+                            int nthr, mem_pairs_stats_t *st,
                             mem_pairs_stats_t *bad) {
   const int nz = p->ng[2], pz = p->par.periodic[2];
   if (p->layers == NULL) {

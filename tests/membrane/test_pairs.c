@@ -439,8 +439,8 @@ static void test_no_steady_allocation(void) {
     }
     size_t after = heap_in_use();
     CHECK(after == before,
-          "nthreads %d: steady-state calls allocate (%zu -> %zu bytes)",
-          thr[t], before, after);
+          "nthreads %d: steady-state calls allocate (%zu -> %zu bytes)", thr[t],
+          before, after);
     free(f);
     free(s);
     mem_pairs_free(h);
