@@ -1,0 +1,145 @@
+/* Bending (eq_bending_energy), discretised on the dihedral angles of the
+ * edges with cotangent weights from the reference mesh:
+ *
+ *   E_B = 2 kB sum_e w_e [1 - cos(theta_e - theta0_e)],
+ *   w_e = 1 / (cot alpha0_e + cot beta0_e),
+ *
+ * theta_e the signed angle between the outward normals of the two faces of
+ * edge e (> 0 where the surface is convex), theta0_e its reference value
+ * (spontaneous curvature from the reference shape, as in the paper), and
+ * alpha0, beta0 the reference angles opposite e.
+ *
+ * Why this form.  For small angles 2[1 - cos u] = u^2, so E_B is the
+ * dihedral energy of Krueger/HemeLB (physics.md §2.2) with a per-edge
+ * constant.  On a smooth surface theta_e = |S d_e| with S the shape operator
+ * and d_e the vector joining the circumcentres of the two faces,
+ * |d_e| = (l_e/2)(cot alpha + cot beta); hence w_e theta_e^2 = A_e |S n_e|^2
+ * with A_e the edge's share of the area, and summing over the three edge
+ * directions gives kB/2 int (c1^2 + c2^2) dA = kB/2 int (c1 + c2)^2 dA
+ * - kB int K dA: Helfrich with bending rigidity kB (H = c1 + c2 in
+ * eq_bending_energy) less the topological constant 4 pi kB of a closed
+ * genus-0 surface, which exerts no force.  On a sphere E_B -> 4 pi kB
+ * (theta0 = 0) on any mesh, O(h^2), which the tests check; the unweighted
+ * sum would carry the mesh's irregularity (about 1 % at n = 9).  For
+ * equilateral triangles w_e = sqrt(3)/2, i.e. E_B = (sqrt(3)/2) kB sum
+ * theta^2: HemeLB's sqrt(3) kB' sum theta^2 has kB' = kB/2.
+ * 1 - cos avoids atan2: cos(theta - theta0) = cos theta cos theta0
+ * + sin theta sin theta0 from normal products alone. */
+#include <math.h>
+
+#include "mem_forces.h"
+#include "mem_impl.h"
+
+rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
+                             const double *restrict x, double *restrict f,
+                             double *energy) {
+  const double kb = k->kappa_b;
+  if (kb == 0) {
+    if (energy) *energy = 0;
+    return RC_OK;
+  }
+  const int *restrict edge = m->edge;
+  const mem_edge_ref_t *restrict ref = m->eref;
+  double etot = 0;
+  for (int e0 = 0; e0 < m->ne; e0 += MEM_BLOCK) {
+    const int nb = m->ne - e0 < MEM_BLOCK ? m->ne - e0 : MEM_BLOCK;
+    double ed[3][MEM_BLOCK], ta[3][MEM_BLOCK], tb[3][MEM_BLOCK];
+    double ua[3][MEM_BLOCK], ub[3][MEM_BLOCK], u1[3][MEM_BLOCK],
+        u2[3][MEM_BLOCK], health[MEM_BLOCK], rc[MEM_BLOCK], rs[MEM_BLOCK],
+        rw[MEM_BLOCK], on[MEM_BLOCK];
+    /* A short last block repeats its last edge with weight 0, so that the
+     * SIMD loop always has MEM_BLOCK lanes. */
+    for (int j = 0; j < MEM_BLOCK; j++) {
+      const int q = e0 + (j < nb ? j : nb - 1);
+      const int *v = edge + 4 * q;
+      const double *x1 = x + 3 * v[0], *x2 = x + 3 * v[1], *xa = x + 3 * v[2],
+                   *xb = x + 3 * v[3];
+      for (int d = 0; d < 3; d++) {
+        ed[d][j] = x2[d] - x1[d];
+        ta[d][j] = xa[d] - x1[d];
+        tb[d][j] = xb[d] - x2[d];
+      }
+      rc[j] = ref[q].cos0;
+      rs[j] = ref[q].sin0;
+      rw[j] = ref[q].w;
+      on[j] = j < nb;
+    }
+    double eb = 0;
+#pragma omp simd reduction(+ : eb)
+    for (int j = 0; j < MEM_BLOCK; j++) {
+      /* Plain scalars, so that the loop vectorises across edges. */
+      const double ex = ed[0][j], ey = ed[1][j], ez = ed[2][j];
+      const double ax = ta[0][j], ay = ta[1][j], az = ta[2][j];
+      const double bx = tb[0][j], by = tb[1][j], bz = tb[2][j];
+      /* N_a = e x t_a (2 A_a n_a), N_b = t_b x e (2 A_b n_b). */
+      const double nax = ey * az - ez * ay, nay = ez * ax - ex * az,
+                   naz = ex * ay - ey * ax;
+      const double nbx = by * ez - bz * ey, nby = bz * ex - bx * ez,
+                   nbz = bx * ey - by * ex;
+      const double na2 = nax * nax + nay * nay + naz * naz;
+      const double nb2 = nbx * nbx + nby * nby + nbz * nbz;
+      const double le2 = ex * ex + ey * ey + ez * ez;
+      /* One division and two roots for all the reciprocals. */
+      const double w = sqrt(na2 * nb2), le = sqrt(le2);
+      const double dd = w * le * na2 * nb2;
+      health[j] = dd;
+      const double rd = 1.0 / dd;
+      const double inv_w = rd * le * na2 * nb2; /* 1/(|N_a| |N_b|) */
+      const double inv_le = rd * w * na2 * nb2; /* 1/|e| */
+      const double inv_na2 = rd * w * le * nb2, inv_nb2 = rd * w * le * na2;
+      /* cos theta = n_a.n_b, sin theta = (n_a x n_b).e/|e|. */
+      const double cx = nay * nbz - naz * nby, cy = naz * nbx - nax * nbz,
+                   cz = nax * nby - nay * nbx;
+      const double cth = (nax * nbx + nay * nby + naz * nbz) * inv_w;
+      const double sth = (cx * ex + cy * ey + cz * ez) * inv_w * inv_le;
+      const double kw = 2.0 * kb * rw[j] * on[j];
+      eb += kw * (1.0 - (cth * rc[j] + sth * rs[j]));
+      /* dE/dtheta = 2 kB w sin(theta - theta0); f = -dE/dtheta dtheta/dx
+       * with dtheta/dx_a = -|e| n_a/(2A_a), dtheta/dx_b = -|e| n_b/(2A_b),
+       * dtheta/dx_2 = -(p_a ... ) and dtheta/dx_1 the rest (sum zero). */
+      const double g = -kw * (sth * rc[j] - cth * rs[j]);
+      const double ga = -g * le * inv_na2, gb = -g * le * inv_nb2;
+      const double il2 = inv_le * inv_le;
+      const double pa1 = (ax * ex + ay * ey + az * ez) * il2;
+      const double pb1 = (bx * ex + by * ey + bz * ez) * il2 + 1.0;
+      const double uax = ga * nax, uay = ga * nay, uaz = ga * naz;
+      const double ubx = gb * nbx, uby = gb * nby, ubz = gb * nbz;
+      ua[0][j] = uax;
+      ua[1][j] = uay;
+      ua[2][j] = uaz;
+      ub[0][j] = ubx;
+      ub[1][j] = uby;
+      ub[2][j] = ubz;
+      const double u2x = -pa1 * uax - pb1 * ubx, u2y = -pa1 * uay - pb1 * uby,
+                   u2z = -pa1 * uaz - pb1 * ubz;
+      u2[0][j] = u2x;
+      u2[1][j] = u2y;
+      u2[2][j] = u2z;
+      u1[0][j] = -uax - ubx - u2x;
+      u1[1][j] = -uay - uby - u2y;
+      u1[2][j] = -uaz - ubz - u2z;
+    }
+    for (int j = 0; j < nb; j++)
+      if (!(health[j] > 0)) {
+        const int *v = edge + 4 * (e0 + j);
+        return rc_error(RC_EUNSTABLE, "cell %d: bending: a triangle next to "
+                        "edge %d (nodes %d-%d) has collapsed to zero area",
+                        m->cell_id, e0 + j, v[0], v[1]);
+      }
+    etot += eb;
+    if (!f) continue;
+    for (int j = 0; j < nb; j++) {
+      const int *v = edge + 4 * (e0 + j);
+      double *f1 = f + 3 * v[0], *f2 = f + 3 * v[1], *fa = f + 3 * v[2],
+             *fb = f + 3 * v[3];
+      for (int d = 0; d < 3; d++) {
+        f1[d] += u1[d][j];
+        f2[d] += u2[d][j];
+        fa[d] += ua[d][j];
+        fb[d] += ub[d][j];
+      }
+    }
+  }
+  if (energy) *energy = etot;
+  return RC_OK;
+}
