@@ -137,7 +137,11 @@ static int solve_one(drv_t *dv, gsl_multifit_nlinear_workspace *w,
                                      &info, w);
   gsl_vector_free(u0);
   /* ENOPROG: the trust region cannot lower the cost any more, which at a
-   * well-determined minimum is the usual end in double precision. */
+   * well-determined minimum is the usual end in double precision.  The
+   * driver reports the same on its first iteration as EMAXITER with
+   * info = ENOPROG: the start was already the minimum (linear parameters
+   * solved exactly by the caller). */
+  if (st == GSL_EMAXITER && info == GSL_ENOPROG) st = GSL_ENOPROG;
   if (st && st != GSL_ENOPROG) return st;
   set_theta(dv, gsl_multifit_nlinear_position(w));
   gsl_vector *r = gsl_multifit_nlinear_residual(w);
