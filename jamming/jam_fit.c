@@ -21,7 +21,7 @@ jam_fit_opts jam_fit_opts_default(void) {
       .units = JAM_UNITS_REDUCED,
       .radius = NAN,
       .kappa_s = NAN,
-      .degree = 3,
+      .degree = 4,
   };
   return o;
 }
