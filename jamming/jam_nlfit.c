@@ -35,10 +35,6 @@ static double logistic(double u) {
 /* theta(u) and dtheta/du for one mapped parameter. */
 static void map_fwd(const jam_nlpar *q, double u, double *t, double *d) {
   switch (q->map) {
-    case JAM_MAP_LOWER:
-      *d = exp(u);
-      *t = q->lo + *d;
-      break;
     case JAM_MAP_UPPER:
       *d = -exp(u);
       *t = q->hi + *d;
@@ -58,10 +54,6 @@ static void map_fwd(const jam_nlpar *q, double u, double *t, double *d) {
 /* u(theta), with a start on or beyond a bound pulled just inside. */
 static double map_inv(const jam_nlpar *q, double t) {
   switch (q->map) {
-    case JAM_MAP_LOWER: {
-      double e = t - q->lo;
-      return log(e > 0 ? e : 1e-12 * (fabs(q->lo) + 1.0));
-    }
     case JAM_MAP_UPPER: {
       double e = q->hi - t;
       return log(e > 0 ? e : 1e-12 * (fabs(q->hi) + 1.0));
@@ -180,7 +172,8 @@ static rc_status covariance(drv_t *dv, const double *theta, double *var) {
     if (!(var[j] > 0) || !isfinite(var[j]))
       rs = rc_error(RC_ESOLVER,
                     "%s: parameter '%s' is not determined by the data "
-                    "(singular Jacobian); fix it or add data",
+                    "(singular Jacobian: the rows cannot tell it apart from "
+                    "the other parameters; add rows or fix a parameter)",
                     pb->what, pb->par[dv->idx[j]].name);
   }
   if (st && !rs)

@@ -14,7 +14,6 @@ enum { JAM_NL_MAXP = 32 };
  * unconstrained variable u (ecosystem.md 2.1): */
 typedef enum {
   JAM_MAP_FREE = 0, /* theta = u */
-  JAM_MAP_LOWER,    /* theta = lo + e^u        (theta > lo) */
   JAM_MAP_UPPER,    /* theta = hi - e^u        (theta < hi) */
   JAM_MAP_INTERVAL  /* theta = lo + (hi - lo)/(1 + e^-u) */
 } jam_map;

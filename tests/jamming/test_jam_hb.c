@@ -120,5 +120,16 @@ int main(void) {
   CHECK(jam_fit_hb(&d, &o, &f) == RC_EINPUT &&
             strstr(rc_last_error(), "row 3: ca = -1 must be > 0"),
         "negative Ca: %s", rc_last_error());
+  /* Two distinct Ca for three parameters: the Jacobian is singular and the
+   * failure is a message, not an abort or a meaningless error bar. */
+  for (int i = 0; i < N; i++) {
+    ca[i] = i % 2 ? 0.1 : 0.01;
+    sig[i] = T_SY + T_K * pow(ca[i], T_P) * (1 + 0.01 * (i % 3));
+  }
+  o = jam_fit_opts_default();
+  rc_status st = jam_fit_hb(&d, &o, &f);
+  printf("  singular: %s\n", rc_last_error());
+  CHECK(st == RC_ESOLVER && strstr(rc_last_error(), "synthetic: hb fit:"),
+        "singular: status %d, %s", st, rc_last_error());
   RC_TEST_END();
 }
