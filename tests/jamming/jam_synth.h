@@ -5,7 +5,9 @@
  *     of the truth;
  *   - coverage: over 50 seeds, the 2-sigma interval covers the truth in at
  *     least 80 % of them (nominal 95 % for Gaussian errors, so 80 % leaves
- *     room for the non-linearity of small samples, not for wrong errors). */
+ *     room for the non-linearity of small samples, not for wrong errors),
+ *     and the rms of the pulls (value - truth)/err lies in [0.6, 1.5], so
+ *     inflated errors cannot buy the coverage. */
 #ifndef JAM_SYNTH_H
 #define JAM_SYNTH_H
 
@@ -62,6 +64,9 @@ static void check_coverage(const char *what, synth_fit_fn fn, void *ctx,
            what, names[k], cover[k], nseeds, 100 * frac,
            ok ? sqrt(pull2[k] / ok) : 0.0);
     CHECK(frac >= 0.8, "%s: %s coverage %.2f < 0.80", what, names[k], frac);
+    double rp = ok ? sqrt(pull2[k] / ok) : 0.0;
+    CHECK(rp >= 0.6 && rp <= 1.5, "%s: %s rms pull %.2f outside [0.6, 1.5]",
+          what, names[k], rp);
   }
 }
 
