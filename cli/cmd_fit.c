@@ -392,7 +392,12 @@ static rc_status run_fit(const args_t *a) {
   RC_TRY(rc_csv_read(a->data, &csv));
   int cx = rc_csv_col(csv, xn), cy = rc_csv_col(csv, yn);
   int ca = an ? rc_csv_col(csv, an) : -1, ce = en ? rc_csv_col(csv, en) : -1;
-  const char *missing = cx < 0 ? xn : cy < 0 ? yn : (an && ca < 0) ? an : NULL;
+  /* The default error column is optional; one named by --columns is not. */
+  const char *missing = cx < 0                    ? xn
+                        : cy < 0                  ? yn
+                        : (an && ca < 0)          ? an
+                        : (a->columns_s && en && ce < 0) ? en
+                                                  : NULL;
   if (missing) {
     rc_status st = rc_error(RC_EINPUT,
                             "%s: missing column '%s' (fit %s reads %s; "

@@ -217,6 +217,12 @@ int main(void) {
   expect_fail("fit hb", "no data file");
   expect_fail("fit flow hb.csv", "unknown kind 'flow'");
   expect_fail("fit collapse hb.csv", "missing column 'phi'");
+  expect_fail("fit hb hb.csv --columns ca,sigma,err", "missing column 'err'");
+  expect_fail("fit hb hb.csv --columns ca", "--columns: 'ca' must be");
+  CHECK(run("fit hb hb.csv --columns ca,sigma --weights none") == 0, "%s",
+        errtxt);
+  CHECK(strstr(outtxt, "\"weighting\":\t\"none\""), "weights none: %.300s",
+        outtxt);
   expect_fail("fit powerlaw eta.csv --window 5:10", "rows inside the window");
 
   /* Help: every option and the formats. */
