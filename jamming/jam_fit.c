@@ -47,12 +47,46 @@ static const char *nm(const char *s, const char *dflt) {
   return s ? s : dflt;
 }
 
+/* What is wrong with row i, or NULL; *col and *v name the culprit. */
+static const char *row_problem(const jam_data *d, int i, int need,
+                               jam_weighting w, const char **col, double *v) {
+  const char *xn = nm(d->xname, "x"), *yn = nm(d->yname, "y"),
+             *en = nm(d->errname, "err"), *an = nm(d->auxname, "aux");
+  static const char *const nonfinite = "is not finite";
+  static const char *const nolog = "must be > 0 (its logarithm is used)";
+  struct {
+    int bad;
+    const char *col;
+    double v;
+    const char *why;
+  } t[] = {
+      {!isfinite(d->x[i]), xn, d->x[i], nonfinite},
+      {!isfinite(d->y[i]), yn, d->y[i], nonfinite},
+      {d->err && !isfinite(d->err[i]), en, d->err ? d->err[i] : 0, nonfinite},
+      {d->aux && !isfinite(d->aux[i]), an, d->aux ? d->aux[i] : 0, nonfinite},
+      {(need & JAM_NEED_XPOS) && !(d->x[i] > 0), xn, d->x[i], nolog},
+      {(need & JAM_NEED_YPOS) && !(d->y[i] > 0), yn, d->y[i], nolog},
+      {w == JAM_WEIGHT_SIGMA && !(d->err[i] > 0), en,
+       d->err ? d->err[i] : 0, "must be > 0 (it weights the residual)"},
+      {w == JAM_WEIGHT_RELATIVE && d->y[i] == 0, yn, d->y[i],
+       "is 0, which relative weighting cannot use (give an error column or "
+       "--weights none)"},
+  };
+  for (size_t k = 0; k < sizeof t / sizeof t[0]; k++)
+    if (t[k].bad) {
+      *col = t[k].col;
+      *v = t[k].v;
+      return t[k].why;
+    }
+  return NULL;
+}
+
 rc_status jam_select(const jam_data *d, const jam_fit_opts *o, int need,
                      int min_rows, const char *kind, jam_sel *sel,
                      jam_fit *res) {
   char at[1200];
-  const char *xn = nm(d->xname, "x"), *yn = nm(d->yname, "y"),
-             *en = nm(d->errname, "err"), *an = nm(d->auxname, "aux");
+  const char *xn = nm(d->xname, "x"), *en = nm(d->errname, "err"),
+             *an = nm(d->auxname, "aux");
   memset(sel, 0, sizeof *sel);
   if (!d->x || !d->y || d->n < 0)
     return rc_error(RC_EINTERNAL, "%s fit: data without x or y", kind);
@@ -79,24 +113,9 @@ rc_status jam_select(const jam_data *d, const jam_fit_opts *o, int need,
   res->n_excluded = 0;
   for (int i = 0; i < d->n; i++) {
     double x = d->x[i], y = d->y[i];
-    const char *bad = NULL, *col = NULL;
+    const char *col = NULL;
     double v = 0;
-    if (!isfinite(x)) bad = "is not finite", col = xn, v = x;
-    else if (!isfinite(y)) bad = "is not finite", col = yn, v = y;
-    else if (d->err && !isfinite(d->err[i]))
-      bad = "is not finite", col = en, v = d->err[i];
-    else if (d->aux && !isfinite(d->aux[i]))
-      bad = "is not finite", col = an, v = d->aux[i];
-    else if ((need & JAM_NEED_XPOS) && !(x > 0))
-      bad = "must be > 0 (its logarithm is used)", col = xn, v = x;
-    else if ((need & JAM_NEED_YPOS) && !(y > 0))
-      bad = "must be > 0 (its logarithm is used)", col = yn, v = y;
-    else if (w == JAM_WEIGHT_SIGMA && !(d->err[i] > 0))
-      bad = "must be > 0 (it weights the residual)", col = en, v = d->err[i];
-    else if (w == JAM_WEIGHT_RELATIVE && y == 0)
-      bad = "is 0, which relative weighting cannot use (give an error "
-            "column or --weights none)",
-      col = yn, v = y;
+    const char *bad = row_problem(d, i, need, w, &col, &v);
     if (bad) {
       rc_status st = rc_error(RC_EINPUT, "%s: %s = %g %s",
                               jam_loc(d, i, at, sizeof at), col, v, bad);
