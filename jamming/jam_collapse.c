@@ -271,7 +271,15 @@ rc_status jam_fit_collapse(const jam_data *d, const jam_fit_opts *o,
     out->starts = nstarts;
     double b = bsol.theta[K_BETA], D = bsol.theta[K_DELTA];
     jam_fit_extra(out, "collapse_rms", sqrt(bsol.chi2 / bsol.dof));
-    jam_fit_extra(out, "p_critical", D / (b + D));
+    /* p = Delta/(beta+Delta) and its error by the delta method with the
+     * full covariance (beta and Delta are strongly correlated). */
+    size_t P = (size_t)np;
+    double z = b + D, gb = -D / (z * z), gd = b / (z * z);
+    double vp = gb * gb * bsol.cov[K_BETA * P + K_BETA] +
+                2 * gb * gd * bsol.cov[K_BETA * P + K_DELTA] +
+                gd * gd * bsol.cov[K_DELTA * P + K_DELTA];
+    jam_fit_extra(out, "p_critical", D / z);
+    jam_fit_extra(out, "p_critical_err", vp > 0 ? sqrt(vp) : 0.0);
     jam_fit_extra(out, "n_below", nb_best);
     jam_fit_extra(out, "n_above", c.p.n - nb_best);
     jam_fit_extra(out, "degree", K);

@@ -147,8 +147,9 @@ static int solve_one(drv_t *dv, gsl_multifit_nlinear_workspace *w,
   return GSL_SUCCESS;
 }
 
-/* Covariance (J^T J)^-1 in the physical free parameters at theta. */
-static rc_status covariance(drv_t *dv, const double *theta, double *var) {
+/* Covariance (J^T J)^-1 in the physical free parameters at theta, into
+ * cov (nfree x nfree, row-major). */
+static rc_status covariance(drv_t *dv, const double *theta, double *cov) {
   const jam_nlproblem *pb = dv->pb;
   size_t n = pb->n, p = pb->p, m = (size_t)dv->nfree;
   if (pb->eval(theta, dv->f, dv->J, pb->ctx))
@@ -167,9 +168,11 @@ static rc_status covariance(drv_t *dv, const double *theta, double *var) {
    * variance, which is reported below instead of a meaningless number. */
   int st = gsl_multifit_nlinear_covar(J, 1e-13, C);
   rc_status rs = RC_OK;
+  for (size_t j = 0; j < m && !st; j++)
+    for (size_t l = 0; l < m; l++) cov[j * m + l] = gsl_matrix_get(C, j, l);
   for (size_t j = 0; j < m && !st && !rs; j++) {
-    var[j] = gsl_matrix_get(C, j, j);
-    if (!(var[j] > 0) || !isfinite(var[j]))
+    double var = cov[j * m + j];
+    if (!(var > 0) || !isfinite(var))
       rs = rc_error(RC_ESOLVER,
                     "%s: parameter '%s' is not determined by the data "
                     "(singular Jacobian: the rows cannot tell it apart from "
@@ -248,14 +251,20 @@ rc_status jam_nlfit_run(const jam_nlproblem *pb, int nstarts,
                   "points (%s)", pb->what, nstarts,
                   gsl_strerror(last_err));
   } else {
-    double var[JAM_NL_MAXP];
+    double cov[JAM_NL_MAXP * JAM_NL_MAXP];
+    size_t m = (size_t)dv.nfree, p = pb->p;
     out->dof = (int)pb->n - dv.nfree;
-    rs = covariance(&dv, out->theta, var);
+    rs = covariance(&dv, out->theta, cov);
     if (!rs) {
       double scale = out->chi2 / out->dof;
-      for (size_t k = 0; k < pb->p; k++) out->err[k] = 0.0;
-      for (int j = 0; j < dv.nfree; j++)
-        out->err[dv.idx[j]] = sqrt(var[j] * scale);
+      for (size_t k = 0; k < p; k++) out->err[k] = 0.0;
+      for (size_t k = 0; k < p * p; k++) out->cov[k] = 0.0;
+      for (size_t j = 0; j < m; j++)
+        for (size_t l = 0; l < m; l++)
+          out->cov[(size_t)dv.idx[j] * p + (size_t)dv.idx[l]] =
+              cov[j * m + l] * scale;
+      for (size_t j = 0; j < m; j++)
+        out->err[dv.idx[j]] = sqrt(cov[j * m + j] * scale);
     }
   }
   free(dv.f);

@@ -42,6 +42,10 @@ typedef struct {
 
 typedef struct {
   double theta[JAM_NL_MAXP], err[JAM_NL_MAXP];
+  /* scaled covariance cov[k*p + l] in the physical parameters (p = the
+   * problem's p; rows and columns of fixed parameters are 0), for errors of
+   * derived quantities */
+  double cov[JAM_NL_MAXP * JAM_NL_MAXP];
   double chi2;
   int dof, niter, best_start;
   const char *stop;

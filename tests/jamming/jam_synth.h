@@ -11,6 +11,9 @@
 #ifndef JAM_SYNTH_H
 #define JAM_SYNTH_H
 
+#include <stdio.h>
+#include <string.h>
+
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -22,20 +25,42 @@
 typedef rc_status (*synth_fit_fn)(unsigned long seed, void *ctx,
                                   jam_fit *res);
 
+/* Value and error of a parameter, or of a derived number reported as the
+ * extras NAME and NAME_err (e.g. the collapse's p_critical). */
+static int lookup(const jam_fit *f, const char *name, double *v, double *e) {
+  int j = jam_fit_param(f, name);
+  if (j >= 0) {
+    *v = f->value[j];
+    *e = f->err[j];
+    return 1;
+  }
+  char en[64];
+  snprintf(en, sizeof en, "%s_err", name);
+  int jv = -1, je = -1;
+  for (int k = 0; k < f->nextra; k++) {
+    if (!strcmp(f->extra_name[k], name)) jv = k;
+    if (!strcmp(f->extra_name[k], en)) je = k;
+  }
+  if (jv < 0 || je < 0) return 0;
+  *v = f->extra[jv];
+  *e = f->extra[je];
+  return 1;
+}
+
 static void check_recovery(const char *what, const jam_fit *f,
                            const char *const *names, const double *truth,
                            int np) {
   for (int k = 0; k < np; k++) {
-    int j = jam_fit_param(f, names[k]);
-    CHECK(j >= 0, "%s: no parameter %s", what, names[k]);
-    if (j < 0) continue;
-    double dev = fabs(f->value[j] - truth[k]);
+    double v, e;
+    int found = lookup(f, names[k], &v, &e);
+    CHECK(found, "%s: no parameter %s", what, names[k]);
+    if (!found) continue;
+    double dev = fabs(v - truth[k]);
     printf("  %s %-8s = %.6g +- %.3g (truth %.6g, %.2f sigma)\n", what,
-           names[k], f->value[j], f->err[j], truth[k],
-           f->err[j] > 0 ? dev / f->err[j] : 0.0);
-    CHECK(f->err[j] > 0 && dev <= 2.0 * f->err[j],
-          "%s: %s = %g +- %g is not within 2 sigma of %g", what, names[k],
-          f->value[j], f->err[j], truth[k]);
+           names[k], v, e, truth[k], e > 0 ? dev / e : 0.0);
+    CHECK(e > 0 && dev <= 2.0 * e,
+          "%s: %s = %g +- %g is not within 2 sigma of %g", what, names[k], v,
+          e, truth[k]);
   }
 }
 
@@ -51,9 +76,9 @@ static void check_coverage(const char *what, synth_fit_fn fn, void *ctx,
     if (st) continue;
     ok++;
     for (int k = 0; k < np; k++) {
-      int j = jam_fit_param(&f, names[k]);
-      if (j < 0) continue;
-      double z = (f.value[j] - truth[k]) / f.err[j];
+      double v, e;
+      if (!lookup(&f, names[k], &v, &e)) continue;
+      double z = (v - truth[k]) / e;
       cover[k] += fabs(z) <= 2.0;
       pull2[k] += z * z;
     }

@@ -69,8 +69,10 @@ static rc_status fit_fixed(unsigned long seed, void *ctx, jam_fit *f) {
 
 int main(void) {
   gsl_set_error_handler_off();
-  static const char *const names[] = {"phi_c", "beta", "Delta"};
-  const double truth[] = {T_PC, T_D * (1 - T_P) / T_P, T_D};
+  /* p_critical = Delta/(beta+Delta), its error by the delta method with
+   * the full covariance, is checked like a parameter. */
+  static const char *const names[] = {"phi_c", "beta", "Delta", "p_critical"};
+  const double truth[] = {T_PC, T_D * (1 - T_P) / T_P, T_D, T_P};
   jam_fit f;
   jam_data d = data();
   jam_fit_opts o = jam_fit_opts_default();
@@ -85,7 +87,7 @@ int main(void) {
 
   /* The smooth ansatz with noise. */
   CHECK(fit_free(1, NULL, &f) == RC_OK, "%s", rc_last_error());
-  check_recovery("collapse", &f, names, truth, 3);
+  check_recovery("collapse", &f, names, truth, 4);
   int jr = -1, jb = -1, jp = -1;
   for (int k = 0; k < f.nextra; k++) {
     if (!strcmp(f.extra_name[k], "collapse_rms")) jr = k;
@@ -104,7 +106,7 @@ int main(void) {
   CHECK(g.fixed[0] && g.value[0] == T_PC && g.err[0] == 0 &&
             g.value[1] != f.value[1],
         "fixed phi_c held");
-  check_coverage("collapse free", fit_free, NULL, names, truth, 3, 50);
+  check_coverage("collapse free", fit_free, NULL, names, truth, 4, 50);
   check_coverage("collapse fixed", fit_fixed, NULL, names + 1, truth + 1, 2,
                  50);
 
