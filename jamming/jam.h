@@ -65,6 +65,8 @@ jam_fit_opts jam_fit_opts_default(void);
 
 enum { JAM_MAX_PARAMS = 4, JAM_MAX_EXTRA = 8 };
 
+/* Strings point to static text or to the jam_data's names, so a result is
+ * valid as long as the data it came from. */
 typedef struct {
   const char *kind;  /* "hb", "yield", ... */
   const char *model; /* the formula, for humans */
@@ -137,7 +139,9 @@ rc_status jam_fit_powerlaw(const jam_data *d, const jam_fit_opts *o,
 
 /* Olsson-Teitel collapse (physics.md 4g): x = Ca, y = sigma, aux = phi.
  * Fits ln(sigma/|dphi|^Delta) = g_pm(ln(Ca/|dphi|^(beta+Delta))) with one
- * polynomial master curve per branch.  Parameters phi_c, beta, Delta. */
+ * polynomial master curve per branch.  Parameters phi_c, beta, Delta;
+ * extras collapse_rms, p_critical (= Delta/(beta+Delta)), p_critical_err,
+ * n_below, n_above, degree, phi_gap_lo, phi_gap_hi. */
 rc_status jam_fit_collapse(const jam_data *d, const jam_fit_opts *o,
                            jam_fit *out);
 
