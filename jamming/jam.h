@@ -99,10 +99,12 @@ int jam_fit_param(const jam_fit *f, const char *name);
 typedef struct jam_etable_s jam_etable;
 
 /* CSV with header delta_r,dE and comment lines "# radius = R" and
- * "# kappa_s = K" (either may be absent: then NAN). */
+ * "# kappa_s = K" (either may be absent: then NAN; other comments are
+ * provenance).  Leading rows with delta_r <= 0 or dE <= 0 (no compression
+ * yet) are skipped and counted; after them both must be > 0 and delta_r
+ * strictly increasing. */
 rc_status jam_etable_read(const char *path, jam_etable **out);
-/* From arrays (delta_r strictly increasing, > 0; dE > 0; a leading
- * delta_r = 0, dE = 0 row is allowed and skipped). */
+/* From arrays, with the same rules. */
 rc_status jam_etable_create(int n, const double *delta_r, const double *dE,
                             double radius, double kappa_s, jam_etable **out);
 void jam_etable_free(jam_etable *t); /* NULL-safe */
@@ -111,6 +113,7 @@ rc_status jam_etable_eval(const jam_etable *t, double delta_r, double *dE,
                           double *slope);
 void jam_etable_range(const jam_etable *t, double *lo, double *hi);
 double jam_etable_radius(const jam_etable *t);
+int jam_etable_skipped(const jam_etable *t); /* leading rows skipped */
 double jam_etable_kappa_s(const jam_etable *t);
 const char *jam_etable_source(const jam_etable *t);
 

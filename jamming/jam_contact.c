@@ -177,6 +177,7 @@ rc_status jam_fit_contact(const jam_data *d, const jam_etable *t,
       jam_fit_extra(out, "dphi_exp", o->dphi_exp);
       jam_fit_extra(out, "delta_r_min", 1.0 - cbrt(sol.theta[C_PHIC] / pmin));
       jam_fit_extra(out, "delta_r_max", 1.0 - cbrt(sol.theta[C_PHIC] / pmax));
+      jam_fit_extra(out, "table_rows_skipped", jam_etable_skipped(t));
     }
   }
   jam_pts_free(&c.p);

@@ -20,6 +20,7 @@ struct jam_etable_s {
   gsl_spline *sp;
   double lo, hi; /* delta_r range */
   double radius, kappa_s;
+  int skipped; /* leading rows without compression or energy */
   char source[1024];
 };
 
@@ -52,13 +53,18 @@ static rc_status build(int n, const double *d, const double *e,
     at(where, sizeof where, src, line, i);
     if (!isfinite(d[i]) || !isfinite(e[i])) {
       st = rc_error(RC_EINPUT, "%s: delta_r and dE must be finite", where);
-    } else if (i == 0 && d[i] == 0 && e[i] == 0) {
-      continue; /* the unstressed reference: no logarithm, no information */
+    } else if (m == 0 && (!(d[i] > 0) || !(e[i] > 0))) {
+      /* Leading rows of the unstressed reference (0,0), or where the
+       * squeeze has not yet resolved a compression (the measured delta/r
+       * of a penalty wall can be <= 0 at the smallest nominal one): no
+       * logarithm, no information.  Counted, not hidden. */
+      t->skipped++;
+      continue;
     } else if (!(d[i] > 0) || !(e[i] > 0)) {
       st = rc_error(RC_EINPUT,
-                    "%s: delta_r = %g, dE = %g: both must be > 0 (only a "
-                    "first row 0,0 is allowed; the table is interpolated in "
-                    "log-log)",
+                    "%s: delta_r = %g, dE = %g: both must be > 0 (only "
+                    "leading rows may have no compression; the table is "
+                    "interpolated in log-log)",
                     where, d[i], e[i]);
     } else if (m > 0 && !(log(d[i]) > lx[m - 1])) {
       st = rc_error(RC_EINPUT,
@@ -187,5 +193,6 @@ void jam_etable_range(const jam_etable *t, double *lo, double *hi) {
   *hi = t->hi;
 }
 double jam_etable_radius(const jam_etable *t) { return t->radius; }
+int jam_etable_skipped(const jam_etable *t) { return t->skipped; }
 double jam_etable_kappa_s(const jam_etable *t) { return t->kappa_s; }
 const char *jam_etable_source(const jam_etable *t) { return t->source; }

@@ -102,6 +102,14 @@ static void table_tests(const char *dir) {
   CHECK(jam_etable_read(path, &t) == RC_EINPUT &&
             strstr(rc_last_error(), ":3: delta_r = 0.05 is not larger"),
         "unsorted: %s", rc_last_error());
+  /* Leading rows without compression (as a penalty wall can measure) are
+   * skipped and counted. */
+  write_file(path, "delta_r,dE\n0,0\n-1e-4,1e-9\n0.01,1e-6\n0.1,1\n"
+                   "0.15,2\n0.2,3\n");
+  CHECK(jam_etable_read(path, &t) == RC_OK && jam_etable_skipped(t) == 2,
+        "leading rows: %s", rc_last_error());
+  jam_etable_free(t);
+  t = NULL;
   write_file(path, "delta_r,dE\n0.1,1\n0.15,-2\n0.2,3\n");
   CHECK(jam_etable_read(path, &t) == RC_EINPUT &&
             strstr(rc_last_error(), ":3: delta_r = 0.15, dE = -2"),
