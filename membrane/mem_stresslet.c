@@ -180,6 +180,39 @@ rc_status mem_stress_derived(const double *t, mem_stress_derived_t *out) {
   return RC_OK;
 }
 
+rc_status mem_stress_add_cells(mem_stress_t *st, mem_mech_t m, int ncell,
+                               const int *off, const double *x, const double *f,
+                               const double *box, const int *periodic) {
+  if (!st) return rc_error(RC_EINPUT, "mem_stress_add_cells: NULL");
+  if ((int)m < 0 || m >= MEM_NMECH)
+    return rc_error(RC_EINPUT, "mem_stress_add_cells: mechanism %d unknown",
+                    (int)m);
+  if (ncell < 0 || (ncell > 0 && (!off || !x || !f)))
+    return rc_error(RC_EINPUT, "mem_stress_add_cells: bad arguments");
+  RC_TRY(check_box(box, periodic));
+  for (int k = 0; k < ncell; k++) {
+    int n = off[k + 1] - off[k];
+    moments_t mo;
+    RC_TRY(cell_moments(k, n, x + 3 * (size_t)off[k], f + 3 * (size_t)off[k],
+                        box, periodic, &mo));
+    double c[3] = {mo.dsum[0] / n, mo.dsum[1] / n, mo.dsum[2] / n};
+    add_about(&mo, c, st[k].s[m]);
+  }
+  return RC_OK;
+}
+
+rc_status mem_stress_add_tensors(mem_stress_t *st, mem_mech_t m, int ncell,
+                                 const double *t) {
+  if (!st || (ncell > 0 && !t) || ncell < 0)
+    return rc_error(RC_EINPUT, "mem_stress_add_tensors: bad arguments");
+  if ((int)m < 0 || m >= MEM_NMECH)
+    return rc_error(RC_EINPUT, "mem_stress_add_tensors: mechanism %d unknown",
+                    (int)m);
+  for (int k = 0; k < ncell; k++)
+    for (int q = 0; q < 9; q++) st[k].s[m][q] += t[9 * (size_t)k + q];
+  return RC_OK;
+}
+
 const char *mem_mech_name(mem_mech_t m) {
   static const char *names[MEM_NMECH] = {"shear", "bending", "area", "volume",
                                          "int"};

@@ -92,6 +92,16 @@ rc_status mem_stress_volume_average(mem_stress_t *st, double volume);
 rc_status mem_stress_total(const mem_stress_t *st, double *tot);
 /* sigma_xz, Pi, N1, N2 of a tensor t[9]. */
 rc_status mem_stress_derived(const double *t, mem_stress_derived_t *out);
+/* Per-cell accumulation for a suspension: st[k].s[m] += the stresslet of
+ * cell k for the force field f of mechanism m (centre = node mean), for
+ * k = 0 .. ncell-1; st holds ncell entries. */
+rc_status mem_stress_add_cells(mem_stress_t *st, mem_mech_t m, int ncell,
+                               const int *off, const double *x, const double *f,
+                               const double *box, const int *periodic);
+/* st[k].s[m] += t[9k .. 9k+8] for k = 0 .. ncell-1 (e.g. the interaction
+ * stresslets from mem_pairs_compute, m = MEM_MECH_INT). */
+rc_status mem_stress_add_tensors(mem_stress_t *st, mem_mech_t m, int ncell,
+                                 const double *t);
 /* Name of a mechanism ("shear", "bending", "area", "volume", "int"). */
 const char *mem_mech_name(mem_mech_t m);
 

@@ -253,6 +253,37 @@ static void test_accumulator(void) {
   CHECK(mem_stress_add_tensor(&b, MEM_NMECH, t) == RC_EINPUT, "bad mechanism");
 }
 
+/* The per-cell helpers put each mechanism in its slot and agree with
+ * mem_stresslet_cells. */
+static void test_per_cell_helpers(void) {
+  const int ncell = 3, npc = 10;
+  int off[4] = {0, npc, 2 * npc, 3 * npc};
+  double x[3 * 30], f[3 * 30], s[27] = {0}, tint[27];
+  for (int q = 0; q < 90; q++) {
+    x[q] = 10.0 * urand();
+    f[q] = urand() - 0.5;
+  }
+  for (int q = 0; q < 27; q++) tint[q] = q + 1.0;
+  mem_stress_t st[3];
+  for (int k = 0; k < ncell; k++) mem_stress_zero(&st[k]);
+  CHECK(mem_stress_add_cells(st, MEM_MECH_BENDING, ncell, off, x, f, NULL,
+                             NULL) == RC_OK,
+        "%s", rc_last_error());
+  CHECK(mem_stress_add_tensors(st, MEM_MECH_INT, ncell, tint) == RC_OK, "%s",
+        rc_last_error());
+  mem_stresslet_cells(ncell, off, x, f, NULL, NULL, s);
+  for (int k = 0; k < ncell; k++) {
+    CHECK(maxdiff(st[k].s[MEM_MECH_BENDING], s + 9 * k, 9) == 0.0,
+          "cell %d: bending slot = mem_stresslet_cells", k);
+    CHECK(maxdiff(st[k].s[MEM_MECH_INT], tint + 9 * k, 9) == 0.0,
+          "cell %d: interaction slot", k);
+    CHECK(maxabs(st[k].s[MEM_MECH_SHEAR], 9) == 0.0, "cell %d: other slots", k);
+  }
+  CHECK(mem_stress_add_cells(st, MEM_NMECH, ncell, off, x, f, NULL, NULL) ==
+            RC_EINPUT,
+        "bad mechanism");
+}
+
 static void test_bad_input(void) {
   double x[12] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
   double f[12] = {0};
@@ -279,6 +310,7 @@ int main(void) {
   test_periodic();
   test_tension_sign();
   test_accumulator();
+  test_per_cell_helpers();
   test_bad_input();
   RC_TEST_END();
 }
