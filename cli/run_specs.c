@@ -1,5 +1,6 @@
 /* Every key a scene may use: the fluid's, the membrane's, and the driver's
  * own [run] and [output]. */
+#include "lbm_cells.h"
 #include "lbm_scene.h"
 #include "mem_scene.h"
 #include "run.h"
@@ -20,6 +21,8 @@ static const rc_key_spec run_specs[] = {
      "lattice snapshots written to run.h5 (+ XDMF sidecar)"},
     {"output", "snapshot_every", RC_KEY_INT, "0", 0, 1e12, 0, NULL, "steps",
      "snapshot interval (0: only at the end)"},
+    {"output", "cells", RC_KEY_CHOICE, "final", 0, 0, 0, "none|final|all", "",
+     "cell meshes into run.h5 + cells.xmf: none, the final state, or at every snapshot"},
     {"output", "checkpoint_every", RC_KEY_INT, "0", 0, 1e12, 0, NULL, "steps",
      "checkpoint interval (0: none)"},
 };
@@ -27,6 +30,8 @@ static const rc_key_spec run_specs[] = {
 rc_status run_register_specs(rc_scene_t *s) {
   int n;
   const rc_key_spec *k = lbm_scene_specs(&n);
+  RC_TRY(rc_scene_add_specs(s, k, n));
+  k = lbm_cells_specs(&n);
   RC_TRY(rc_scene_add_specs(s, k, n));
   k = mem_scene_specs(&n);
   if (n > 0) RC_TRY(rc_scene_add_specs(s, k, n));

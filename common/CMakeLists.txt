@@ -1,5 +1,5 @@
 add_library(rc_common STATIC
-  rc_status.c rc_csv.c rc_stats.c rc_provenance.c rc_scene.c rc_output.c rc_h5.c rc_progress.c)
+  rc_status.c rc_csv.c rc_stats.c rc_series.c rc_provenance.c rc_scene.c rc_output.c rc_h5.c rc_progress.c)
 target_include_directories(rc_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                             ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rc_common PUBLIC PkgConfig::INIH PkgConfig::CJSON

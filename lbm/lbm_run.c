@@ -9,13 +9,14 @@
 
 #include "lbm.h"
 #include "lbm_scene.h"
-#include "lbm_series.h"
+#include "lbm_cells.h"
 #include "lbm_snapshot.h"
 #include "rc_clock.h"
 #include "rc_h5.h"
 #include "rc_output.h"
 #include "rc_progress.h"
 #include "rc_provenance.h"
+#include "rc_series.h"
 #include "rc_stats.h"
 
 typedef struct {
@@ -93,9 +94,9 @@ static void print_derived(const lbm_params_t *p, const derived_t *d, int threads
 }
 
 typedef struct {
-  int velocity, density;
+  int velocity, density, cells_all, cells_final;
   long snap_every, ckpt_every;
-  char dir[2048], h5[2100], xmf[2100], summary[2100], ckpt[2100];
+  char dir[2048], h5[2100], xmf[2100], cxmf[2100], summary[2100], ckpt[2100];
 } outputs_t;
 
 static rc_status outputs_setup(const rc_scene_t *s, const lbm_run_opts_t *o,
@@ -113,9 +114,17 @@ static rc_status outputs_setup(const rc_scene_t *s, const lbm_run_opts_t *o,
     RC_TRY(rc_scene_get_int(s, "output", "snapshot_every", &out->snap_every));
     RC_TRY(rc_scene_get_int(s, "output", "checkpoint_every", &out->ckpt_every));
   }
+  out->cells_final = 1;
+  if (rc_scene_has(s, "output", "cells")) {
+    const char *cs;
+    RC_TRY(rc_scene_get_string(s, "output", "cells", &cs));
+    out->cells_all = !strcmp(cs, "all");
+    out->cells_final = strcmp(cs, "none") != 0;
+  }
   RC_TRY(rc_mkdir_p(out->dir));
   RC_TRY(rc_path_join(out->h5, sizeof out->h5, out->dir, "run.h5"));
   RC_TRY(rc_path_join(out->xmf, sizeof out->xmf, out->dir, "run.xmf"));
+  RC_TRY(rc_path_join(out->cxmf, sizeof out->cxmf, out->dir, "cells.xmf"));
   RC_TRY(rc_path_join(out->summary, sizeof out->summary, out->dir, "summary.json"));
   RC_TRY(rc_path_join(out->ckpt, sizeof out->ckpt, out->dir, "checkpoint.h5"));
   return RC_OK;
@@ -140,17 +149,28 @@ static void add_avg(cJSON *o, const char *name, avg_t a) {
 
 static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
                                const lbm_run_opts_t *o, const lbm_t *lb,
-                               const derived_t *d, const series_t *ts,
+                               const derived_t *d, const rc_series_t *ts,
                                long first, double seconds, int threads,
-                               double mass_drift, double pois_err) {
+                               double mass_drift, double pois_err,
+                               const lbm_cells_t *cells) {
   const long n = ts->n - first;
+  double *top_s = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
+  double *bot_s = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
   double *mid = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
-  if (!mid) return rc_error(RC_ENOMEM, "out of memory");
-  for (long i = 0; i < n; i++) mid[i] = 0.5 * (ts->top[first + i] + ts->bot[first + i]);
+  if (!top_s || !bot_s || !mid) {
+    free(top_s);
+    free(bot_s);
+    free(mid);
+    return rc_error(RC_ENOMEM, "out of memory");
+  }
+  rc_series_column(ts, rc_series_col(ts, "sigma_xz_top"), first, top_s);
+  rc_series_column(ts, rc_series_col(ts, "sigma_xz_bottom"), first, bot_s);
+  for (long i = 0; i < n; i++) mid[i] = 0.5 * (top_s[i] + bot_s[i]);
   const int walls = lbm_params(lb)->walls;
-  avg_t wall = average(mid, n), top = average(ts->top + first, n),
-        bot = average(ts->bot + first, n);
+  avg_t wall = average(mid, n), top = average(top_s, n), bot = average(bot_s, n);
   free(mid);
+  free(top_s);
+  free(bot_s);
   if (!walls) wall.mean = wall.err = top.mean = top.err = bot.mean = bot.err = NAN;
   const double ref = d->eta0 * d->shear_rate;
   avg_t rel = {ref != 0 ? wall.mean / ref : NAN, ref != 0 ? wall.err / fabs(ref) : NAN};
@@ -187,19 +207,26 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   if (isfinite(pois_err))
     cJSON_AddStringToObject(units, "poiseuille_l2_error",
                             "relative L2 distance of the final mean profile from the parabola");
+  if (st == RC_OK && cells)
+    st = lbm_cells_summary(cells, ts, first, d->eta0, d->shear_rate, rel.mean, rel.err, root);
   if (st == RC_OK) st = rc_json_write_file(out->summary, root);
-  cJSON_Delete(root);
   if (st == RC_OK) {
     if (isfinite(pois_err)) printf("Poiseuille profile: relative L2 error %.4e\n", pois_err);
     if (isfinite(rel.mean))
       printf("eta_rel = %.6f +- %.2g  (wall stress %.6g, eta0 * shear rate %.6g)\n",
              rel.mean, rel.err, wall.mean, ref);
+    const cJSON *es = cJSON_GetObjectItem(root, "eta_rel_stresslet");
+    const cJSON *ee = cJSON_GetObjectItem(root, "eta_rel_stresslet_err");
+    if (cJSON_IsNumber(es) && cJSON_IsNumber(ee))
+      printf("eta_rel_stresslet = %.6f +- %.2g  (1 + particle stress / eta0 shear rate)\n",
+             es->valuedouble, ee->valuedouble);
     printf("%ld steps in %.2f s, %.1f MLUPS\n", d->steps_run, seconds,
            (double)d->steps_run * lbm_nodes(lb) / seconds / 1e6);
     printf("outputs: %s, %s%s%s\n", out->summary, out->h5,
            (out->velocity || out->density) ? ", " : "",
            (out->velocity || out->density) ? out->xmf : "");
   }
+  cJSON_Delete(root);
   return st;
 }
 
@@ -236,27 +263,30 @@ static double poiseuille_error(const lbm_t *lb, const double *prof) {
   return sqrt(num / den);
 }
 
-static rc_status write_h5_series(rc_h5_t *h, const series_t *ts, const lbm_t *lb,
+static rc_status write_h5_series(rc_h5_t *h, const rc_series_t *ts, const lbm_t *lb,
                                  const double *prof) {
-  const size_t n = (size_t)ts->n;
-  double *steps = malloc(sizeof(double) * (n ? n : 1));
-  if (!steps) return rc_error(RC_ENOMEM, "out of memory");
-  for (size_t i = 0; i < n; i++) steps[i] = (double)ts->step[i];
-  rc_status st = rc_h5_write_double(h, "/timeseries/step", 1, &n, steps, 0);
-  free(steps);
-  if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/strain", 1, &n, ts->strain, 0);
-  if (st == RC_OK && lbm_params(lb)->walls) {
-    st = rc_h5_write_double(h, "/timeseries/sigma_xz_top", 1, &n, ts->top, 0);
-    if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/sigma_xz_bottom", 1, &n, ts->bot, 0);
-  }
+  rc_status st = rc_series_write_h5(ts, h, "/timeseries");
+  (void)lb;
   if (st == RC_OK)
     st = rc_h5_attr_string(h, "/timeseries", "description",
                            "each sample averages the steps since the previous one; "
-                           "sigma_xz from momentum exchange on each wall (l.u.)");
+                           "sigma_xz from momentum exchange on each wall; sp_MECH_ab: "
+                           "particle stress -(1/V) sum f_a r_b per mechanism (l.u.)");
   /* final x-velocity profile across the gap */
   const size_t nz = (size_t)lbm_params(lb)->nz;
   if (st == RC_OK) st = rc_h5_write_double(h, "/profile/ux", 1, &nz, prof, 0);
   return st;
+}
+
+static rc_status add_snapshot(long **snaps, int *n, int *cap, long t) {
+  if (*n == *cap) {
+    *cap = *cap ? 2 * *cap : 16;
+    long *ns = realloc(*snaps, sizeof(long) * (size_t)*cap);
+    if (!ns) return rc_error(RC_ENOMEM, "out of memory");
+    *snaps = ns;
+  }
+  (*snaps)[(*n)++] = t;
+  return RC_OK;
 }
 
 rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
@@ -266,27 +296,49 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   outputs_t out;
   RC_TRY(lbm_params_from_scene(s, &p, &rate));
   RC_TRY(derive(s, &p, rate, &d));
-  RC_TRY(outputs_setup(s, o, &out));
+  lbm_cells_t *cells = NULL;
+  RC_TRY(lbm_cells_create(s, &p, rate, d.eta0, &cells));
+  p.force_field = cells != NULL;
+  rc_status st = outputs_setup(s, o, &out);
   lbm_t *lb = NULL;
-  RC_TRY(lbm_create(&p, &lb));
+  if (st == RC_OK) st = lbm_create(&p, &lb);
+  if (st != RC_OK) {
+    lbm_cells_free(cells);
+    return st;
+  }
   const int threads = omp_get_max_threads();
   print_derived(&p, &d, threads);
+  if (cells) lbm_cells_print(cells);
 
+  /* time-series columns: the walls', then the cells' */
+  const int nbase = 4, ncell_cols = cells ? lbm_cells_ncolumns(cells) : 0;
+  const char **names = malloc(sizeof(char *) * (size_t)(nbase + ncell_cols));
+  double *row = malloc(sizeof(double) * (size_t)(nbase + ncell_cols));
+  rc_series_t ts = {0};
+  if (!names || !row) st = rc_error(RC_ENOMEM, "out of memory");
+  if (st == RC_OK) {
+    names[0] = "step";
+    names[1] = "strain";
+    names[2] = "sigma_xz_top";
+    names[3] = "sigma_xz_bottom";
+    for (int i = 0; i < ncell_cols; i++) names[nbase + i] = lbm_cells_column(cells, i);
+    st = rc_series_init(&ts, nbase + ncell_cols, names);
+  }
   rc_h5_t *h = NULL;
-  series_t ts = {0};
-  long *snaps = NULL;
-  int nsnap = 0, snapcap = 0;
+  long *snaps = NULL, *csnaps = NULL;
+  int nsnap = 0, snapcap = 0, ncsnap = 0, csnapcap = 0;
   long ckpt_step = -1;
-  rc_status st = rc_h5_create(out.h5, &h);
+  if (st == RC_OK) st = rc_h5_create(out.h5, &h);
   if (st == RC_OK) st = rc_provenance_h5(h, s, o->command_line);
+  if (st == RC_OK && cells) st = lbm_cells_topology(cells, h);
   long first_avg = -1;
   if (st == RC_OK && o->restart) {
-    st = lbm_checkpoint_read(lb, o->restart, &ts);
+    st = lbm_checkpoint_read(lb, o->restart, &ts, cells);
     if (st == RC_OK && lbm_time(lb) >= d.steps)
       st = rc_error(RC_EINPUT, "%s: the checkpoint is at step %ld, the scene ends at step %ld; "
                     "ask for more [run] steps or strain", o->restart, lbm_time(lb), d.steps);
     for (long i = 0; st == RC_OK && i < ts.n && first_avg < 0; i++)
-      if (ts.step[i] > d.transient) first_avg = i;
+      if (rc_series_get(&ts, i, 0) > d.transient) first_avg = i;
     if (st == RC_OK && !o->quiet)
       printf("restarted from %s at step %ld\n", o->restart, lbm_time(lb));
   }
@@ -302,30 +354,35 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     if (lbm_time(lb) < d.transient && lbm_time(lb) + chunk > d.transient)
       chunk = d.transient - lbm_time(lb);
     lbm_wall_reset(lb);
-    st = lbm_step(lb, chunk);
+    if (cells)
+      for (long k = 0; st == RC_OK && k < chunk; k++) st = lbm_cells_step(cells, lb);
+    else
+      st = lbm_step(lb, chunk);
     if (st != RC_OK) break;
     double top[3], bot[3];
     long n;
     lbm_wall_momentum(lb, top, bot, &n);
     const double area = (double)p.nx * p.ny;
-    if (lbm_time(lb) > d.transient && first_avg < 0) first_avg = ts.n;
-    st = series_add(&ts, lbm_time(lb), lbm_time(lb) * fabs(rate),
-                    -top[0] / (n * area), bot[0] / (n * area));
     const long t = lbm_time(lb);
+    if (t > d.transient && first_avg < 0) first_avg = ts.n;
+    row[0] = (double)t;
+    row[1] = (double)t * fabs(rate);
+    row[2] = -top[0] / (n * area);
+    row[3] = bot[0] / (n * area);
+    if (cells) st = lbm_cells_sample(cells, row + nbase);
+    if (st == RC_OK) st = rc_series_append(&ts, row);
     const int final = t == d.steps;
-    if (st == RC_OK && (out.velocity || out.density) &&
-        (final || (out.snap_every > 0 && t % out.snap_every < chunk))) {
+    const int snap_now = final || (out.snap_every > 0 && t % out.snap_every < chunk);
+    if (st == RC_OK && (out.velocity || out.density) && snap_now) {
       st = lbm_snapshot_write(lb, h, out.velocity, out.density);
-      if (st == RC_OK && nsnap == snapcap) {
-        snapcap = snapcap ? 2 * snapcap : 16;
-        long *ns = realloc(snaps, sizeof(long) * (size_t)snapcap);
-        if (!ns) st = rc_error(RC_ENOMEM, "out of memory");
-        else snaps = ns;
-      }
-      if (st == RC_OK) snaps[nsnap++] = t;
+      if (st == RC_OK) st = add_snapshot(&snaps, &nsnap, &snapcap, t);
+    }
+    if (st == RC_OK && cells && ((out.cells_all && snap_now) || (out.cells_final && final))) {
+      st = lbm_cells_snapshot(cells, h, t);
+      if (st == RC_OK) st = add_snapshot(&csnaps, &ncsnap, &csnapcap, t);
     }
     if (st == RC_OK && out.ckpt_every > 0 && (t % out.ckpt_every < chunk || final)) {
-      st = lbm_checkpoint_write(lb, out.ckpt, s, &ts);
+      st = lbm_checkpoint_write(lb, out.ckpt, s, &ts, cells);
       if (st == RC_OK) ckpt_step = t;
     }
     const double el = rc_wtime() - t0;
@@ -352,13 +409,19 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   }
   if (st == RC_OK && nsnap > 0)
     st = lbm_snapshot_xdmf(lb, out.xmf, "run.h5", snaps, nsnap, out.velocity, out.density);
+  if (st == RC_OK && ncsnap > 0)
+    st = lbm_cells_xdmf(cells, out.cxmf, "run.h5", csnaps, ncsnap);
   if (st == RC_OK)
     st = write_summary(&out, s, o, lb, &d, &ts, first_avg < 0 ? ts.n : first_avg, seconds,
-                       threads, (lbm_mass(lb) - m0) / m0, poiseuille_error(lb, prof));
+                       threads, (lbm_mass(lb) - m0) / m0, poiseuille_error(lb, prof), cells);
   free(prof);
   rc_h5_abort(h);
   free(snaps);
-  series_free(&ts);
+  free(csnaps);
+  free(names);
+  free(row);
+  rc_series_free(&ts);
+  lbm_cells_free(cells);
   lbm_free(lb);
   return st;
 }

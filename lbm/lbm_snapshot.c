@@ -91,7 +91,8 @@ static const char *identity_names[9] = {"[box] nx", "[box] ny", "[box] nz", "[fl
                                         "[walls] velocity", "[fluid] body_force_x"};
 
 rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
-                               const rc_scene_t *s, const series_t *ts) {
+                               const rc_scene_t *s, const rc_series_t *ts,
+                               const lbm_cells_t *cells) {
   const long n = lbm_nodes(lb);
   double *buf = malloc(sizeof(double) * 19 * (size_t)n);
   if (!buf) return rc_error(RC_ENOMEM, "checkpoint: out of memory");
@@ -107,17 +108,8 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   const size_t dims[2] = {19, (size_t)n};
   if (st == RC_OK) st = rc_h5_write_double(h, "/lattice/populations", 2, dims, buf, 0);
   free(buf);
-  const size_t m = (size_t)ts->n;
-  double *steps = malloc(sizeof(double) * (m ? m : 1));
-  if (!steps && st == RC_OK) st = rc_error(RC_ENOMEM, "out of memory");
-  for (size_t i = 0; st == RC_OK && i < m; i++) steps[i] = (double)ts->step[i];
-  if (st == RC_OK && m > 0) {
-    st = rc_h5_write_double(h, "/timeseries/step", 1, &m, steps, 0);
-    if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/strain", 1, &m, ts->strain, 0);
-    if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/top", 1, &m, ts->top, 0);
-    if (st == RC_OK) st = rc_h5_write_double(h, "/timeseries/bottom", 1, &m, ts->bot, 0);
-  }
-  free(steps);
+  if (st == RC_OK && ts->n > 0) st = rc_series_write_h5(ts, h, "/timeseries");
+  if (st == RC_OK && cells) st = lbm_cells_state_write(cells, h);
   if (st != RC_OK) {
     rc_h5_abort(h);
     return st;
@@ -125,7 +117,8 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   return rc_h5_commit(h);
 }
 
-rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, series_t *ts) {
+rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, rc_series_t *ts,
+                              lbm_cells_t *cells) {
   rc_h5_t *h;
   RC_TRY(rc_h5_open_read(path, &h));
   double id[9], want[9], step = 0;
@@ -145,18 +138,11 @@ rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, series_t *ts) {
   if (st == RC_OK) st = lbm_state_set(lb, buf, (long)step);
   free(buf);
   size_t m = 0;
-  if (st == RC_OK && rc_h5_size(h, "/timeseries/step", &m) == RC_OK && m > 0) {
-    double *a = malloc(sizeof(double) * 4 * m);
-    if (!a) st = rc_error(RC_ENOMEM, "out of memory");
-    if (st == RC_OK) st = rc_h5_read_double(h, "/timeseries/step", a, m);
-    if (st == RC_OK) st = rc_h5_read_double(h, "/timeseries/strain", a + m, m);
-    if (st == RC_OK) st = rc_h5_read_double(h, "/timeseries/top", a + 2 * m, m);
-    if (st == RC_OK) st = rc_h5_read_double(h, "/timeseries/bottom", a + 3 * m, m);
-    for (size_t i = 0; st == RC_OK && i < m; i++)
-      st = series_add(ts, (long)a[i], a[m + i], a[2 * m + i], a[3 * m + i]);
-    free(a);
-  }
-  if (st == RC_OK) rc_error_clear(); /* a checkpoint without samples is fine */
+  if (st == RC_OK && rc_h5_size(h, "/timeseries/step", &m) == RC_OK && m > 0)
+    st = rc_series_read_h5(ts, h, "/timeseries");
+  else if (st == RC_OK)
+    rc_error_clear(); /* a checkpoint without samples is fine */
+  if (st == RC_OK && cells) st = lbm_cells_state_read(cells, h);
   rc_h5_close(h);
   return st;
 }

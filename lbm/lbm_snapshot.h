@@ -4,7 +4,8 @@
 #define LBM_SNAPSHOT_H
 
 #include "lbm.h"
-#include "lbm_series.h"
+#include "lbm_cells.h"
+#include "rc_series.h"
 #include "rc_h5.h"
 #include "rc_scene.h"
 
@@ -16,11 +17,13 @@ rc_status lbm_snapshot_xdmf(const lbm_t *lb, const char *xmf_path,
                             const char *h5_name, const long *steps, int n,
                             int velocity, int density);
 /* DIR/checkpoint.h5, written whole or not at all: populations, step, the
- * lattice parameters, the time series so far and the scene. */
+ * lattice parameters, the time series so far, the cells and the scene. */
 rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
-                               const rc_scene_t *s, const series_t *ts);
+                               const rc_scene_t *s, const rc_series_t *ts,
+                               const lbm_cells_t *cells);
 /* Restores a checkpoint into a lattice built from the same box, fluid and
  * walls (RC_EINPUT naming the first parameter that differs). */
-rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, series_t *ts);
+rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, rc_series_t *ts,
+                              lbm_cells_t *cells);
 
 #endif

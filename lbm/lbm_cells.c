@@ -1,0 +1,664 @@
+/* Capsules in the lattice: placement, the coupled step, rheometry.
+ *
+ * Step order (physics.md section 3, Krueger 2011): membrane forces at x(t)
+ * (eq_mem_force_el) plus pair repulsion (eq_mem_force_int); spread them
+ * with the IBM stencil; one collide-and-stream step with Guo forcing;
+ * interpolate the Guo velocity at the nodes; x(t+1) = x(t) + u (explicit
+ * Euler).  The stresslets of eq_partStresslet_el/_int are accumulated at
+ * every step from the same forces and positions, per mechanism, and
+ * averaged over each sample interval: sigma^P = S / V with V = nx ny nz. */
+#include "lbm_cells.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lbm_ibm.h"
+#include "mem.h"
+#include "mem_pairs.h"
+#include "mem_scene.h"
+#include "mem_shape.h"
+#include "mem_stresslet.h"
+#include "rc_output.h"
+#include "rc_provenance.h"
+#include "rc_stats.h"
+
+enum { PER_CELL_COLUMNS_MAX = 8 };
+
+static const rc_key_spec specs[] = {
+    {"cells", "count", RC_KEY_INT, NULL, 1, 1e6, 0, NULL, "",
+     "number of cells (alternative to volume_fraction; default 1)"},
+    {"cells", "volume_fraction", RC_KEY_REAL, NULL, 0, 0.74, RC_KEY_MIN_OPEN, NULL, "",
+     "bare volume fraction N V_cell / (nx ny nz): sets count"},
+    {"cells", "placement", RC_KEY_CHOICE, "lattice", 0, 0, 0, "lattice|center", "",
+     "center: one cell at center_x/y/z; lattice: a regular grid without overlap"},
+    {"cells", "center_x", RC_KEY_REAL, NULL, -1e6, 1e6, 0, NULL, "l.u.",
+     "centre of a single cell (default: box centre)"},
+    {"cells", "center_y", RC_KEY_REAL, NULL, -1e6, 1e6, 0, NULL, "l.u.", "see center_x"},
+    {"cells", "center_z", RC_KEY_REAL, NULL, -1e6, 1e6, 0, NULL, "l.u.", "see center_x"},
+    {"cells", "axis", RC_KEY_CHOICE, "z", 0, 0, 0, "x|y|z", "",
+     "direction of the shape's symmetry axis: x or z puts an RBC's major plane "
+     "perpendicular to the shear plane (x-z), y puts it in the shear plane"},
+    {"cells", "tilt", RC_KEY_REAL, "0", -360, 360, 0, NULL, "degrees",
+     "rotation about y (in the shear plane) after aligning the axis"},
+    {"cells", "kappa_int", RC_KEY_REAL, "0.001", 0, 1e3, 0, NULL, "l.u.",
+     "node-node repulsion between cells (eq_mem_force_int); 0: none"},
+    {"cells", "check_every", RC_KEY_INT, "10", 1, 1e9, 0, NULL, "steps",
+     "interval of the collapsed/folded-triangle check"},
+    {"membrane", "capillary_number", RC_KEY_REAL, NULL, 0, 1e6, RC_KEY_MIN_OPEN, NULL, "",
+     "Ca = eta0 shear_rate r / kappa_s (eq_Ca): sets kappa_s, and kappa_b = kappa_s/5 "
+     "unless kappa_b is given"},
+    {"ibm", "stencil", RC_KEY_INT, "2", 2, 4, 0, NULL, "points",
+     "immersed-boundary stencil: 2 (the paper's), 3 or 4 points per direction"},
+};
+
+const rc_key_spec *lbm_cells_specs(int *n) {
+  *n = (int)(sizeof specs / sizeof specs[0]);
+  return specs;
+}
+
+struct lbm_cells_s {
+  mem_mesh_t *mesh;
+  mem_moduli_t k;
+  int ncell, nper, nface, nnode;
+  int *off;
+  int *tri_all; /* all cells' triangles with node offsets, for output */
+  double *x, *f, *u, *fterm[MEM_NTERMS];
+  double *s_int;
+  int use_term[MEM_NTERMS];
+  mem_pairs_t *pairs;
+  lbm_stencil stencil;
+  long check_every, steps;
+  mem_stress_t acc;
+  long nacc;
+  double max_speed;
+  mem_phase_t *phase;
+  double box[3];
+  int periodic[3];
+  double radius, cell_volume, box_volume, phi, ca;
+  int ncol, ncell_cols;
+  char (*colnames)[32];
+};
+
+static rc_status alloc_arrays(lbm_cells_t *c) {
+  const size_t n3 = 3 * (size_t)c->nnode;
+  c->x = calloc(n3, sizeof(double));
+  c->f = calloc(n3, sizeof(double));
+  c->u = calloc(n3, sizeof(double));
+  int bad = !c->x || !c->f || !c->u;
+  for (int t = 0; t < MEM_NTERMS; t++)
+    if (c->use_term[t]) bad |= !(c->fterm[t] = calloc(n3, sizeof(double)));
+  c->s_int = calloc(9 * (size_t)c->ncell, sizeof(double));
+  c->phase = calloc((size_t)c->ncell, sizeof(mem_phase_t));
+  c->off = malloc(sizeof(int) * (size_t)(c->ncell + 1));
+  c->tri_all = malloc(sizeof(int) * 3 * (size_t)c->nface * (size_t)c->ncell);
+  bad |= !c->s_int || !c->phase || !c->off || !c->tri_all;
+  return bad ? rc_error(RC_ENOMEM, "cells: cannot allocate %d cells of %d nodes",
+                        c->ncell, c->nper)
+             : RC_OK;
+}
+
+void lbm_cells_free(lbm_cells_t *c) {
+  if (!c) return;
+  mem_mesh_free(c->mesh);
+  mem_pairs_free(c->pairs);
+  free(c->off);
+  free(c->tri_all);
+  free(c->x);
+  free(c->f);
+  free(c->u);
+  for (int t = 0; t < MEM_NTERMS; t++) free(c->fterm[t]);
+  free(c->s_int);
+  free(c->phase);
+  free(c->colnames);
+  free(c);
+}
+
+/* Rotation taking the shape's symmetry axis (z) to `axis`, then a tilt
+ * about y; row-major. */
+static void orientation(const char *axis, double tilt_deg, double R[9]) {
+  double A[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  if (!strcmp(axis, "x")) { /* about y by +90 deg: z -> x */
+    const double B[9] = {0, 0, 1, 0, 1, 0, -1, 0, 0};
+    memcpy(A, B, sizeof A);
+  } else if (!strcmp(axis, "y")) { /* about x by -90 deg: z -> y */
+    const double B[9] = {1, 0, 0, 0, 0, 1, 0, -1, 0};
+    memcpy(A, B, sizeof A);
+  }
+  const double t = tilt_deg * M_PI / 180, ct = cos(t), st = sin(t);
+  const double T[9] = {ct, 0, st, 0, 1, 0, -st, 0, ct};
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      R[3 * i + j] = 0;
+      for (int k = 0; k < 3; k++) R[3 * i + j] += T[3 * i + k] * A[3 * k + j];
+    }
+}
+
+/* Cell centres: one cell at the given centre, or a regular grid. */
+static rc_status place(lbm_cells_t *c, const rc_scene_t *s, const lbm_params_t *lp,
+                       const double half[3], double *centres) {
+  const char *placement;
+  RC_TRY(rc_scene_get_string(s, "cells", "placement", &placement));
+  const double wallgap = 0.5 * (double)c->stencil + 0.5;
+  const double zlo = lp->walls ? -0.5 + wallgap : -0.5,
+               zhi = lp->walls ? lp->nz - 0.5 - wallgap : lp->nz - 0.5;
+  const double L[3] = {lp->nx, lp->ny, zhi - zlo};
+  if (!strcmp(placement, "center")) {
+    if (c->ncell != 1)
+      return rc_scene_key_error(s, "cells", "placement",
+                                "center places one cell, the scene asks for %d; use lattice",
+                                c->ncell);
+    const char *keys[3] = {"center_x", "center_y", "center_z"};
+    const double def[3] = {0.5 * (lp->nx - 1), 0.5 * (lp->ny - 1), 0.5 * (lp->nz - 1)};
+    for (int a = 0; a < 3; a++) {
+      centres[a] = def[a];
+      if (rc_scene_has(s, "cells", keys[a])) RC_TRY(rc_scene_get_real(s, "cells", keys[a], &centres[a]));
+    }
+    if (lp->walls && (centres[2] - half[2] < zlo || centres[2] + half[2] > zhi))
+      return rc_scene_key_error(s, "cells", "center_z",
+                                "the cell (half height %.3g) would come within %.3g l.u. of a "
+                                "wall; allowed: %.3g .. %.3g",
+                                half[2], wallgap, zlo + half[2], zhi - half[2]);
+    for (int a = 0; a < 2; a++)
+      if (2 * half[a] + 1 > L[a])
+        return rc_error(RC_EINPUT, "%s: the cell (extent %.3g) does not fit the box along %c (%g)",
+                        rc_scene_source(s), 2 * half[a], "xy"[a], L[a]);
+    return RC_OK;
+  }
+  /* Lattice: slots at least the cell's extent plus the repulsion cutoff. */
+  int nc[3];
+  for (int a = 0; a < 3; a++) nc[a] = (int)floor(L[a] / (2 * half[a] + 1.0));
+  const long slots = (long)nc[0] * nc[1] * nc[2];
+  if (slots < c->ncell)
+    return rc_error(RC_EINPUT,
+                    "%s: [cells] asks for %d cells but a lattice of %dx%dx%d slots fits the box "
+                    "(cell extent %.3g x %.3g x %.3g); allowed: count <= %ld, or a larger box",
+                    rc_scene_source(s), c->ncell, nc[0], nc[1], nc[2], 2 * half[0], 2 * half[1],
+                    2 * half[2], slots);
+  /* spread the cells over the slots: every (slots/ncell)-th slot */
+  for (int k = 0; k < c->ncell; k++) {
+    const long slot = (long)((double)k * slots / c->ncell);
+    const int i = (int)(slot % nc[0]), j = (int)((slot / nc[0]) % nc[1]),
+              l = (int)(slot / ((long)nc[0] * nc[1]));
+    centres[3 * k] = (i + 0.5) * L[0] / nc[0] - 0.5;
+    centres[3 * k + 1] = (j + 0.5) * L[1] / nc[1] - 0.5;
+    centres[3 * k + 2] = zlo + (l + 0.5) * L[2] / nc[2];
+  }
+  return RC_OK;
+}
+
+static void add_column(lbm_cells_t *c, const char *name) {
+  snprintf(c->colnames[c->ncol++], 32, "%s", name);
+}
+
+rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
+                           double shear_rate, double eta0, lbm_cells_t **out) {
+  *out = NULL;
+  if (!rc_scene_has_section(s, "cells")) return RC_OK;
+  lbm_cells_t *c = calloc(1, sizeof *c);
+  if (!c) return rc_error(RC_ENOMEM, "out of memory");
+  rc_status st = mem_scene_mesh(s, 0, &c->mesh);
+  if (st == RC_OK) st = mem_scene_moduli(s, &c->k);
+  long v;
+  if (st == RC_OK) st = rc_scene_get_int(s, "ibm", "stencil", &v);
+  if (!rc_scene_has_section(s, "ibm")) {
+    st = RC_OK;
+    v = 2;
+  }
+  c->stencil = v == 3 ? LBM_STENCIL_3 : (v == 4 ? LBM_STENCIL_4 : LBM_STENCIL_2);
+  if (st == RC_OK) st = rc_scene_get_int(s, "cells", "check_every", &c->check_every);
+  c->radius = 9;
+  if (st == RC_OK && rc_scene_has(s, "capsule", "radius"))
+    st = rc_scene_get_real(s, "capsule", "radius", &c->radius);
+  if (st == RC_OK) st = rc_scene_exclusive(s, "membrane", "kappa_s", "capillary_number");
+  if (st == RC_OK && rc_scene_has(s, "membrane", "capillary_number")) {
+    st = rc_scene_get_real(s, "membrane", "capillary_number", &c->ca);
+    if (st == RC_OK && shear_rate == 0)
+      st = rc_scene_key_error(s, "membrane", "capillary_number",
+                              "needs a sheared scene ([walls] with a shear rate); give kappa_s");
+    if (st == RC_OK) {
+      c->k.kappa_s = eta0 * fabs(shear_rate) * c->radius / c->ca;
+      if (!rc_scene_is_given(s, "membrane", "kappa_b")) c->k.kappa_b = c->k.kappa_s / 5;
+    }
+  } else if (st == RC_OK) {
+    c->ca = c->k.kappa_s > 0 ? eta0 * fabs(shear_rate) * c->radius / c->k.kappa_s : INFINITY;
+  }
+  if (st != RC_OK) {
+    lbm_cells_free(c);
+    return st;
+  }
+  c->nper = mem_mesh_nnodes(c->mesh);
+  c->nface = mem_mesh_nfaces(c->mesh);
+  c->cell_volume = mem_mesh_volume0(c->mesh);
+  c->box_volume = (double)lp->nx * lp->ny * lp->nz;
+  c->ncell = 1;
+  st = rc_scene_exclusive(s, "cells", "count", "volume_fraction");
+  if (st == RC_OK && rc_scene_has(s, "cells", "count")) {
+    st = rc_scene_get_int(s, "cells", "count", &v);
+    c->ncell = (int)v;
+  } else if (st == RC_OK && rc_scene_has(s, "cells", "volume_fraction")) {
+    double phi;
+    st = rc_scene_get_real(s, "cells", "volume_fraction", &phi);
+    c->ncell = (int)lround(phi * c->box_volume / c->cell_volume);
+    if (st == RC_OK && c->ncell < 1)
+      st = rc_scene_key_error(s, "cells", "volume_fraction",
+                              "gives no cell in this box (one cell is phi = %.3g)",
+                              c->cell_volume / c->box_volume);
+  }
+  c->phi = c->ncell * c->cell_volume / c->box_volume;
+  c->nnode = c->ncell * c->nper;
+  c->use_term[MEM_TERM_SHEAR] = c->k.kappa_s > 0 || c->k.kappa_alpha > 0;
+  c->use_term[MEM_TERM_BENDING] = c->k.kappa_b > 0;
+  c->use_term[MEM_TERM_AREA] = c->k.kappa_a > 0;
+  c->use_term[MEM_TERM_VOLUME] = c->k.kappa_v > 0;
+  if (st == RC_OK) st = alloc_arrays(c);
+  /* orientation and placement of the reference shape */
+  const char *axis = "z";
+  double tilt = 0, R[9];
+  if (st == RC_OK) st = rc_scene_get_string(s, "cells", "axis", &axis);
+  if (st == RC_OK) st = rc_scene_get_real(s, "cells", "tilt", &tilt);
+  orientation(axis, tilt, R);
+  const double *ref = mem_mesh_reference_positions(c->mesh);
+  double *shape = malloc(sizeof(double) * 3 * (size_t)c->nper);
+  double *centres = malloc(sizeof(double) * 3 * (size_t)c->ncell);
+  double half[3] = {0, 0, 0}, mean[3] = {0, 0, 0};
+  if (st == RC_OK && (!shape || !centres)) st = rc_error(RC_ENOMEM, "out of memory");
+  if (st == RC_OK) {
+    for (int i = 0; i < c->nper; i++)
+      for (int a = 0; a < 3; a++) mean[a] += ref[3 * i + a] / c->nper;
+    for (int i = 0; i < c->nper; i++)
+      for (int a = 0; a < 3; a++) {
+        double y = 0;
+        for (int b = 0; b < 3; b++) y += R[3 * a + b] * (ref[3 * i + b] - mean[b]);
+        shape[3 * i + a] = y;
+        half[a] = fmax(half[a], fabs(y));
+      }
+    st = place(c, s, lp, half, centres);
+  }
+  if (st == RC_OK) {
+    const int *tri = mem_mesh_triangles(c->mesh);
+    for (int k = 0; k <= c->ncell; k++) c->off[k] = k * c->nper;
+    for (int k = 0; k < c->ncell; k++) {
+      for (int i = 0; i < c->nper; i++)
+        for (int a = 0; a < 3; a++)
+          c->x[3 * (c->off[k] + i) + a] = centres[3 * k + a] + shape[3 * i + a];
+      for (int j = 0; j < 3 * c->nface; j++) c->tri_all[3 * c->nface * k + j] = tri[j] + c->off[k];
+      mem_phase_reset(&c->phase[k]);
+    }
+  }
+  free(shape);
+  free(centres);
+  c->box[0] = lp->nx;
+  c->box[1] = lp->ny;
+  c->box[2] = lp->nz;
+  c->periodic[0] = c->periodic[1] = 1;
+  c->periodic[2] = !lp->walls;
+  double kint = 0;
+  if (st == RC_OK) st = rc_scene_get_real(s, "cells", "kappa_int", &kint);
+  if (st == RC_OK && c->ncell > 1 && kint > 0) { /* one cell: no pair search at all */
+    mem_pairs_params_t pp = mem_pairs_params_default();
+    for (int a = 0; a < 3; a++) {
+      pp.box[a] = c->box[a];
+      pp.periodic[a] = c->periodic[a];
+    }
+    pp.origin[2] = -0.5;
+    pp.kappa_int = kint;
+    st = mem_pairs_create(&pp, &c->pairs);
+  }
+  /* time-series columns */
+  c->ncell_cols = c->ncell < PER_CELL_COLUMNS_MAX ? c->ncell : PER_CELL_COLUMNS_MAX;
+  const int ncols = MEM_NMECH * 9 + 3 + 3 * c->ncell_cols;
+  c->colnames = calloc((size_t)ncols, sizeof *c->colnames);
+  if (st == RC_OK && !c->colnames) st = rc_error(RC_ENOMEM, "out of memory");
+  if (st == RC_OK) {
+    const char *comp[9] = {"xx", "xy", "xz", "yx", "yy", "yz", "zx", "zy", "zz"};
+    char name[32];
+    for (int m = 0; m < MEM_NMECH; m++)
+      for (int j = 0; j < 9; j++) {
+        snprintf(name, sizeof name, "sp_%s_%s", mem_mech_name((mem_mech_t)m), comp[j]);
+        add_column(c, name);
+      }
+    add_column(c, "taylor_mean");
+    add_column(c, "incl_xz_mean");
+    add_column(c, "max_node_speed");
+    for (int k = 0; k < c->ncell_cols; k++) {
+      snprintf(name, sizeof name, "taylor_%d", k);
+      add_column(c, name);
+      snprintf(name, sizeof name, "incl_xz_%d", k);
+      add_column(c, name);
+      snprintf(name, sizeof name, "phase_%d", k);
+      add_column(c, name);
+    }
+  }
+  mem_stress_zero(&c->acc);
+  if (st != RC_OK) {
+    lbm_cells_free(c);
+    return st;
+  }
+  *out = c;
+  return RC_OK;
+}
+
+void lbm_cells_print(const lbm_cells_t *c) {
+  printf("  %-28s %12d  %s\n", "cells", c->ncell, "");
+  printf("  %-28s %12d  %s\n", "nodes per cell", c->nper, "");
+  printf("  %-28s %12.6g  %s\n", "cell radius r", c->radius, "l.u.");
+  printf("  %-28s %12.6g  %s\n", "cell volume (mesh)", c->cell_volume, "l.u.^3");
+  printf("  %-28s %12.6g  %s\n", "volume fraction (bare)", c->phi, "");
+  printf("  %-28s %12.6g  %s\n", "capillary number Ca", c->ca, "eta0 rate r / kappa_s");
+  printf("  %-28s %12.6g  %s\n", "kappa_s", c->k.kappa_s, "l.u.");
+  printf("  %-28s %12.6g  %s\n", "kappa_b", c->k.kappa_b, c->use_term[MEM_TERM_BENDING] ? "l.u." : "(off)");
+  printf("  %-28s %12.6g  %s\n", "kappa_alpha", c->k.kappa_alpha, "l.u.");
+  printf("  %-28s %12.6g  %s\n", "kappa_a", c->k.kappa_a, c->use_term[MEM_TERM_AREA] ? "l.u." : "(off)");
+  printf("  %-28s %12.6g  %s\n", "kappa_v", c->k.kappa_v, c->use_term[MEM_TERM_VOLUME] ? "l.u." : "(off)");
+  printf("  %-28s %12d  %s\n", "IBM stencil", (int)c->stencil, "points");
+  printf("  %-28s %12s  %s\n", "pair repulsion", c->pairs ? "on" : "off",
+         c->ncell > 1 ? "" : "(one cell: no pair search)");
+  fflush(stdout);
+}
+
+int lbm_cells_ncolumns(const lbm_cells_t *c) { return c->ncol; }
+const char *lbm_cells_column(const lbm_cells_t *c, int i) { return c->colnames[i]; }
+
+static const mem_mech_t term_mech[MEM_NTERMS] = {MEM_MECH_SHEAR, MEM_MECH_BENDING, MEM_MECH_AREA,
+                                                 MEM_MECH_VOLUME};
+
+rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
+  rc_status st = RC_OK;
+  const long t = lbm_time(lb);
+#pragma omp parallel for schedule(dynamic)
+  for (int k = 0; k < c->ncell; k++) {
+    double *ft[MEM_NTERMS];
+    for (int m = 0; m < MEM_NTERMS; m++) ft[m] = c->fterm[m] ? c->fterm[m] + 3 * c->off[k] : NULL;
+    rc_status sk = mem_forces(c->mesh, &c->k, c->x + 3 * c->off[k], c->f + 3 * c->off[k], ft,
+                              NULL, NULL);
+    if (sk != RC_OK) {
+#pragma omp critical
+      st = sk;
+    }
+  }
+  if (st != RC_OK) return st;
+  if (c->pairs) {
+    memset(c->s_int, 0, sizeof(double) * 9 * (size_t)c->ncell);
+    mem_pairs_stats_t ps;
+    st = mem_pairs_compute(c->pairs, c->ncell, c->off, c->x, c->f, c->s_int, &ps);
+    if (st != RC_OK)
+      return rc_error(st, "%s at step %ld; lower [walls] shear_rate or raise [cells] kappa_int",
+                      rc_last_error(), t);
+    RC_TRY(mem_stress_add_tensors(&c->acc, MEM_MECH_INT, c->ncell, c->s_int));
+  }
+  for (int m = 0; m < MEM_NTERMS; m++)
+    if (c->fterm[m])
+      RC_TRY(mem_stress_add_cells(&c->acc, term_mech[m], c->ncell, c->off, c->x, c->fterm[m],
+                                  c->box, c->periodic));
+  c->nacc++;
+  RC_TRY(lbm_ibm_clear(lb));
+  RC_TRY(lbm_ibm_spread(lb, c->stencil, c->x, c->f, c->nnode));
+  RC_TRY(lbm_step(lb, 1));
+  RC_TRY(lbm_ibm_interpolate(lb, c->stencil, c->x, c->u, c->nnode));
+  for (int i = 0; i < c->nnode; i++) {
+    const double *u = c->u + 3 * i;
+    const double v = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (!(v <= 0.5)) {
+      const int k = i / c->nper;
+      return rc_error(RC_EUNSTABLE,
+                      "unstable: node jump check tripped at step %ld: cell %d, node %d moved "
+                      "%.3g l.u. in one step (limit 0.5); lower [walls] velocity/shear_rate or "
+                      "the membrane moduli ([membrane] kappa_s, kappa_alpha)",
+                      t, k, i - c->off[k], v);
+    }
+    if (v > c->max_speed) c->max_speed = v;
+    c->x[3 * i] += u[0];
+    c->x[3 * i + 1] += u[1];
+    c->x[3 * i + 2] += u[2];
+  }
+  c->steps++;
+  if (c->steps % c->check_every == 0)
+    for (int k = 0; k < c->ncell; k++) {
+      st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[k], 0);
+      if (st != RC_OK) {
+        char msg[1800];
+        snprintf(msg, sizeof msg, "%s", rc_last_error());
+        return rc_error(st,
+                        "unstable: triangle check tripped at step %ld, cell %d: %s; lower "
+                        "[walls] shear_rate or raise the moduli / lower [membrane] "
+                        "capillary_number",
+                        t + 1, k, msg);
+      }
+    }
+  return RC_OK;
+}
+
+rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
+  int j = 0;
+  const double norm = c->nacc > 0 ? 1.0 / ((double)c->nacc * c->box_volume) : 0;
+  for (int m = 0; m < MEM_NMECH; m++)
+    for (int a = 0; a < 9; a++) row[j++] = c->acc.s[m][a] * norm;
+  double dsum = 0, isum = 0;
+  double *per = row + j + 3;
+  for (int k = 0; k < c->ncell; k++) {
+    mem_shape_t sh;
+    RC_TRY(mem_shape_compute(c->nper, c->x + 3 * c->off[k], c->nface, mem_mesh_triangles(c->mesh),
+                             c->box, c->periodic, &sh));
+    double psi;
+    RC_TRY(mem_shape_node_angle(c->x + 3 * c->off[k], sh.centroid, c->box, c->periodic, &psi));
+    RC_TRY(mem_phase_update(&c->phase[k], psi));
+    dsum += sh.taylor;
+    isum += sh.incl_xz;
+    if (k < c->ncell_cols) {
+      per[3 * k] = sh.taylor;
+      per[3 * k + 1] = sh.incl_xz;
+      per[3 * k + 2] = c->phase[k].phase;
+    }
+  }
+  row[j++] = dsum / c->ncell;
+  row[j++] = isum / c->ncell;
+  row[j++] = c->max_speed;
+  mem_stress_zero(&c->acc);
+  c->nacc = 0;
+  c->max_speed = 0;
+  return RC_OK;
+}
+
+/* Block average of sum_c w_c column_c after row `first`. */
+static void combo(const rc_series_t *ts, long first, int n, const char *const *names,
+                  const double *w, double *mean, double *err) {
+  const long len = ts->n - first;
+  *mean = *err = NAN;
+  if (len <= 0) return;
+  double *v = calloc((size_t)len, sizeof(double));
+  if (!v) return;
+  for (int i = 0; i < n; i++) {
+    const int col = rc_series_col(ts, names[i]);
+    if (col < 0) continue;
+    for (long r = 0; r < len; r++) v[r] += w[i] * rc_series_get(ts, first + r, col);
+  }
+  rc_block_average(v, len, 10, mean, err);
+  free(v);
+}
+
+static void put(cJSON *o, const char *name, double mean, double err) {
+  char buf[96];
+  rc_json_number_or_null(o, name, mean);
+  snprintf(buf, sizeof buf, "%s_err", name);
+  rc_json_number_or_null(o, buf, err);
+}
+
+/* Names of component `comp` of every mechanism. */
+static void all_mech(const char *comp, char names[MEM_NMECH][32], const char *ptr[MEM_NMECH]) {
+  for (int m = 0; m < MEM_NMECH; m++) {
+    snprintf(names[m], 32, "sp_%s_%s", mem_mech_name((mem_mech_t)m), comp);
+    ptr[m] = names[m];
+  }
+}
+
+rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long first,
+                            double eta0, double shear_rate, double eta_rel_wall,
+                            double eta_rel_wall_err, cJSON *root) {
+  const double ref = eta0 * shear_rate;
+  char nb[3 * MEM_NMECH][32];
+  const char *p[3 * MEM_NMECH];
+  double w[3 * MEM_NMECH];
+  double mean, err;
+  /* shear stress sigma^P_xz and eta_rel from the stresslet (eq_stresslet, eq_visc) */
+  all_mech("xz", nb, p);
+  for (int m = 0; m < MEM_NMECH; m++) w[m] = 1;
+  combo(ts, first, MEM_NMECH, p, w, &mean, &err);
+  put(root, "particle_stress_xz", mean, err);
+  put(root, "eta_rel_stresslet", ref != 0 ? 1 + mean / ref : NAN, ref != 0 ? err / fabs(ref) : NAN);
+  put(root, "eta_in_stresslet", ref != 0 ? mean / ref / c->phi : NAN,
+      ref != 0 ? err / fabs(ref) / c->phi : NAN);
+  put(root, "eta_in_wall", (eta_rel_wall - 1) / c->phi, eta_rel_wall_err / c->phi);
+  cJSON *mech = cJSON_AddObjectToObject(root, "particle_stress_xz_by_mechanism");
+  for (int m = 0; m < MEM_NMECH; m++) {
+    double wm = 1;
+    combo(ts, first, 1, &p[m], &wm, &mean, &err);
+    put(mech, mem_mech_name((mem_mech_t)m), mean, err);
+  }
+  /* Pi = -tr/3, N1 = xx - zz, N2 = zz - yy (eq_normstress) */
+  all_mech("xx", nb, p);
+  all_mech("yy", nb + MEM_NMECH, p + MEM_NMECH);
+  all_mech("zz", nb + 2 * MEM_NMECH, p + 2 * MEM_NMECH);
+  for (int m = 0; m < 3 * MEM_NMECH; m++) w[m] = -1.0 / 3;
+  combo(ts, first, 3 * MEM_NMECH, p, w, &mean, &err);
+  put(root, "particle_pressure", mean, err);
+  for (int m = 0; m < MEM_NMECH; m++) {
+    w[m] = 1;
+    w[MEM_NMECH + m] = 0;
+    w[2 * MEM_NMECH + m] = -1;
+  }
+  combo(ts, first, 3 * MEM_NMECH, p, w, &mean, &err);
+  put(root, "N1", mean, err);
+  for (int m = 0; m < MEM_NMECH; m++) {
+    w[m] = 0;
+    w[MEM_NMECH + m] = -1;
+    w[2 * MEM_NMECH + m] = 1;
+  }
+  combo(ts, first, 3 * MEM_NMECH, p, w, &mean, &err);
+  put(root, "N2", mean, err);
+  const double one = 1;
+  const char *dn = "taylor_mean", *in = "incl_xz_mean";
+  combo(ts, first, 1, &dn, &one, &mean, &err);
+  put(root, "taylor_D", mean, err);
+  combo(ts, first, 1, &in, &one, &mean, &err);
+  put(root, "inclination_xz", mean, err);
+  cJSON_AddNumberToObject(root, "cells", c->ncell);
+  cJSON_AddNumberToObject(root, "nodes_per_cell", c->nper);
+  cJSON_AddNumberToObject(root, "volume_fraction", c->phi);
+  cJSON_AddNumberToObject(root, "cell_volume", c->cell_volume);
+  cJSON_AddNumberToObject(root, "cell_radius", c->radius);
+  rc_json_number_or_null(root, "capillary_number", c->ca);
+  cJSON_AddNumberToObject(root, "kappa_s", c->k.kappa_s);
+  cJSON_AddNumberToObject(root, "kappa_b", c->k.kappa_b);
+  cJSON_AddNumberToObject(root, "ibm_stencil", (int)c->stencil);
+  /* rotation of the marked node (node 0 of each cell) about y, in units of
+   * the shear rate, over the averaged window */
+  const int col = rc_series_col(ts, "phase_0"), cs = rc_series_col(ts, "step");
+  if (col >= 0 && ts->n - first >= 2 && shear_rate != 0) {
+    const double dphi = rc_series_get(ts, ts->n - 1, col) - rc_series_get(ts, first, col);
+    const double dt = rc_series_get(ts, ts->n - 1, cs) - rc_series_get(ts, first, cs);
+    cJSON_AddNumberToObject(root, "marked_node_rate_cell0", dphi / dt / fabs(shear_rate));
+  }
+  cJSON *u = cJSON_GetObjectItem(root, "units");
+  if (u) {
+    cJSON_AddStringToObject(u, "particle_stress_xz",
+                            "sigma^P_xz = -(1/V) sum f_a r_b over nodes and pairs, V = nx ny nz");
+    cJSON_AddStringToObject(u, "eta_rel_stresslet", "1 + sigma^P_xz / (eta0 shear_rate)");
+    cJSON_AddStringToObject(u, "eta_in_wall", "(eta_rel - 1) / volume_fraction");
+    cJSON_AddStringToObject(u, "particle_pressure", "-tr(sigma^P)/3 (l.u.); N1 = xx - zz, N2 = zz - yy");
+    cJSON_AddStringToObject(u, "marked_node_rate_cell0",
+                            "d(phase of node 0 about y)/dt / shear_rate");
+  }
+  return RC_OK;
+}
+
+rc_status lbm_cells_topology(const lbm_cells_t *c, rc_h5_t *h) {
+  const size_t td[2] = {(size_t)c->nface * (size_t)c->ncell, 3};
+  return rc_h5_write_int(h, "/cells/triangles", 2, td, c->tri_all);
+}
+
+rc_status lbm_cells_snapshot(const lbm_cells_t *c, rc_h5_t *h, long step) {
+  char path[128];
+  /* each cell shifted by whole periods so that its node mean is in the box */
+  double *y = malloc(sizeof(double) * 3 * (size_t)c->nnode);
+  if (!y) return rc_error(RC_ENOMEM, "out of memory");
+  for (int k = 0; k < c->ncell; k++) {
+    double m[3] = {0, 0, 0};
+    for (int i = c->off[k]; i < c->off[k + 1]; i++)
+      for (int a = 0; a < 3; a++) m[a] += c->x[3 * i + a] / c->nper;
+    for (int a = 0; a < 3; a++) {
+      const double shift = c->periodic[a] ? -floor((m[a] + 0.5) / c->box[a]) * c->box[a] : 0;
+      for (int i = c->off[k]; i < c->off[k + 1]; i++) y[3 * i + a] = c->x[3 * i + a] + shift;
+    }
+  }
+  const size_t pd[2] = {(size_t)c->nnode, 3};
+  snprintf(path, sizeof path, "/cells/%010ld/positions", step);
+  rc_status st = rc_h5_write_double(h, path, 2, pd, y, 1);
+  free(y);
+  return st;
+}
+
+rc_status lbm_cells_xdmf(const lbm_cells_t *c, const char *path, const char *h5_name,
+                         const long *steps, int n) {
+  size_t cap = 1024 + (size_t)n * 1024, len = 0;
+  char *x = malloc(cap);
+  if (!x) return rc_error(RC_ENOMEM, "out of memory");
+#define OUT(...) len += (size_t)snprintf(x + len, cap - len, __VA_ARGS__)
+  OUT("<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
+      "<Grid Name=\"cells\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+  for (int i = 0; i < n; i++) {
+    OUT("<Grid Name=\"cells%ld\" GridType=\"Uniform\">\n<Time Value=\"%ld\"/>\n"
+        "<Topology TopologyType=\"Triangle\" NumberOfElements=\"%d\">\n"
+        "<DataItem Dimensions=\"%d 3\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">"
+        "%s:/cells/triangles</DataItem>\n</Topology>\n<Geometry GeometryType=\"XYZ\">\n"
+        "<DataItem Dimensions=\"%d 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">"
+        "%s:/cells/%010ld/positions</DataItem>\n</Geometry>\n</Grid>\n",
+        steps[i], steps[i], c->nface * c->ncell, c->nface * c->ncell, h5_name, c->nnode,
+        h5_name, steps[i]);
+  }
+  OUT("</Grid>\n</Domain>\n</Xdmf>\n");
+#undef OUT
+  rc_status st = rc_file_write_atomic(path, x);
+  free(x);
+  return st;
+}
+
+rc_status lbm_cells_state_write(const lbm_cells_t *c, rc_h5_t *h) {
+  const size_t pd[2] = {(size_t)c->nnode, 3};
+  RC_TRY(rc_h5_write_double(h, "/cells/positions", 2, pd, c->x, 0));
+  double *ph = malloc(sizeof(double) * 3 * (size_t)c->ncell);
+  if (!ph) return rc_error(RC_ENOMEM, "out of memory");
+  for (int k = 0; k < c->ncell; k++) {
+    ph[3 * k] = c->phase[k].phase;
+    ph[3 * k + 1] = c->phase[k].last;
+    ph[3 * k + 2] = (double)c->phase[k].nupdate;
+  }
+  const size_t qd[2] = {(size_t)c->ncell, 3};
+  rc_status st = rc_h5_write_double(h, "/cells/phase", 2, qd, ph, 0);
+  free(ph);
+  if (st == RC_OK) st = rc_h5_attr_double(h, "/cells", "coupled_steps", (double)c->steps);
+  return st;
+}
+
+rc_status lbm_cells_state_read(lbm_cells_t *c, rc_h5_t *h) {
+  size_t n = 0;
+  RC_TRY(rc_h5_size(h, "/cells/positions", &n));
+  if (n != 3 * (size_t)c->nnode)
+    return rc_error(RC_EINPUT, "checkpoint has %zu cell nodes, the scene builds %d",
+                    n / 3, c->nnode);
+  RC_TRY(rc_h5_read_double(h, "/cells/positions", c->x, n));
+  double *ph = malloc(sizeof(double) * 3 * (size_t)c->ncell);
+  if (!ph) return rc_error(RC_ENOMEM, "out of memory");
+  rc_status st = rc_h5_read_double(h, "/cells/phase", ph, 3 * (size_t)c->ncell);
+  for (int k = 0; st == RC_OK && k < c->ncell; k++) {
+    c->phase[k].phase = ph[3 * k];
+    c->phase[k].last = ph[3 * k + 1];
+    c->phase[k].nupdate = (long)ph[3 * k + 2];
+  }
+  free(ph);
+  double steps = 0;
+  if (st == RC_OK) st = rc_h5_read_attr_double(h, "/cells", "coupled_steps", &steps);
+  c->steps = (long)steps;
+  return st;
+}

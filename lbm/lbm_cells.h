@@ -1,0 +1,53 @@
+/* Capsules immersed in the lattice (internal to lbm/): the cells of a scene
+ * with [cells], their membrane forces (membrane/), the immersed-boundary
+ * coupling step, and the particle rheometry (stresslets per mechanism,
+ * shape, marked-node phase) of eq_stresslet .. eq_normstress. */
+#ifndef LBM_CELLS_H
+#define LBM_CELLS_H
+
+#include <cjson/cJSON.h>
+
+#include "lbm.h"
+#include "rc_h5.h"
+#include "rc_scene.h"
+#include "rc_series.h"
+
+typedef struct lbm_cells_s lbm_cells_t;
+
+const rc_key_spec *lbm_cells_specs(int *n);
+
+/* Builds the cells of [cells] in a lattice of parameters lp; *out = NULL
+ * when the scene has no [cells].  `shear_rate` and `eta0` turn a
+ * [membrane] capillary_number into kappa_s. */
+rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
+                           double shear_rate, double eta0, lbm_cells_t **out);
+void lbm_cells_free(lbm_cells_t *c); /* NULL-safe */
+void lbm_cells_print(const lbm_cells_t *c);
+
+/* Columns the cells add to each time-series row. */
+int lbm_cells_ncolumns(const lbm_cells_t *c);
+const char *lbm_cells_column(const lbm_cells_t *c, int i);
+
+/* One coupled step: membrane (+ pair) forces at x(t), spread, one lattice
+ * step, interpolate the velocity, move the nodes; guards for node jumps,
+ * NaN and (every check_every steps) collapsed or folded triangles. */
+rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb);
+/* Averages since the previous sample into row[ncolumns]; resets. */
+rc_status lbm_cells_sample(lbm_cells_t *c, double *row);
+/* Averages of the rheometry after row `first` into the summary. */
+rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long first,
+                            double eta0, double shear_rate, double eta_rel_wall,
+                            double eta_rel_wall_err, cJSON *root);
+/* /cells/triangles: every cell's faces with global node indices. */
+rc_status lbm_cells_topology(const lbm_cells_t *c, rc_h5_t *h);
+/* Positions at `step` under /cells/STEP/positions (each cell shifted by
+ * whole periods into the box). */
+rc_status lbm_cells_snapshot(const lbm_cells_t *c, rc_h5_t *h, long step);
+/* XDMF temporal collection of the cell snapshots. */
+rc_status lbm_cells_xdmf(const lbm_cells_t *c, const char *path, const char *h5_name,
+                         const long *steps, int n);
+/* Checkpoint state: positions and marked-node phases. */
+rc_status lbm_cells_state_write(const lbm_cells_t *c, rc_h5_t *h);
+rc_status lbm_cells_state_read(lbm_cells_t *c, rc_h5_t *h);
+
+#endif
