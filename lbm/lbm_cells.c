@@ -70,7 +70,7 @@ struct lbm_cells_s {
   mem_pairs_t *pairs;
   lbm_stencil stencil;
   long check_every, steps;
-  mem_stress_t acc;
+  mem_stress_t *acc; /* per cell, summed over the steps since the last sample */
   long nacc;
   double max_speed;
   mem_phase_t *phase;
@@ -91,9 +91,10 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
     if (c->use_term[t]) bad |= !(c->fterm[t] = calloc(n3, sizeof(double)));
   c->s_int = calloc(9 * (size_t)c->ncell, sizeof(double));
   c->phase = calloc((size_t)c->ncell, sizeof(mem_phase_t));
+  c->acc = calloc((size_t)c->ncell, sizeof(mem_stress_t));
   c->off = malloc(sizeof(int) * (size_t)(c->ncell + 1));
   c->tri_all = malloc(sizeof(int) * 3 * (size_t)c->nface * (size_t)c->ncell);
-  bad |= !c->s_int || !c->phase || !c->off || !c->tri_all;
+  bad |= !c->s_int || !c->phase || !c->off || !c->tri_all || !c->acc;
   return bad ? rc_error(RC_ENOMEM, "cells: cannot allocate %d cells of %d nodes",
                         c->ncell, c->nper)
              : RC_OK;
@@ -111,6 +112,7 @@ void lbm_cells_free(lbm_cells_t *c) {
   for (int t = 0; t < MEM_NTERMS; t++) free(c->fterm[t]);
   free(c->s_int);
   free(c->phase);
+  free(c->acc);
   free(c->colnames);
   free(c);
 }
@@ -304,6 +306,7 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
     }
     pp.origin[2] = -0.5;
     pp.kappa_int = kint;
+    pp.nthreads = c->nnode >= 32768 ? 0 : 1;
     st = mem_pairs_create(&pp, &c->pairs);
   }
   /* time-series columns */
@@ -331,7 +334,6 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
       add_column(c, name);
     }
   }
-  mem_stress_zero(&c->acc);
   if (st != RC_OK) {
     lbm_cells_free(c);
     return st;
@@ -367,7 +369,9 @@ static const mem_mech_t term_mech[MEM_NTERMS] = {MEM_MECH_SHEAR, MEM_MECH_BENDIN
 rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   rc_status st = RC_OK;
   const long t = lbm_time(lb);
-#pragma omp parallel for schedule(dynamic)
+/* threads only pay off for many nodes: a parallel region per step costs
+ * tens of microseconds, and far more on a loaded machine */
+#pragma omp parallel for schedule(dynamic) if (c->nnode >= 16384 && c->ncell > 1)
   for (int k = 0; k < c->ncell; k++) {
     double *ft[MEM_NTERMS];
     for (int m = 0; m < MEM_NTERMS; m++) ft[m] = c->fterm[m] ? c->fterm[m] + 3 * c->off[k] : NULL;
@@ -386,16 +390,23 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     if (st != RC_OK)
       return rc_error(st, "%s at step %ld; lower [walls] shear_rate or raise [cells] kappa_int",
                       rc_last_error(), t);
-    RC_TRY(mem_stress_add_tensors(&c->acc, MEM_MECH_INT, c->ncell, c->s_int));
+    RC_TRY(mem_stress_add_tensors(c->acc, MEM_MECH_INT, c->ncell, c->s_int));
   }
   for (int m = 0; m < MEM_NTERMS; m++)
     if (c->fterm[m])
-      RC_TRY(mem_stress_add_cells(&c->acc, term_mech[m], c->ncell, c->off, c->x, c->fterm[m],
+      RC_TRY(mem_stress_add_cells(c->acc, term_mech[m], c->ncell, c->off, c->x, c->fterm[m],
                                   c->box, c->periodic));
   c->nacc++;
   RC_TRY(lbm_ibm_clear(lb));
   RC_TRY(lbm_ibm_spread(lb, c->stencil, c->x, c->f, c->nnode));
-  RC_TRY(lbm_step(lb, 1));
+  st = lbm_step(lb, 1);
+  if (st == RC_EUNSTABLE) {
+    char msg[1800];
+    snprintf(msg, sizeof msg, "%s", rc_last_error());
+    return rc_error(st, "%s (with cells, also a membrane too stiff for the explicit coupling: "
+                    "lower [membrane] kappa_s / kappa_alpha or raise capillary_number)", msg);
+  }
+  RC_TRY(st);
   RC_TRY(lbm_ibm_interpolate(lb, c->stencil, c->x, c->u, c->nnode));
   for (int i = 0; i < c->nnode; i++) {
     const double *u = c->u + 3 * i;
@@ -434,7 +445,11 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
   int j = 0;
   const double norm = c->nacc > 0 ? 1.0 / ((double)c->nacc * c->box_volume) : 0;
   for (int m = 0; m < MEM_NMECH; m++)
-    for (int a = 0; a < 9; a++) row[j++] = c->acc.s[m][a] * norm;
+    for (int a = 0; a < 9; a++) {
+      double sum = 0;
+      for (int k = 0; k < c->ncell; k++) sum += c->acc[k].s[m][a];
+      row[j++] = sum * norm;
+    }
   double dsum = 0, isum = 0;
   double *per = row + j + 3;
   for (int k = 0; k < c->ncell; k++) {
@@ -455,7 +470,7 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
   row[j++] = dsum / c->ncell;
   row[j++] = isum / c->ncell;
   row[j++] = c->max_speed;
-  mem_stress_zero(&c->acc);
+  for (int k = 0; k < c->ncell; k++) mem_stress_zero(&c->acc[k]);
   c->nacc = 0;
   c->max_speed = 0;
   return RC_OK;
