@@ -1,5 +1,6 @@
 add_library(rc_common STATIC
-  rc_status.c rc_csv.c rc_scene.c rc_output.c rc_h5.c rc_progress.c)
+  rc_status.c rc_csv.c rc_scene.c rc_output.c rc_h5.c rc_progress.c
+  rc_range.c)
 target_include_directories(rc_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                             ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(rc_common PUBLIC PkgConfig::INIH PkgConfig::CJSON

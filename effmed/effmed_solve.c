@@ -1,0 +1,313 @@
+/* One integration per Ca over the whole phi column, with CVODE (BDF or
+ * Adams, Newton iteration, dense 1x1 linear solver, analytic Jacobian) or
+ * GSL's explicit rk8pd.  The solver memory is created once and reused with
+ * CVodeReInit for every Ca (ecosystem.md §1.2). */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include <cvode/cvode.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_types.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "effmed_internal.h"
+#include "sun_compat.h"
+
+/* The user's rtol is the relative error of eta, i.e. the absolute error of
+ * y = ln(eta/eta0); it is handed to the integrators as a pure absolute
+ * tolerance on y (relative tolerance 0), scaled by this factor so that the
+ * accumulated global error stays below rtol (measured by
+ * `rheocap predict --work-precision`, docs/effmed.md). */
+#define EFFMED_TOL_SAFETY 0.1
+
+struct effmed_solver_s {
+  effmed_params_t p;
+  const effmed_table_t *t;
+  effmed_rhs_t rhs;
+  effmed_stats_t st;
+  /* CVODE */
+  SUNContext ctx;
+  void *cv;
+  N_Vector y;
+  SUNMatrix A;
+  SUNLinearSolver LS;
+  effmed_sun_log_t log;
+  /* GSL */
+  gsl_odeiv2_system sys;
+  gsl_odeiv2_driver *drv;
+};
+
+static int cv_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *ud) {
+  effmed_solver_t *s = ud;
+  double f;
+  int rc = effmed_rhs(&s->rhs, t, NV_Ith_S(y, 0), &f, NULL);
+  NV_Ith_S(ydot, 0) = f;
+  return rc;
+}
+
+static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
+                  N_Vector t1, N_Vector t2, N_Vector t3) {
+  (void)fy;
+  (void)t1;
+  (void)t2;
+  (void)t3;
+  effmed_solver_t *s = ud;
+  double f, d;
+  int rc = effmed_rhs(&s->rhs, t, NV_Ith_S(y, 0), &f, &d);
+  SM_ELEMENT_D(J, 0, 0) = d;
+  return rc;
+}
+
+static int gsl_rhs(double t, const double y[], double dydt[], void *ud) {
+  effmed_solver_t *s = ud;
+  s->rhs.nfe++;
+  return effmed_rhs(&s->rhs, t, y[0], &dydt[0], NULL) ? GSL_EBADFUNC
+                                                       : GSL_SUCCESS;
+}
+
+void effmed_solver_free(effmed_solver_t *s) {
+  if (!s) return;
+  if (s->cv) CVodeFree(&s->cv);
+  if (s->LS) SUNLinSolFree(s->LS);
+  if (s->A) SUNMatDestroy(s->A);
+  if (s->y) N_VDestroy(s->y);
+  if (s->ctx) SUNContext_Free(&s->ctx);
+  if (s->drv) gsl_odeiv2_driver_free(s->drv);
+  free(s->rhs.hints);
+  free(s);
+}
+
+#define CV_CHECK(call)                                                       \
+  do {                                                                       \
+    int cv_flag_ = (call);                                                   \
+    if (cv_flag_ < 0) {                                                      \
+      char name_[64];                                                        \
+      effmed_cv_flag_name(cv_flag_, name_, sizeof name_);                    \
+      rc_status st_ = rc_error(RC_ESOLVER, "%s failed: %s %s", #call, name_, \
+                               s->log.msg);                                  \
+      effmed_solver_free(s);                                                 \
+      return st_;                                                            \
+    }                                                                        \
+  } while (0)
+
+static rc_status create_cvode(effmed_solver_t *s) {
+  RC_TRY(effmed_sun_context_create(&s->ctx));
+  s->y = N_VNew_Serial(1, s->ctx);
+  s->A = s->y ? SUNDenseMatrix(1, 1, s->ctx) : NULL;
+  s->LS = s->A ? SUNLinSol_Dense(s->y, s->A, s->ctx) : NULL;
+  s->cv = CVodeCreate(s->p.method == EFFMED_ADAMS ? CV_ADAMS : CV_BDF, s->ctx);
+  if (!s->y || !s->A || !s->LS || !s->cv)
+    return rc_error(RC_ENOMEM, "CVODE allocation failed");
+  NV_Ith_S(s->y, 0) = 0.0;
+  RC_TRY(effmed_sun_errors_to(s->ctx, s->cv, &s->log));
+  return RC_OK;
+}
+
+rc_status effmed_solver_create(const effmed_params_t *p, const effmed_table_t *t,
+                               effmed_solver_t **out) {
+  *out = NULL;
+  RC_TRY(effmed_params_check(p));
+  if (!t) return rc_error(RC_EINTERNAL, "effmed_solver_create: NULL table");
+  if (p->model == EFFMED_CONFINED && !t->has_chi)
+    return rc_error(RC_EINPUT, "%s: the confined model needs a table "
+                    "'ca,chi,eta_in'; this one has no chi column", t->path);
+  if (p->model != EFFMED_CONFINED && t->has_chi)
+    return rc_error(RC_EINPUT, "%s: the %s model takes a table 'ca,eta_in'; "
+                    "this one has a chi column (use --model confined)",
+                    t->path, effmed_model_name(p->model));
+  effmed_solver_t *s = calloc(1, sizeof *s);
+  if (!s) return rc_error(RC_ENOMEM, "out of memory");
+  s->p = *p;
+  s->t = t;
+  int *hints = calloc((size_t)t->nblocks, sizeof *hints);
+  effmed_rhs_init(&s->rhs, p, t, hints);
+  if (!hints) {
+    effmed_solver_free(s);
+    return rc_error(RC_ENOMEM, "out of memory");
+  }
+  double atol = p->rtol * EFFMED_TOL_SAFETY;
+  if (p->method == EFFMED_RK8PD) {
+    s->sys = (gsl_odeiv2_system){.function = gsl_rhs, .jacobian = NULL,
+                                 .dimension = 1, .params = s};
+    s->drv = gsl_odeiv2_driver_alloc_y_new(&s->sys, gsl_odeiv2_step_rk8pd,
+                                           1e-4, atol, 0.0);
+    if (!s->drv) {
+      effmed_solver_free(s);
+      return rc_error(RC_ENOMEM, "gsl_odeiv2_driver_alloc_y_new failed");
+    }
+    gsl_odeiv2_driver_set_nmax(s->drv, (unsigned long)p->max_steps);
+    *out = s;
+    return RC_OK;
+  }
+  rc_status st = create_cvode(s);
+  if (st != RC_OK) {
+    effmed_solver_free(s);
+    return st;
+  }
+  CV_CHECK(CVodeInit(s->cv, cv_rhs, 0.0, s->y));
+  CV_CHECK(CVodeSStolerances(s->cv, 0.0, atol));
+  CV_CHECK(CVodeSetUserData(s->cv, s));
+  CV_CHECK(CVodeSetLinearSolver(s->cv, s->LS, s->A));
+  CV_CHECK(CVodeSetJacFn(s->cv, cv_jac));
+  CV_CHECK(CVodeSetMaxNumSteps(s->cv, p->max_steps));
+  *out = s;
+  return RC_OK;
+}
+
+static rc_status check_args(const effmed_solver_t *s, double ca, int nphi,
+                            const double *phi) {
+  if (!(ca > 0) || !isfinite(ca))
+    return rc_error(RC_EINPUT, "Ca = %g; allowed: finite Ca > 0", ca);
+  if (nphi < 1 || !phi)
+    return rc_error(RC_EINPUT, "no phi values; allowed: one or more");
+  for (int i = 0; i < nphi; i++) {
+    if (!(phi[i] >= 0) || !isfinite(phi[i]))
+      return rc_error(RC_EINPUT, "phi = %g; allowed: finite phi >= 0", phi[i]);
+    if (i && phi[i] < phi[i - 1])
+      return rc_error(RC_EINPUT, "phi = %g after %g; allowed: nondecreasing "
+                      "phi values", phi[i], phi[i - 1]);
+  }
+  if (s->p.model == EFFMED_KRIEGER && phi[nphi - 1] >= s->p.phi_m)
+    return rc_error(RC_EINPUT, "phi = %g >= phi_m = %g: the krieger model "
+                    "diverges at phi_m; allowed: phi < phi_m",
+                    phi[nphi - 1], s->p.phi_m);
+  return RC_OK;
+}
+
+/* ln(DBL_MAX): eta/eta0 beyond it is not representable. */
+#define EFFMED_YMAX 709.0
+
+static rc_status store(double ca, double phi, double y,
+                       double *eta, double *ca_eff) {
+  if (!(y < EFFMED_YMAX))
+    return rc_error(RC_ESOLVER, "eta/eta0 = exp(%g) overflows at phi = %g "
+                    "(Ca = %g)", y, phi, ca);
+  *eta = exp(y);
+  if (ca_eff) *ca_eff = ca * *eta;
+  return RC_OK;
+}
+
+/* The integrators see t (effmed_internal.h); tv[i] = t(phi[i]). */
+static rc_status solve_cvode(effmed_solver_t *s, double ca, int nphi,
+                             const double *phi, const double *tv, double *eta,
+                             double *ca_eff, double *yend) {
+  NV_Ith_S(s->y, 0) = 0.0;
+  s->log.msg[0] = '\0';
+  int flag = CVodeReInit(s->cv, 0.0, s->y);
+  /* No step beyond the last output: nothing is wanted there. */
+  if (flag >= 0) flag = CVodeSetStopTime(s->cv, tv[nphi - 1]);
+  if (flag < 0)
+    return rc_error(RC_ESOLVER, "CVodeReInit failed: %s", s->log.msg);
+  double y = 0.0, treached = 0.0;
+  rc_status st = RC_OK;
+  for (int i = 0; i < nphi && st == RC_OK; i++) {
+    if (tv[i] > treached) {
+      sunrealtype t;
+      flag = CVode(s->cv, tv[i], s->y, &t, CV_NORMAL);
+      if (flag < 0) {
+        char name[64];
+        sunrealtype tcur = 0;
+        CVodeGetCurrentTime(s->cv, &tcur);
+        effmed_cv_flag_name(flag, name, sizeof name);
+        st = rc_error(RC_ESOLVER,
+                      "CVODE (%s) stopped at phi = %.10g before phi = %.10g "
+                      "(Ca = %g, eta/eta0 = %.4g at the last output): %s: %s; "
+                      "a looser --rtol or a larger --max-steps may help",
+                      effmed_method_name(s->p.method),
+                      effmed_phi_of_t(&s->rhs, (double)tcur), phi[i], ca,
+                      exp(y), name, s->log.msg);
+        break;
+      }
+      y = NV_Ith_S(s->y, 0);
+      treached = tv[i];
+    }
+    st = store(ca, phi[i], y, &eta[i], ca_eff ? &ca_eff[i] : NULL);
+  }
+  long nst = 0, nfe = 0, nje = 0, netf = 0;
+  CVodeGetNumSteps(s->cv, &nst);
+  CVodeGetNumRhsEvals(s->cv, &nfe);
+  CVodeGetNumJacEvals(s->cv, &nje);
+  CVodeGetNumErrTestFails(s->cv, &netf);
+  s->st.steps += nst;
+  s->st.rhs_evals += nfe;
+  s->st.jac_evals += nje;
+  s->st.err_test_fails += netf;
+  *yend = y;
+  return st;
+}
+
+static rc_status solve_gsl(effmed_solver_t *s, double ca, int nphi,
+                           const double *phi, const double *tv, double *eta,
+                           double *ca_eff, double *yend) {
+  gsl_odeiv2_driver_reset_hstart(s->drv, fmin(1e-4, tv[nphi - 1]));
+  s->rhs.nfe = 0;
+  double t = 0.0, y[1] = {0.0};
+  rc_status st = RC_OK;
+  for (int i = 0; i < nphi && st == RC_OK; i++) {
+    if (tv[i] > t) {
+      int rc = gsl_odeiv2_driver_apply(s->drv, &t, tv[i], y);
+      if (rc != GSL_SUCCESS) {
+        st = rc_error(RC_ESOLVER,
+                      "GSL rk8pd stopped at phi = %.10g before phi = %.10g "
+                      "(Ca = %g, eta/eta0 = %.4g there): %s; a looser --rtol "
+                      "or a larger --max-steps may help",
+                      effmed_phi_of_t(&s->rhs, t), phi[i], ca, exp(y[0]),
+                      rc == GSL_EMAXITER ? "too many steps" : gsl_strerror(rc));
+        break;
+      }
+    }
+    st = store(ca, phi[i], y[0], &eta[i], ca_eff ? &ca_eff[i] : NULL);
+  }
+  s->st.steps += (long)s->drv->e->count;
+  s->st.err_test_fails += (long)s->drv->e->failed_steps;
+  s->st.rhs_evals += s->rhs.nfe;
+  *yend = y[0];
+  return st;
+}
+
+rc_status effmed_solve(effmed_solver_t *s, double ca, int nphi,
+                       const double *phi, double *eta_rel, double *ca_eff) {
+  if (!s || !eta_rel) return rc_error(RC_EINTERNAL, "effmed_solve: NULL");
+  RC_TRY(check_args(s, ca, nphi, phi));
+  double *tv = calloc((size_t)nphi, sizeof *tv);
+  if (!tv) return rc_error(RC_ENOMEM, "out of memory");
+  for (int i = 0; i < nphi; i++) tv[i] = effmed_t_of_phi(&s->rhs, phi[i]);
+  s->rhs.lnca = log(ca);
+  s->st.solves++;
+  double yend = 0.0;
+  rc_status st;
+  if (tv[nphi - 1] == 0.0) { /* nothing to integrate: eta(0) = eta0 */
+    for (int i = 0; i < nphi; i++) {
+      eta_rel[i] = 1.0;
+      if (ca_eff) ca_eff[i] = ca;
+    }
+    st = RC_OK;
+  } else if (s->p.method == EFFMED_RK8PD) {
+    st = solve_gsl(s, ca, nphi, phi, tv, eta_rel, ca_eff, &yend);
+  } else {
+    st = solve_cvode(s, ca, nphi, phi, tv, eta_rel, ca_eff, &yend);
+  }
+  /* eta grows monotonically (eta_in > 0), so Ca_eff spans [Ca, Ca e^yend]
+   * and chi spans [0, chi(phi_end)]: compare with the table's ends. */
+  const effmed_table_t *t = s->t;
+  int c = 0;
+  if (ca < t->ca_min) c |= EFFMED_CONT_CA_LOW;
+  if (ca * exp(yend) > t->ca_max) c |= EFFMED_CONT_CA_HIGH;
+  if (s->p.model == EFFMED_CONFINED) {
+    if (t->chi[0] > 0) c |= EFFMED_CONT_CHI_LOW;
+    if (tv[nphi - 1] > t->chi[t->nblocks - 1]) c |= EFFMED_CONT_CHI_HIGH;
+  }
+  s->st.continuation = c;
+  free(tv);
+  return st;
+}
+
+rc_status effmed_solver_stats(const effmed_solver_t *s, effmed_stats_t *st) {
+  if (!s || !st) return rc_error(RC_EINTERNAL, "effmed_solver_stats: NULL");
+  *st = s->st;
+  return RC_OK;
+}
