@@ -136,6 +136,23 @@ rc_status effmed_table_create(int n, const double *ca, const double *chi,
   return st;
 }
 
+/* Line number of the header (first line neither blank nor '#'), for
+ * messages about columns; rc_csv keeps the line numbers of rows only. */
+static int header_line(const char *path) {
+  FILE *fp = fopen(path, "r");
+  if (!fp) return 0;
+  char buf[4096];
+  int n = 0, found = 0;
+  while (!found && fgets(buf, sizeof buf, fp)) {
+    n++;
+    const char *c = buf;
+    while (*c == ' ' || *c == '\t') c++;
+    found = *c && *c != '#' && *c != '\n' && *c != '\r';
+  }
+  fclose(fp);
+  return found ? n : 0;
+}
+
 rc_status effmed_table_read(const char *path, effmed_table_t **out) {
   *out = NULL;
   rc_csv_t *csv = NULL;
@@ -151,9 +168,9 @@ rc_status effmed_table_read(const char *path, effmed_table_t **out) {
       snprintf(hdr + len, sizeof hdr - len, "%s%s", i ? "," : "", csv->names[i]);
     }
     st = rc_error(RC_EINPUT,
-                  "%s: header '%s': %s; allowed headers: 'ca,eta_in' or "
+                  "%s:%d: header '%s': %s; allowed headers: 'ca,eta_in' or "
                   "'ca,chi,eta_in' (any order)",
-                  path, hdr,
+                  path, header_line(path), hdr,
                   ica < 0    ? "missing column 'ca'"
                   : ieta < 0 ? "missing column 'eta_in'"
                              : "unknown extra column");
