@@ -47,35 +47,40 @@ rc_status effmed_closed_powerlaw(double k, double x, double n, double ca,
 static double exact_1d_y(const effmed_table_t *t, double lnca, double tau) {
   const double *l = t->lca, *e = t->leta;
   int m = t->off[1];
+  /* seg -1: below l[0]; 0..m-2: [l[seg], l[seg+1]); m-1: above l[m-1].
+   * The piece is tracked by index, not recomputed from y, so that rounding
+   * at a node cannot send the walk back into the piece it left. */
+  double lc = lnca;
+  int seg = lc < l[0] ? -1 : m - 1;
+  for (int i = 0; seg == m - 1 && i + 1 < m; i++)
+    if (lc < l[i + 1]) seg = i;
   double y = 0.0, tau0 = 0.0;
   for (;;) {
-    double lc = lnca + y, sigma, E0, lnext;
-    if (lc < l[0]) {
+    double sigma, E0, lnext;
+    lc = lnca + y;
+    if (seg < 0) {
       sigma = 0;
       E0 = exp(e[0]);
       lnext = l[0];
-    } else if (lc >= l[m - 1]) {
+    } else if (seg >= m - 1) {
       sigma = 0;
       E0 = exp(e[m - 1]);
       lnext = INFINITY;
     } else {
-      int i = 0;
-      while (i + 2 < m && l[i + 1] <= lc) i++;
-      sigma = t->slope[i];
-      E0 = exp(e[i] + sigma * (lc - l[i]));
-      lnext = l[i + 1];
+      sigma = t->slope[seg];
+      E0 = exp(e[seg] + sigma * (lc - l[seg]));
+      lnext = l[seg + 1];
     }
     double dtau = tau - tau0;
-    double ds_b = lnext - lc; /* y to the next node */
+    double ds_b = fmax(0.0, lnext - lc); /* y to the next node */
     double dtau_b = INFINITY;
     if (isfinite(ds_b))
       dtau_b = sigma == 0 ? ds_b / E0 : -expm1(-sigma * ds_b) / (sigma * E0);
-    if (!(dtau_b >= 0)) dtau_b = INFINITY; /* sigma < 0 blow-up: not reached */
-    if (dtau <= dtau_b) {
+    if (dtau <= dtau_b)
       return y + (sigma == 0 ? E0 * dtau : -log1p(-sigma * E0 * dtau) / sigma);
-    }
     tau0 += dtau_b;
     y = lnext - lnca;
+    seg++;
   }
 }
 

@@ -5,6 +5,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <cvode/cvode.h>
 #include <gsl/gsl_errno.h>
@@ -19,10 +20,16 @@
 
 /* The user's rtol is the relative error of eta, i.e. the absolute error of
  * y = ln(eta/eta0); it is handed to the integrators as a pure absolute
- * tolerance on y (relative tolerance 0), scaled by this factor so that the
- * accumulated global error stays below rtol (measured by
- * `rheocap predict --work-precision`, docs/effmed.md). */
-#define EFFMED_TOL_SAFETY 0.1
+ * tolerance on y (relative tolerance 0), scaled by this factor because the
+ * integrators control the local error and the problem can amplify it: on a
+ * table piece of log-log slope sigma a perturbation of y grows like
+ * exp(sigma dy) (d delta/d t = sigma f delta and f dt = dy), so a table
+ * rising a hundredfold per decade (sigma = 2) multiplies errors made below
+ * a node by up to 100 across one decade of Ca_eff.  With 0.1 the BDF error
+ * on such a table (krieger, rtol 1e-8) was 40 rtol, with 0.01 it is below
+ * 10 rtol; measured by tests/effmed/test_effmed_extreme.c and
+ * `rheocap predict --work-precision` (docs/effmed.md). */
+#define EFFMED_TOL_SAFETY 0.01
 
 struct effmed_solver_s {
   effmed_params_t p;
@@ -36,6 +43,15 @@ struct effmed_solver_s {
   SUNMatrix A;
   SUNLinearSolver LS;
   effmed_sun_log_t log;
+  /* Kinks of the interpolant.  Linear interpolation makes the right-hand
+   * side only C0 at every table node, and a multistep method whose history
+   * spans a kink mis-estimates its error (ecosystem.md §1.5: "BDF takes
+   * many error-test failures"; measured here: 40 rtol on a 100x-per-decade
+   * table).  So CVODE never steps across one: a root function stops it
+   * where ln Ca_eff reaches the next Ca node (any block), a stop time where
+   * chi reaches the next chi node (confined), and it restarts there. */
+  double *knots; /* sorted distinct ln Ca nodes */
+  int nknots, kidx;
   /* GSL */
   gsl_odeiv2_system sys;
   gsl_odeiv2_driver *drv;
@@ -62,6 +78,47 @@ static int cv_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud,
   return rc;
 }
 
+/* Root where ln Ca_eff = ln Ca + y crosses the next node above; y only
+ * grows (eta_in > 0), so the nodes are met in increasing order. */
+static int cv_root(sunrealtype t, N_Vector y, sunrealtype *g, void *ud) {
+  (void)t;
+  effmed_solver_t *s = ud;
+  g[0] = s->kidx < s->nknots
+             ? s->rhs.lnca + NV_Ith_S(y, 0) - s->knots[s->kidx]
+             : -1.0;
+  return 0;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The nodes where the log-log slope changes in some block (the ends count:
+ * the continuation has slope 0).  Nodes inside a pure power law are not
+ * kinks and cost no restart. */
+static rc_status make_knots(effmed_solver_t *s) {
+  const effmed_table_t *t = s->t;
+  s->knots = malloc((size_t)t->npoints * sizeof *s->knots);
+  if (!s->knots) return rc_error(RC_ENOMEM, "out of memory");
+  int n = 0;
+  for (int b = 0; b < t->nblocks; b++) {
+    int lo = t->off[b], hi = t->off[b + 1] - 1;
+    for (int i = lo; i <= hi; i++) {
+      double left = i == lo ? 0.0 : t->slope[i - 1];
+      double right = i == hi ? 0.0 : t->slope[i];
+      if (fabs(left - right) > 1e-12 * fmax(1.0, fabs(left) + fabs(right)))
+        s->knots[n++] = t->lca[i];
+    }
+  }
+  qsort(s->knots, (size_t)n, sizeof *s->knots, cmp_double);
+  int m = 0;
+  for (int i = 0; i < n; i++)
+    if (m == 0 || s->knots[i] > s->knots[m - 1]) s->knots[m++] = s->knots[i];
+  s->nknots = m;
+  return RC_OK;
+}
+
 static int gsl_rhs(double t, const double y[], double dydt[], void *ud) {
   effmed_solver_t *s = ud;
   s->rhs.nfe++;
@@ -78,6 +135,7 @@ void effmed_solver_free(effmed_solver_t *s) {
   if (s->ctx) SUNContext_Free(&s->ctx);
   if (s->drv) gsl_odeiv2_driver_free(s->drv);
   free(s->rhs.hints);
+  free(s->knots);
   free(s);
 }
 
@@ -144,6 +202,7 @@ rc_status effmed_solver_create(const effmed_params_t *p, const effmed_table_t *t
     return RC_OK;
   }
   rc_status st = create_cvode(s);
+  if (st == RC_OK) st = make_knots(s);
   if (st != RC_OK) {
     effmed_solver_free(s);
     return st;
@@ -154,6 +213,8 @@ rc_status effmed_solver_create(const effmed_params_t *p, const effmed_table_t *t
   CV_CHECK(CVodeSetLinearSolver(s->cv, s->LS, s->A));
   CV_CHECK(CVodeSetJacFn(s->cv, cv_jac));
   CV_CHECK(CVodeSetMaxNumSteps(s->cv, p->max_steps));
+  CV_CHECK(CVodeRootInit(s->cv, 1, cv_root));
+  CV_CHECK(CVodeSetNoInactiveRootWarn(s->cv));
   *out = s;
   return RC_OK;
 }
@@ -191,42 +252,7 @@ static rc_status store(double ca, double phi, double y,
   return RC_OK;
 }
 
-/* The integrators see t (effmed_internal.h); tv[i] = t(phi[i]). */
-static rc_status solve_cvode(effmed_solver_t *s, double ca, int nphi,
-                             const double *phi, const double *tv, double *eta,
-                             double *ca_eff, double *yend) {
-  NV_Ith_S(s->y, 0) = 0.0;
-  s->log.msg[0] = '\0';
-  int flag = CVodeReInit(s->cv, 0.0, s->y);
-  /* No step beyond the last output: nothing is wanted there. */
-  if (flag >= 0) flag = CVodeSetStopTime(s->cv, tv[nphi - 1]);
-  if (flag < 0)
-    return rc_error(RC_ESOLVER, "CVodeReInit failed: %s", s->log.msg);
-  double y = 0.0, treached = 0.0;
-  rc_status st = RC_OK;
-  for (int i = 0; i < nphi && st == RC_OK; i++) {
-    if (tv[i] > treached) {
-      sunrealtype t;
-      flag = CVode(s->cv, tv[i], s->y, &t, CV_NORMAL);
-      if (flag < 0) {
-        char name[64];
-        sunrealtype tcur = 0;
-        CVodeGetCurrentTime(s->cv, &tcur);
-        effmed_cv_flag_name(flag, name, sizeof name);
-        st = rc_error(RC_ESOLVER,
-                      "CVODE (%s) stopped at phi = %.10g before phi = %.10g "
-                      "(Ca = %g, eta/eta0 = %.4g at the last output): %s: %s; "
-                      "a looser --rtol or a larger --max-steps may help",
-                      effmed_method_name(s->p.method),
-                      effmed_phi_of_t(&s->rhs, (double)tcur), phi[i], ca,
-                      exp(y), name, s->log.msg);
-        break;
-      }
-      y = NV_Ith_S(s->y, 0);
-      treached = tv[i];
-    }
-    st = store(ca, phi[i], y, &eta[i], ca_eff ? &ca_eff[i] : NULL);
-  }
+static void add_cvode_stats(effmed_solver_t *s) {
   long nst = 0, nfe = 0, nje = 0, netf = 0;
   CVodeGetNumSteps(s->cv, &nst);
   CVodeGetNumRhsEvals(s->cv, &nfe);
@@ -236,6 +262,74 @@ static rc_status solve_cvode(effmed_solver_t *s, double ca, int nphi,
   s->st.rhs_evals += nfe;
   s->st.jac_evals += nje;
   s->st.err_test_fails += netf;
+}
+
+/* (Re)starts CVODE at (t0, y0), stopping at the next chi node or tend. */
+static int restart(effmed_solver_t *s, double t0, double y0, double tend) {
+  NV_Ith_S(s->y, 0) = y0;
+  int flag = CVodeReInit(s->cv, t0, s->y);
+  double stop = tend;
+  if (s->p.model == EFFMED_CONFINED)
+    for (int b = 0; b < s->t->nblocks; b++)
+      if (s->t->chi[b] > t0 * (1 + 1e-14) && s->t->chi[b] < stop) {
+        stop = s->t->chi[b];
+        break;
+      }
+  if (flag >= 0) flag = CVodeSetStopTime(s->cv, stop);
+  return flag;
+}
+
+/* The integrators see t (effmed_internal.h); tv[i] = t(phi[i]). */
+static rc_status solve_cvode(effmed_solver_t *s, double ca, int nphi,
+                             const double *phi, const double *tv, double *eta,
+                             double *ca_eff, double *yend) {
+  s->log.msg[0] = '\0';
+  double lnca = s->rhs.lnca, tend = tv[nphi - 1];
+  s->kidx = 0;
+  while (s->kidx < s->nknots && s->knots[s->kidx] <= lnca) s->kidx++;
+  int flag = restart(s, 0.0, 0.0, tend);
+  double y = 0.0;
+  rc_status st = RC_OK;
+  for (int i = 0; i < nphi && st == RC_OK && flag >= 0;) {
+    if (tv[i] == 0.0) { /* eta(0) = eta0 */
+      st = store(ca, phi[i], 0.0, &eta[i], ca_eff ? &ca_eff[i] : NULL);
+      i++;
+      continue;
+    }
+    sunrealtype t;
+    flag = CVode(s->cv, tv[i], s->y, &t, CV_NORMAL);
+    if (flag < 0) break;
+    double yt = NV_Ith_S(s->y, 0);
+    if (flag == CV_ROOT_RETURN) {
+      /* At a Ca node: restart exactly on it, aim at the next one. */
+      add_cvode_stats(s);
+      yt = s->knots[s->kidx] - lnca;
+      s->kidx++;
+      flag = restart(s, t, yt, tend);
+      if (t < tv[i]) continue;
+    } else if (flag == CV_TSTOP_RETURN && t < tend) { /* at a chi node */
+      add_cvode_stats(s);
+      flag = restart(s, t, yt, tend);
+      if (t < tv[i]) continue;
+    }
+    y = yt;
+    st = store(ca, phi[i], y, &eta[i], ca_eff ? &ca_eff[i] : NULL);
+    i++;
+  }
+  if (flag < 0 && st == RC_OK) {
+    char name[64];
+    sunrealtype tcur = 0;
+    CVodeGetCurrentTime(s->cv, &tcur);
+    effmed_cv_flag_name(flag, name, sizeof name);
+    st = rc_error(RC_ESOLVER,
+                  "CVODE (%s) stopped at phi = %.10g of %.10g (Ca = %g, "
+                  "eta/eta0 = %.4g at the last output): %s: %s; a looser "
+                  "--rtol or a larger --max-steps may help",
+                  effmed_method_name(s->p.method),
+                  effmed_phi_of_t(&s->rhs, (double)tcur), phi[nphi - 1], ca,
+                  exp(y), name, s->log.msg);
+  }
+  add_cvode_stats(s);
   *yend = y;
   return st;
 }
