@@ -40,7 +40,7 @@ static void help(FILE *fp) {
 "  --phim X         krieger: packing fraction where eta diverges (default 1)\n"
 "  --c X            confined: prefactor of eq_conf_mapping (default 1.15)\n"
 "  --vc X           confined: cell volume v_c in units of r^3 (default 1.6)\n"
-"  --max-steps N    steps allowed per Ca (default 200000)\n"
+"  --max-steps N    steps allowed between two output points (default 200000)\n"
 "  --out FILE       write the CSV (or the work-precision table) to FILE,\n"
 "                   atomically; default standard output\n"
 "  --check          integrate the closed-form suite (eq_lim_visceff1,\n"

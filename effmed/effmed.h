@@ -94,7 +94,7 @@ typedef struct {
   double phi_m;    /* krieger: divergence packing, default 1 (paper) */
   double c;        /* confined: eq_conf_mapping prefactor, default 1.15 */
   double v_c;      /* confined: cell volume in r^3, default 1.6 */
-  long max_steps;  /* per Ca integration, default 200000 */
+  long max_steps;  /* between two output points, default 200000 */
 } effmed_params_t;
 
 effmed_params_t effmed_params_default(void);
