@@ -175,11 +175,12 @@ rc_status effmed_exact_1d(const effmed_table_t *t, const effmed_params_t *p,
  *  - dilute/krieger: n must be 0; a ca,eta_in table, log-spaced over
  *    [ca_lo, ca_hi] (power laws are exact under log-log interpolation);
  *  - confined: n = 0 or 1/3.  With eq_conf_mapping, phi^(1/3) =
- *    v_c^(1/3) chi / (2c) is LINEAR in chi, so two chi blocks (chi = 1e-6
- *    and chi = 2.5, i.e. beyond chi(phi) for phi <= 1) reproduce it exactly
- *    under the linear interpolation in chi.  eta_in > 0 forbids a chi = 0
- *    block; below chi = 1e-6 (phi < 1.3e-19) the constant continuation
- *    changes ln eta by less than k Ca_lo^-x 1e-25, far below any rtol.
+ *    v_c^(1/3) chi / (2c) is LINEAR in chi, so two chi blocks, chi1 =
+ *    chi(phi = 1) = 2c/v_c^(1/3) and 1e-6 chi1, holding k Ca^-x chi/chi1
+ *    reproduce it exactly under the linear interpolation in chi.  eta_in > 0
+ *    forbids a chi = 0 block; below 1e-6 chi1 (phi < 1e-18) the constant
+ *    continuation changes ln eta by less than k Ca^-x 1e-24, far below any
+ *    rtol.
  * closed form: effmed_closed_powerlaw (dilute, confined), and for krieger
  * (n = 0) (1 + x k Ca^-x L)^(1/x), L = -phi_m ln(1 - phi/phi_m). */
 typedef struct {

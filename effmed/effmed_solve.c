@@ -189,6 +189,10 @@ rc_status effmed_solver_create(const effmed_params_t *p, const effmed_table_t *t
   }
   double atol = p->rtol * EFFMED_TOL_SAFETY;
   if (p->method == EFFMED_RK8PD) {
+    /* GSL's default error handler aborts (ecosystem.md §2) and library code
+     * never aborts: statuses are returned and turned into messages.  The
+     * handler is process-global; the CLI turns it off at start as well. */
+    gsl_set_error_handler_off();
     s->sys = (gsl_odeiv2_system){.function = gsl_rhs, .jacobian = NULL,
                                  .dimension = 1, .params = s};
     s->drv = gsl_odeiv2_driver_alloc_y_new(&s->sys, gsl_odeiv2_step_rk8pd,
@@ -317,17 +321,20 @@ static rc_status solve_cvode(effmed_solver_t *s, double ca, int nphi,
     i++;
   }
   if (flag < 0 && st == RC_OK) {
+    /* On an error return CVODE leaves the last internal step's t and y. */
     char name[64];
     sunrealtype tcur = 0;
     CVodeGetCurrentTime(s->cv, &tcur);
     effmed_cv_flag_name(flag, name, sizeof name);
+    double ycur = NV_Ith_S(s->y, 0);
     st = rc_error(RC_ESOLVER,
                   "CVODE (%s) stopped at phi = %.10g of %.10g (Ca = %g, "
-                  "eta/eta0 = %.4g at the last output): %s: %s; a looser "
-                  "--rtol or a larger --max-steps may help",
+                  "eta/eta0 = %.6g there): %s (CVODE, in its variable t: %s); "
+                  "a looser --rtol or a larger --max-steps may help",
                   effmed_method_name(s->p.method),
                   effmed_phi_of_t(&s->rhs, (double)tcur), phi[nphi - 1], ca,
-                  exp(y), name, s->log.msg);
+                  isfinite(ycur) && ycur < EFFMED_YMAX ? exp(ycur) : HUGE_VAL,
+                  name, s->log.msg);
   }
   add_cvode_stats(s);
   *yend = y;
@@ -346,10 +353,10 @@ static rc_status solve_gsl(effmed_solver_t *s, double ca, int nphi,
       int rc = gsl_odeiv2_driver_apply(s->drv, &t, tv[i], y);
       if (rc != GSL_SUCCESS) {
         st = rc_error(RC_ESOLVER,
-                      "GSL rk8pd stopped at phi = %.10g before phi = %.10g "
+                      "GSL rk8pd stopped at phi = %.10g of %.10g "
                       "(Ca = %g, eta/eta0 = %.4g there): %s; a looser --rtol "
                       "or a larger --max-steps may help",
-                      effmed_phi_of_t(&s->rhs, t), phi[i], ca, exp(y[0]),
+                      effmed_phi_of_t(&s->rhs, t), phi[nphi - 1], ca, exp(y[0]),
                       rc == GSL_EMAXITER ? "too many steps" : gsl_strerror(rc));
         break;
       }
