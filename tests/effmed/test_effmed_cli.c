@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "effmed.h"
 #include "rc_test.h"
@@ -91,12 +92,15 @@ int main(void) {
 
   /* A confined prediction against eq_lim2_visceff1 (n = 1/3), written with
    * --out and read back. */
-  remove("cli_out.csv");
-  rc = run("predict --model confined --table confined_toy.csv --ca 1e-4:10:3 "
-           "--phi 0:0.9:10 --rtol 1e-8 --out cli_out.csv");
+  char outfile[256], cmd[1024];
+  snprintf(outfile, sizeof outfile, "/tmp/rheocap_effmed_cli_%d.csv", (int)getpid());
+  remove(outfile);
+  snprintf(cmd, sizeof cmd, "predict --model confined --table confined_toy.csv "
+           "--ca 1e-4:10:3 --phi 0:0.9:10 --rtol 1e-8 --out %s", outfile);
+  rc = run(cmd);
   CHECK(rc == 0, "confined prediction exit %d: %s", rc, out);
-  FILE *fp = fopen("cli_out.csv", "r");
-  CHECK(fp != NULL, "--out wrote cli_out.csv");
+  FILE *fp = fopen(outfile, "r");
+  CHECK(fp != NULL, "--out wrote %s", outfile);
   if (fp) {
     char line[4096];
     int rows = 0, header = 0;
@@ -126,7 +130,7 @@ int main(void) {
     fclose(fp);
     CHECK(rows == 30, "30 rows (3 Ca x 10 phi), got %d", rows);
     for (int k = 0; k < 12; k++) CHECK(found[k], "header lacks '%s'", need[k]);
-    remove("cli_out.csv");
+    remove(outfile);
   }
 
   /* Continuation reported in the header for Ca = 1e-12 and 1e6. */
@@ -142,5 +146,37 @@ int main(void) {
   rc = run("predict --check --rtol 1e-6");
   CHECK(rc == 0 && strstr(out, "FAIL") == NULL && strstr(out, "rk8pd,kinked_100x"),
         "--check: exit %d: %s", rc, out);
+
+  /* --work-precision: 3 methods x 11 tolerances, each within 10 rtol. */
+  rc = run("predict --work-precision");
+  CHECK(rc == 0, "--work-precision exit %d", rc);
+  {
+    int rows = 0;
+    char *save = NULL;
+    for (char *l = strtok_r(out, "\n", &save); l; l = strtok_r(NULL, "\n", &save)) {
+      char m[16];
+      double rt, err;
+      if (sscanf(l, "%15[a-z0-9],%lf,%lf,", m, &rt, &err) != 3) continue;
+      rows++;
+      CHECK(err <= 10 * rt, "work-precision %s rtol %g: error %g", m, rt, err);
+    }
+    CHECK(rows == 33, "33 work-precision rows, got %d", rows);
+  }
+
+  /* bench effmed: the contract's line format, and the achieved error at
+   * rtol 1e-8 (wall time is not asserted: the machine is shared). */
+  rc = run("bench effmed");
+  CHECK(rc == 0, "bench effmed exit %d: %s", rc, out);
+  {
+    char *last = NULL, *save = NULL;
+    double err = 1;
+    for (char *l = strtok_r(out, "\n", &save); l; l = strtok_r(NULL, "\n", &save)) {
+      last = l;
+      sscanf(l, "effmed_max_rel_error %lf", &err);
+    }
+    CHECK(last && !strncmp(last, "effmed_ratio ", 13), "last line '%s'",
+          last ? last : "");
+    CHECK(err <= 1e-7, "bench error %g <= 10 rtol", err);
+  }
   RC_TEST_END();
 }
