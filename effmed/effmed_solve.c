@@ -292,11 +292,11 @@ static rc_status solve_cvode(effmed_solver_t *s, double ca, int nphi,
   s->kidx = 0;
   while (s->kidx < s->nknots && s->knots[s->kidx] <= lnca) s->kidx++;
   int flag = restart(s, 0.0, 0.0, tend);
-  double y = 0.0;
+  double y = 0.0, tlast = 0.0; /* eta(0) = eta0 */
   rc_status st = RC_OK;
   for (int i = 0; i < nphi && st == RC_OK && flag >= 0;) {
-    if (tv[i] == 0.0) { /* eta(0) = eta0 */
-      st = store(ca, phi[i], 0.0, &eta[i], ca_eff ? &ca_eff[i] : NULL);
+    if (tv[i] == tlast) { /* phi = 0 or a repeated phi */
+      st = store(ca, phi[i], y, &eta[i], ca_eff ? &ca_eff[i] : NULL);
       i++;
       continue;
     }
@@ -317,6 +317,7 @@ static rc_status solve_cvode(effmed_solver_t *s, double ca, int nphi,
       if (t < tv[i]) continue;
     }
     y = yt;
+    tlast = tv[i];
     st = store(ca, phi[i], y, &eta[i], ca_eff ? &ca_eff[i] : NULL);
     i++;
   }

@@ -162,6 +162,23 @@ int main(void) {
     CHECK(effmed_solver_create(&p, rbc, &s) == RC_EINPUT, "rtol = 0 rejected");
     effmed_table_free(conf);
   }
+  /* Repeated phi values and phi = 0 entries are outputs like any other,
+   * for every method and model (a kinked table forces restarts). */
+  for (int im = 0; im < 3; im++)
+    for (int model = EFFMED_DILUTE; model <= EFFMED_KRIEGER; model++) {
+      effmed_params_t p = params((effmed_model)model, methods[im], 1e-8);
+      effmed_solver_t *s = NULL;
+      effmed_solver_create(&p, steep, &s);
+      double phi[] = {0, 0, 0.3, 0.3, 0.6, 0.9, 0.9}, eta[7];
+      CHECK(effmed_solve(s, 0.02, 7, phi, eta, NULL) == RC_OK, "repeats: %s",
+            rc_last_error());
+      for (int j = 0; j < 7; j++) {
+        double ex;
+        effmed_exact_1d(steep, &p, 0.02, phi[j], &ex);
+        CHECK_REL(eta[j], ex, 1e-7, "repeated phi");
+      }
+      effmed_solver_free(s);
+    }
   effmed_solver_free(NULL);
   effmed_table_free(rbc);
   effmed_table_free(steep);
