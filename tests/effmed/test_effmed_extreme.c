@@ -5,6 +5,28 @@
 #include "effmed.h"
 #include "rc_test.h"
 
+/* Confined model with a Ca-independent table, piecewise linear in chi with
+ * constant ends: y(phi) = int_0^chi(phi) eta_in(chi') (dphi/dchi') dchi',
+ * dphi/dchi = P chi^2, P = 3 v_c/(2c)^3 -- a polynomial on each piece. */
+static double confined_exact(int nb, const double *chib, const double *etab,
+                             double phi) {
+  double c = 1.15, vc = 1.6, P = 3 * vc / pow(2 * c, 3);
+  double chi = 2 * c * cbrt(phi / vc), y = 0, a = 0;
+  /* pieces: [0, chi0] constant etab[0]; [chi_b, chi_b+1] linear; beyond
+   * constant etab[nb-1]. F(u) = antiderivative of P u^2 (e0 + s (u - u0)). */
+  for (int b = -1; b < nb && a < chi; b++) {
+    double lo = b < 0 ? 0 : chib[b], hi = b + 1 < nb ? chib[b + 1] : INFINITY;
+    double e0 = b < 0 ? etab[0] : etab[b];
+    double sl = (b < 0 || b + 1 >= nb) ? 0 : (etab[b + 1] - etab[b]) / (hi - lo);
+    double u1 = fmin(chi, hi);
+#define F(u) (P * ((e0 - sl * lo) * (u) * (u) * (u) / 3 + sl * (u) * (u) * (u) * (u) / 4))
+    y += F(u1) - F(lo);
+#undef F
+    a = u1;
+  }
+  return exp(y);
+}
+
 static effmed_params_t params(effmed_model model, effmed_method m, double rtol) {
   effmed_params_t p = effmed_params_default();
   p.model = model;
@@ -179,6 +201,59 @@ int main(void) {
       }
       effmed_solver_free(s);
     }
+  /* Confined with three chi blocks: CVODE stops at each chi node.  Against
+   * the analytic integral for a Ca-independent table, and (Ca-dependent,
+   * ragged, kinked) BDF/Adams against rk8pd at rtol 1e-13. */
+  {
+    double chib[] = {0.5, 1.0, 1.8}, etab[] = {3.0, 5.0, 12.0};
+    double ca[6], chi[6], eta[6];
+    for (int b = 0; b < 3; b++) {
+      ca[2 * b] = 1e-3;
+      ca[2 * b + 1] = 1e3;
+      chi[2 * b] = chi[2 * b + 1] = chib[b];
+      eta[2 * b] = eta[2 * b + 1] = etab[b];
+    }
+    effmed_table_t *t = NULL;
+    effmed_table_create(6, ca, chi, eta, "three blocks", &t);
+    double phi[] = {0.01, 0.0234, 0.1, 0.1883, 0.3, 0.5, 0.9, 0.95}, out[8];
+    /* chi(0.0234) ~ 0.5 and chi(0.1883) ~ 1.0: outputs next to the nodes. */
+    for (int im = 0; im < 3; im++)
+      for (double rt = 1e-4; rt >= 1e-8; rt *= 1e-4) {
+        effmed_params_t p = params(EFFMED_CONFINED, methods[im], rt);
+        effmed_solver_t *s = NULL;
+        effmed_solver_create(&p, t, &s);
+        CHECK(effmed_solve(s, 0.1, 8, phi, out, NULL) == RC_OK, "%s", rc_last_error());
+        for (int j = 0; j < 8; j++)
+          CHECK_REL(out[j], confined_exact(3, chib, etab, phi[j]), 10 * rt,
+                    "confined, chi piecewise linear (analytic)");
+        effmed_stats_t st;
+        effmed_solver_stats(s, &st);
+        CHECK(st.continuation == (EFFMED_CONT_CHI_LOW | EFFMED_CONT_CHI_HIGH),
+              "chi below 0.5 and above 1.8 reported (%d)", st.continuation);
+        effmed_solver_free(s);
+      }
+    effmed_table_free(t);
+    /* Ragged and kinked: different Ca grids per block. */
+    double rca[] = {1e-4, 1e-2, 1, 1e-3, 0.1, 10, 1e3, 1e-2, 1},
+           rchi[] = {0.5, 0.5, 0.5, 1.0, 1.0, 1.0, 1.0, 1.8, 1.8},
+           reta[] = {3, 0.3, 0.2, 6, 1, 0.5, 0.4, 14, 2};
+    effmed_table_create(9, rca, rchi, reta, "ragged", &t);
+    effmed_params_t p = params(EFFMED_CONFINED, EFFMED_RK8PD, 1e-13);
+    effmed_solver_t *s = NULL;
+    effmed_solver_create(&p, t, &s);
+    double ref[8];
+    CHECK(effmed_solve(s, 1e-3, 8, phi, ref, NULL) == RC_OK, "%s", rc_last_error());
+    effmed_solver_free(s);
+    for (int im = 0; im < 2; im++) {
+      p = params(EFFMED_CONFINED, methods[im], 1e-8);
+      effmed_solver_create(&p, t, &s);
+      CHECK(effmed_solve(s, 1e-3, 8, phi, out, NULL) == RC_OK, "%s", rc_last_error());
+      for (int j = 0; j < 8; j++)
+        CHECK_REL(out[j], ref[j], 1e-7, "ragged confined vs rk8pd at 1e-13");
+      effmed_solver_free(s);
+    }
+    effmed_table_free(t);
+  }
   effmed_solver_free(NULL);
   effmed_table_free(rbc);
   effmed_table_free(steep);
