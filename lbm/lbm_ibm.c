@@ -1,6 +1,7 @@
 #include "lbm_ibm.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "lbm_impl.h"
@@ -103,8 +104,35 @@ rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x,
   return RC_OK;
 }
 
-rc_status lbm_ibm_interpolate(const lbm_t *lb, lbm_stencil s, const double *x,
+/* Velocity at a lattice node: from the field when it was computed. */
+static inline void node_velocity(const lbm_t *lb, const double *const vel[3], int x, int y,
+                                 int z, double un[3]) {
+  if (vel) {
+    const long k = lbm_idx(lb, x, y, z);
+    un[0] = vel[0][k];
+    un[1] = vel[1][k];
+    un[2] = vel[2][k];
+  } else {
+    double rho;
+    lbm_node_moments(lb, x, y, z, &rho, un);
+  }
+}
+
+rc_status lbm_ibm_interpolate(lbm_t *lb, lbm_stencil s, const double *x,
                               double *u, long n) {
+  /* Many points: one pass computing the whole velocity field beats
+   * gathering 19 populations for every stencil node. */
+  const double width = (double)s;
+  const double *vel[3] = {NULL, NULL, NULL};
+  if ((double)n * width * width * width > 0.25 * (double)lb->n) {
+    for (int a = 0; a < 3; a++) {
+      if (!lb->vel[a]) lb->vel[a] = malloc(sizeof(double) * (size_t)lb->n);
+      if (!lb->vel[a]) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
+      vel[a] = lb->vel[a];
+    }
+    lbm_velocity_field(lb, lb->vel[0], lb->vel[1], lb->vel[2]);
+  }
+  const double *const *vp = vel[0] ? vel : NULL;
   for (long m = 0; m < n; m++) {
     stencil_t st;
     RC_TRY(stencil_at(lb, s, x + 3 * m, m, &st));
@@ -114,8 +142,8 @@ rc_status lbm_ibm_interpolate(const lbm_t *lb, lbm_stencil s, const double *x,
         const double wyz = st.wy[b] * st.wz[c];
         if (wyz == 0) continue;
         for (int a = 0; a < st.width; a++) {
-          double rho, un[3];
-          lbm_node_moments(lb, st.ix[a], st.iy[b], st.iz[c], &rho, un);
+          double un[3];
+          node_velocity(lb, vp, st.ix[a], st.iy[b], st.iz[c], un);
           const double w = st.wx[a] * wyz;
           v[0] += w * un[0];
           v[1] += w * un[1];

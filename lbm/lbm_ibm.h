@@ -23,7 +23,7 @@ rc_status lbm_ibm_clear(lbm_t *lb);
 rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x,
                          const double *f, long n);
 /* Guo velocity at positions x[3n] into u[3n]. */
-rc_status lbm_ibm_interpolate(const lbm_t *lb, lbm_stencil s, const double *x,
+rc_status lbm_ibm_interpolate(lbm_t *lb, lbm_stencil s, const double *x,
                               double *u, long n);
 
 #endif

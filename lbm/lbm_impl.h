@@ -19,6 +19,7 @@ struct lbm_s {
   double *mem;
   double *f[Q];    /* f[i] = mem + i * stride */
   double *force[3];
+  double *vel[3];  /* velocity field for IBM interpolation, allocated lazily */
   long t;          /* completed steps; its parity selects the addressing */
   double omega_p, omega_m;
   int has_force;   /* uniform force non-zero */
@@ -36,6 +37,8 @@ static inline long lbm_idx(const lbm_t *lb, int x, int y, int z) {
 
 /* One time step over the whole lattice: collide and stream in place. */
 void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *r);
+/* Guo velocity of every node at the current time (SoA). */
+void lbm_velocity_field(const lbm_t *lb, double *ux, double *uy, double *uz);
 /* Bounce-back passes on the wall rows around the kernel (lbm_walls.c). */
 void lbm_walls_before(lbm_t *lb);
 void lbm_walls_after(lbm_t *lb);

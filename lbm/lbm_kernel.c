@@ -206,3 +206,64 @@ void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *out) {
   out->umax2 = umax2;
   out->drhomax = dmax;
 }
+
+/* Guo velocity of every node at the current time, one pass with the
+ * kernel's addressing (for interpolating many immersed-boundary points). */
+void lbm_velocity_field(const lbm_t *lb, double *restrict ux, double *restrict uy,
+                        double *restrict uz) {
+  const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
+  const int odd = (int)(lb->t & 1);
+  /* At odd time a population that crossed a wall still lacks its
+   * moving-wall term (added by the next step): the same vector for every
+   * node of a wall row. */
+  double jbot[3] = {0, 0, 0}, jtop[3] = {0, 0, 0};
+  for (int i = 1; i < Q; i++) {
+    const int o = lbm_opp(i);
+    if (CZ[i] == 1) {
+      jbot[0] += CX[i] * lb->delta_bot[o];
+      jbot[1] += CY[i] * lb->delta_bot[o];
+    } else if (CZ[i] == -1) {
+      jtop[0] += CX[i] * lb->delta_top[o];
+      jtop[1] += CY[i] * lb->delta_top[o];
+    }
+  }
+  const long rows = (long)ny * nz;
+  const int nt = lb->p.nthreads > 0 ? lb->p.nthreads
+                                    : (lb->n < 65536 ? 1 : omp_get_max_threads());
+#pragma omp parallel for schedule(static) num_threads(nt)
+  for (long rz = 0; rz < rows; rz++) {
+    const int y = (int)(rz % ny), z = (int)(rz / ny);
+    double *p[Q];
+    int shift[Q];
+    row_setup(lb, odd, y, z, p, shift);
+    const long row = lbm_idx(lb, 0, y, z);
+    const double *jc = NULL;
+    if (odd && lb->p.walls) jc = z == 0 ? jbot : (z == nz - 1 ? jtop : NULL);
+    if (nz == 1) jc = NULL;
+    for (int x = 0; x < nx; x++) {
+      double rho = 0, j[3] = {0, 0, 0};
+      for (int i = 0; i < Q; i++) {
+        const double f = p[i][wrap(x + shift[i], nx)];
+        rho += f;
+        j[0] += CX[i] * f;
+        j[1] += CY[i] * f;
+        j[2] += CZ[i] * f;
+      }
+      if (jc) {
+        j[0] += jc[0];
+        j[1] += jc[1];
+      }
+      const long k = row + x;
+      double F[3] = {lb->p.force[0], lb->p.force[1], lb->p.force[2]};
+      if (lb->force[0]) {
+        F[0] += lb->force[0][k];
+        F[1] += lb->force[1][k];
+        F[2] += lb->force[2][k];
+      }
+      const double ir = 1.0 / rho;
+      ux[k] = (j[0] + 0.5 * F[0]) * ir;
+      uy[k] = (j[1] + 0.5 * F[1]) * ir;
+      uz[k] = (j[2] + 0.5 * F[2]) * ir;
+    }
+  }
+}

@@ -78,7 +78,10 @@ rc_status lbm_create(const lbm_params_t *p, lbm_t **out) {
 void lbm_free(lbm_t *lb) {
   if (!lb) return;
   free(lb->mem);
-  for (int a = 0; a < 3; a++) free(lb->force[a]);
+  for (int a = 0; a < 3; a++) {
+    free(lb->force[a]);
+    free(lb->vel[a]);
+  }
   free(lb);
 }
 

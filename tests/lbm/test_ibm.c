@@ -89,6 +89,36 @@ int main(void) {
       }
     CHECK(err < 1e-14, "stencil %d: linear-field interpolation error %.3g", (int)st[s], err);
   }
+  /* many points take the velocity-field path: same values as the gather,
+   * at both time parities and next to moving walls */
+  lbm_free(lb);
+  p.walls = 1;
+  p.wall_velocity = 0.02;
+  p.nx = 8;
+  p.ny = 6;
+  p.nz = 10;
+  p.force[0] = 1e-5;
+  CHECK(lbm_create(&p, &lb) == RC_OK, "%s", rc_last_error());
+  for (int parity = 0; parity < 2; parity++) {
+    lbm_step(lb, 7 + parity);
+    const long many = 400;
+    double *xm = malloc(sizeof(double) * 3 * many), *um = malloc(sizeof(double) * 3 * many);
+    for (long m = 0; m < many; m++) {
+      xm[3 * m] = 8 * urand();
+      xm[3 * m + 1] = 6 * urand();
+      xm[3 * m + 2] = 0.1 + 8.8 * urand();
+    }
+    CHECK(lbm_ibm_interpolate(lb, LBM_STENCIL_2, xm, um, many) == RC_OK, "%s", rc_last_error());
+    double err = 0;
+    for (long m = 0; m < 5; m++) { /* one at a time: the gather path */
+      double u1[3];
+      lbm_ibm_interpolate(lb, LBM_STENCIL_2, xm + 3 * m, u1, 1);
+      for (int a = 0; a < 3; a++) err = fmax(err, fabs(u1[a] - um[3 * m + a]));
+    }
+    CHECK(err < 1e-15, "velocity field vs gather (t = %ld): %.3g", lbm_time(lb), err);
+    free(xm);
+    free(um);
+  }
   double bad[3] = {1, 2, NAN};
   CHECK(lbm_ibm_interpolate(lb, LBM_STENCIL_2, bad, u, 1) == RC_EUNSTABLE, "NaN position");
   free(uf);
