@@ -1,11 +1,115 @@
-/* Placeholder until the module this benchmark measures lands. */
+/* rheocap bench coupled: one coupled LB-IBM-membrane step against the
+ * fluid-only step, in the same run.  A 96^3 box with moving walls and
+ * red blood cells (Evans-Fung, 812 nodes, r = 9) at volume fraction 0.3,
+ * placed on a lattice without overlap; each phase of the step is timed.
+ * Last line: coupled_ratio <time per coupled step / fluid-only step>. */
+#include <omp.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "bench.h"
+#include "bench_util.h"
+#include "lbm.h"
+#include "lbm_cells.h"
+#include "lbm_scene.h"
+#include "mem_scene.h"
+#include "rc_clock.h"
+
+static const char *scene_fmt =
+    "[box]\nnx = %d\nny = %d\nnz = %d\n"
+    "[fluid]\ntau = 1\n"
+    "[walls]\nshear_rate = 1e-4\n"
+    "[capsule]\nshape = rbc\nradius = %g\nsubdivision = 9\n"
+    "[membrane]\ncapillary_number = 0.1\n"
+    "[cells]\nvolume_fraction = %g\nplacement = lattice\naxis = z\nkappa_int = 0.001\n";
+
+typedef struct {
+  lbm_t *lb;
+  long steps;
+  rc_status st;
+} fluid_run_t;
+
+static void fluid_fn(void *ud) {
+  fluid_run_t *r = ud;
+  if (r->st == RC_OK) r->st = lbm_step(r->lb, r->steps);
+}
 
 int bench_coupled(int argc, char **argv) {
-  (void)argc;
-  (void)argv;
-  fprintf(stderr, "rheocap bench coupled: not available in this build yet\n");
-  return 1;
+  int n = 96;
+  double phi = 0.3, radius = 9;
+  long steps = 20;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--size") && i + 1 < argc) n = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--phi") && i + 1 < argc) phi = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--radius") && i + 1 < argc) radius = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--steps") && i + 1 < argc) steps = atol(argv[++i]);
+    else {
+      printf("usage: rheocap bench coupled [--size N (96)] [--phi F (0.3)] [--radius R (9)]\n"
+             "                             [--steps S (20)]\n"
+             "Times the coupled step (membrane forces, pairs, stresslets, spreading,\n"
+             "fluid, interpolation, node update) against the fluid-only step of the\n"
+             "same box.  Last line: coupled_ratio <coupled / fluid-only time per step>.\n");
+      return strcmp(argv[i], "--help") ? 2 : 0;
+    }
+  }
+  char text[2048];
+  snprintf(text, sizeof text, scene_fmt, n, n, n, radius, phi);
+  rc_scene_t *s = NULL;
+  rc_status st = rc_scene_create(&s);
+  int nk;
+  const rc_key_spec *k = lbm_scene_specs(&nk);
+  if (st == RC_OK) st = rc_scene_add_specs(s, k, nk);
+  k = lbm_cells_specs(&nk);
+  if (st == RC_OK) st = rc_scene_add_specs(s, k, nk);
+  k = mem_scene_specs(&nk);
+  if (st == RC_OK) st = rc_scene_add_specs(s, k, nk);
+  if (st == RC_OK) st = rc_scene_read_string(s, "bench coupled", text);
+  if (st == RC_OK) st = rc_scene_resolve(s);
+  lbm_params_t p;
+  double rate = 0;
+  if (st == RC_OK) st = lbm_params_from_scene(s, &p, &rate);
+  lbm_cells_t *cells = NULL;
+  if (st == RC_OK) st = lbm_cells_create(s, &p, rate, (p.tau - 0.5) / 3, &cells);
+  fluid_run_t fr = {.steps = steps};
+  lbm_t *coupled = NULL;
+  if (st == RC_OK) st = lbm_create(&p, &fr.lb); /* fluid only: no force field */
+  p.force_field = 1;
+  if (st == RC_OK) st = lbm_create(&p, &coupled);
+  if (st != RC_OK) {
+    fprintf(stderr, "rheocap bench coupled: %s\n", rc_last_error());
+    lbm_cells_free(cells);
+    lbm_free(fr.lb);
+    rc_scene_free(s);
+    return rc_status_exit_code(st);
+  }
+  printf("coupled_box %d\n", n);
+  printf("coupled_threads %d\n", omp_get_max_threads());
+  printf("coupled_cells %d\n", lbm_cells_count(cells));
+  printf("coupled_membrane_nodes %d\n", lbm_cells_nodes(cells));
+  printf("coupled_volume_fraction %.4f\n", lbm_cells_volume_fraction(cells));
+  fr.steps = 2;
+  fluid_fn(&fr);
+  fr.steps = steps;
+  const double tf = bench_best_time(fluid_fn, &fr, 3) / (double)steps;
+  for (int i = 0; i < 2 && st == RC_OK; i++) st = lbm_cells_step(cells, coupled); /* warm-up */
+  double before[LBM_CELLS_NPHASES], after[LBM_CELLS_NPHASES];
+  lbm_cells_timings(cells, before);
+  const double t0 = rc_wtime();
+  for (long i = 0; i < steps && st == RC_OK; i++) st = lbm_cells_step(cells, coupled);
+  const double tc = (rc_wtime() - t0) / (double)steps;
+  lbm_cells_timings(cells, after);
+  if (st != RC_OK) fprintf(stderr, "rheocap bench coupled: %s\n", rc_last_error());
+  printf("fluid_only_ms_per_step %.3f\n", 1e3 * tf);
+  printf("fluid_only_mlups %.1f\n", (double)lbm_nodes(fr.lb) / tf / 1e6);
+  for (int ph = 0; ph < LBM_CELLS_NPHASES; ph++)
+    printf("coupled_%s_ms_per_step %.3f\n", lbm_cells_phase_name(ph),
+           1e3 * (after[ph] - before[ph]) / (double)steps);
+  printf("coupled_ms_per_step %.3f\n", 1e3 * tc);
+  printf("coupled_ratio %.3f\n", tc / tf);
+  lbm_cells_free(cells);
+  lbm_free(coupled);
+  lbm_free(fr.lb);
+  rc_scene_free(s);
+  return st == RC_OK ? 0 : rc_status_exit_code(st);
 }

@@ -22,6 +22,7 @@
 #include "mem_stresslet.h"
 #include "rc_output.h"
 #include "rc_provenance.h"
+#include "rc_clock.h"
 #include "rc_stats.h"
 
 enum { PER_CELL_COLUMNS_MAX = 8 };
@@ -78,6 +79,7 @@ struct lbm_cells_s {
   int periodic[3];
   double radius, cell_volume, box_volume, phi, ca;
   int ncol, ncell_cols;
+  double timing[LBM_CELLS_NPHASES]; /* wall seconds per phase, summed */
   char (*colnames)[32];
 };
 
@@ -369,6 +371,8 @@ static const mem_mech_t term_mech[MEM_NTERMS] = {MEM_MECH_SHEAR, MEM_MECH_BENDIN
 rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   rc_status st = RC_OK;
   const long t = lbm_time(lb);
+  double t0 = rc_wtime(), t1;
+#define PHASE(ph) (t1 = rc_wtime(), c->timing[ph] += t1 - t0, t0 = t1)
 /* threads only pay off for many nodes: a parallel region per step costs
  * tens of microseconds, and far more on a loaded machine */
 #pragma omp parallel for schedule(dynamic) if (c->nnode >= 16384 && c->ncell > 1)
@@ -383,6 +387,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     }
   }
   if (st != RC_OK) return st;
+  PHASE(LBM_CELLS_MEMBRANE);
   if (c->pairs) {
     memset(c->s_int, 0, sizeof(double) * 9 * (size_t)c->ncell);
     mem_pairs_stats_t ps;
@@ -392,14 +397,18 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
                       rc_last_error(), t);
     RC_TRY(mem_stress_add_tensors(c->acc, MEM_MECH_INT, c->ncell, c->s_int));
   }
+  PHASE(LBM_CELLS_PAIRS);
   for (int m = 0; m < MEM_NTERMS; m++)
     if (c->fterm[m])
       RC_TRY(mem_stress_add_cells(c->acc, term_mech[m], c->ncell, c->off, c->x, c->fterm[m],
                                   c->box, c->periodic));
   c->nacc++;
+  PHASE(LBM_CELLS_STRESSLET);
   RC_TRY(lbm_ibm_clear(lb));
   RC_TRY(lbm_ibm_spread(lb, c->stencil, c->x, c->f, c->nnode));
+  PHASE(LBM_CELLS_SPREAD);
   st = lbm_step(lb, 1);
+  PHASE(LBM_CELLS_FLUID);
   if (st == RC_EUNSTABLE) {
     char msg[1800];
     snprintf(msg, sizeof msg, "%s", rc_last_error());
@@ -408,6 +417,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   }
   RC_TRY(st);
   RC_TRY(lbm_ibm_interpolate(lb, c->stencil, c->x, c->u, c->nnode));
+  PHASE(LBM_CELLS_INTERPOLATE);
   for (int i = 0; i < c->nnode; i++) {
     const double *u = c->u + 3 * i;
     const double v = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
@@ -438,8 +448,24 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
                         t + 1, k, msg);
       }
     }
+  PHASE(LBM_CELLS_MOVE);
+#undef PHASE
   return RC_OK;
 }
+
+void lbm_cells_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
+  for (int i = 0; i < LBM_CELLS_NPHASES; i++) t[i] = c->timing[i];
+}
+
+const char *lbm_cells_phase_name(int phase) {
+  static const char *names[LBM_CELLS_NPHASES] = {"membrane", "pairs", "stresslet", "spread",
+                                                 "fluid", "interpolate", "move"};
+  return phase >= 0 && phase < LBM_CELLS_NPHASES ? names[phase] : "?";
+}
+
+int lbm_cells_count(const lbm_cells_t *c) { return c->ncell; }
+int lbm_cells_nodes(const lbm_cells_t *c) { return c->nnode; }
+double lbm_cells_volume_fraction(const lbm_cells_t *c) { return c->phi; }
 
 rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
   int j = 0;

@@ -14,6 +14,18 @@
 
 typedef struct lbm_cells_s lbm_cells_t;
 
+/* Phases of a coupled step, timed separately. */
+enum {
+  LBM_CELLS_MEMBRANE = 0, /* membrane forces per term */
+  LBM_CELLS_PAIRS,        /* pair repulsion */
+  LBM_CELLS_STRESSLET,    /* stresslet accumulation */
+  LBM_CELLS_SPREAD,       /* clear + spread the force field */
+  LBM_CELLS_FLUID,        /* the lattice step */
+  LBM_CELLS_INTERPOLATE,  /* velocity at the nodes */
+  LBM_CELLS_MOVE,         /* advect nodes, guards */
+  LBM_CELLS_NPHASES
+};
+
 const rc_key_spec *lbm_cells_specs(int *n);
 
 /* Builds the cells of [cells] in a lattice of parameters lp; *out = NULL
@@ -32,6 +44,12 @@ const char *lbm_cells_column(const lbm_cells_t *c, int i);
  * step, interpolate the velocity, move the nodes; guards for node jumps,
  * NaN and (every check_every steps) collapsed or folded triangles. */
 rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb);
+/* Wall seconds spent in each phase since creation. */
+void lbm_cells_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]);
+const char *lbm_cells_phase_name(int phase);
+int lbm_cells_count(const lbm_cells_t *c);
+int lbm_cells_nodes(const lbm_cells_t *c);
+double lbm_cells_volume_fraction(const lbm_cells_t *c);
 /* Averages since the previous sample into row[ncolumns]; resets. */
 rc_status lbm_cells_sample(lbm_cells_t *c, double *row);
 /* Averages of the rheometry after row `first` into the summary. */
