@@ -70,6 +70,7 @@ struct lbm_cells_s {
   int use_term[MEM_NTERMS];
   mem_pairs_t *pairs;
   lbm_stencil stencil;
+  lbm_ibm_plan_t *plan;
   long check_every, steps;
   mem_stress_t *acc; /* per cell, summed over the steps since the last sample */
   long nacc;
@@ -106,6 +107,7 @@ void lbm_cells_free(lbm_cells_t *c) {
   if (!c) return;
   mem_mesh_free(c->mesh);
   mem_pairs_free(c->pairs);
+  lbm_ibm_plan_free(c->plan);
   free(c->off);
   free(c->tri_all);
   free(c->x);
@@ -257,6 +259,7 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   c->use_term[MEM_TERM_AREA] = c->k.kappa_a > 0;
   c->use_term[MEM_TERM_VOLUME] = c->k.kappa_v > 0;
   if (st == RC_OK) st = alloc_arrays(c);
+  if (st == RC_OK) st = lbm_ibm_plan_create(c->stencil, &c->plan);
   /* orientation and placement of the reference shape */
   const char *axis = "z";
   double tilt = 0, R[9];
@@ -405,7 +408,8 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   c->nacc++;
   PHASE(LBM_CELLS_STRESSLET);
   RC_TRY(lbm_ibm_clear(lb));
-  RC_TRY(lbm_ibm_spread(lb, c->stencil, c->x, c->f, c->nnode));
+  RC_TRY(lbm_ibm_plan_update(c->plan, lb, c->x, c->nnode));
+  RC_TRY(lbm_ibm_spread_plan(lb, c->plan, c->f));
   PHASE(LBM_CELLS_SPREAD);
   st = lbm_step(lb, 1);
   PHASE(LBM_CELLS_FLUID);
@@ -416,7 +420,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
                     "lower [membrane] kappa_s / kappa_alpha or raise capillary_number)", msg);
   }
   RC_TRY(st);
-  RC_TRY(lbm_ibm_interpolate(lb, c->stencil, c->x, c->u, c->nnode));
+  RC_TRY(lbm_ibm_interpolate_plan(lb, c->plan, c->u));
   PHASE(LBM_CELLS_INTERPOLATE);
   for (int i = 0; i < c->nnode; i++) {
     const double *u = c->u + 3 * i;

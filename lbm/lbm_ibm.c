@@ -80,24 +80,64 @@ rc_status lbm_ibm_clear(lbm_t *lb) {
   return RC_OK;
 }
 
-rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x,
-                         const double *f, long n) {
+struct lbm_ibm_plan_s {
+  lbm_stencil s;
+  long n, cap;
+  stencil_t *st;
+};
+
+rc_status lbm_ibm_plan_create(lbm_stencil s, lbm_ibm_plan_t **out) {
+  lbm_ibm_plan_t *p = calloc(1, sizeof *p);
+  if (!p) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
+  p->s = s;
+  *out = p;
+  return RC_OK;
+}
+
+void lbm_ibm_plan_free(lbm_ibm_plan_t *p) {
+  if (!p) return;
+  free(p->st);
+  free(p);
+}
+
+rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *x, long n) {
+  if (n > p->cap) {
+    stencil_t *st = realloc(p->st, sizeof(stencil_t) * (size_t)n);
+    if (!st) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
+    p->st = st;
+    p->cap = n;
+  }
+  p->n = n;
+  rc_status bad = RC_OK;
+#pragma omp parallel for schedule(static) if (n > 20000)
+  for (long m = 0; m < n; m++) {
+    rc_status sm = stencil_at(lb, p->s, x + 3 * m, m, &p->st[m]);
+    if (sm != RC_OK) {
+#pragma omp critical
+      bad = sm;
+    }
+  }
+  return bad;
+}
+
+rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f) {
   if (!lb->force[0])
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
-  for (long m = 0; m < n; m++) {
-    stencil_t st;
-    RC_TRY(stencil_at(lb, s, x + 3 * m, m, &st));
+  double *restrict F0 = lb->force[0], *restrict F1 = lb->force[1], *restrict F2 = lb->force[2];
+  for (long m = 0; m < p->n; m++) {
+    const stencil_t *st = &p->st[m];
     const double F[3] = {f[3 * m], f[3 * m + 1], f[3 * m + 2]};
-    for (int c = 0; c < st.width; c++)
-      for (int b = 0; b < st.width; b++) {
-        const double wyz = st.wy[b] * st.wz[c];
+    for (int c = 0; c < st->width; c++)
+      for (int b = 0; b < st->width; b++) {
+        const double wyz = st->wy[b] * st->wz[c];
         if (wyz == 0) continue;
-        for (int a = 0; a < st.width; a++) {
-          const double w = st.wx[a] * wyz;
-          const long k = lbm_idx(lb, st.ix[a], st.iy[b], st.iz[c]);
-          lb->force[0][k] += w * F[0];
-          lb->force[1][k] += w * F[1];
-          lb->force[2][k] += w * F[2];
+        const long row = lbm_idx(lb, 0, st->iy[b], st->iz[c]);
+        for (int a = 0; a < st->width; a++) {
+          const double w = st->wx[a] * wyz;
+          const long k = row + st->ix[a];
+          F0[k] += w * F[0];
+          F1[k] += w * F[1];
+          F2[k] += w * F[2];
         }
       }
   }
@@ -105,10 +145,9 @@ rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x,
 }
 
 /* Velocity at a lattice node: from the field when it was computed. */
-static inline void node_velocity(const lbm_t *lb, const double *const vel[3], int x, int y,
-                                 int z, double un[3]) {
+static inline void node_velocity(const lbm_t *lb, const double *const *vel, long k, int x,
+                                 int y, int z, double un[3]) {
   if (vel) {
-    const long k = lbm_idx(lb, x, y, z);
     un[0] = vel[0][k];
     un[1] = vel[1][k];
     un[2] = vel[2][k];
@@ -118,13 +157,12 @@ static inline void node_velocity(const lbm_t *lb, const double *const vel[3], in
   }
 }
 
-rc_status lbm_ibm_interpolate(lbm_t *lb, lbm_stencil s, const double *x,
-                              double *u, long n) {
+rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u) {
   /* Many points: one pass computing the whole velocity field beats
    * gathering 19 populations for every stencil node. */
-  const double width = (double)s;
+  const double width = (double)p->s;
   const double *vel[3] = {NULL, NULL, NULL};
-  if ((double)n * width * width * width > 0.25 * (double)lb->n) {
+  if ((double)p->n * width * width * width > 0.25 * (double)lb->n) {
     for (int a = 0; a < 3; a++) {
       if (!lb->vel[a]) lb->vel[a] = malloc(sizeof(double) * (size_t)lb->n);
       if (!lb->vel[a]) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
@@ -133,18 +171,19 @@ rc_status lbm_ibm_interpolate(lbm_t *lb, lbm_stencil s, const double *x,
     lbm_velocity_field(lb, lb->vel[0], lb->vel[1], lb->vel[2]);
   }
   const double *const *vp = vel[0] ? vel : NULL;
-  for (long m = 0; m < n; m++) {
-    stencil_t st;
-    RC_TRY(stencil_at(lb, s, x + 3 * m, m, &st));
+#pragma omp parallel for schedule(static) if (p->n > 20000)
+  for (long m = 0; m < p->n; m++) {
+    const stencil_t *st = &p->st[m];
     double v[3] = {0, 0, 0};
-    for (int c = 0; c < st.width; c++)
-      for (int b = 0; b < st.width; b++) {
-        const double wyz = st.wy[b] * st.wz[c];
+    for (int c = 0; c < st->width; c++)
+      for (int b = 0; b < st->width; b++) {
+        const double wyz = st->wy[b] * st->wz[c];
         if (wyz == 0) continue;
-        for (int a = 0; a < st.width; a++) {
+        const long row = lbm_idx(lb, 0, st->iy[b], st->iz[c]);
+        for (int a = 0; a < st->width; a++) {
           double un[3];
-          node_velocity(lb, vp, st.ix[a], st.iy[b], st.iz[c], un);
-          const double w = st.wx[a] * wyz;
+          node_velocity(lb, vp, row + st->ix[a], st->ix[a], st->iy[b], st->iz[c], un);
+          const double w = st->wx[a] * wyz;
           v[0] += w * un[0];
           v[1] += w * un[1];
           v[2] += w * un[2];
@@ -155,4 +194,25 @@ rc_status lbm_ibm_interpolate(lbm_t *lb, lbm_stencil s, const double *x,
     u[3 * m + 2] = v[2];
   }
   return RC_OK;
+}
+
+/* One-shot forms: a plan for this call only. */
+static rc_status one_shot(lbm_t *lb, lbm_stencil s, const double *x, long n, const double *f,
+                          double *u) {
+  lbm_ibm_plan_t *p = NULL;
+  RC_TRY(lbm_ibm_plan_create(s, &p));
+  rc_status st = lbm_ibm_plan_update(p, lb, x, n);
+  if (st == RC_OK) st = f ? lbm_ibm_spread_plan(lb, p, f) : lbm_ibm_interpolate_plan(lb, p, u);
+  lbm_ibm_plan_free(p);
+  return st;
+}
+
+rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x, const double *f, long n) {
+  if (!lb->force[0])
+    return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
+  return one_shot(lb, s, x, n, f, NULL);
+}
+
+rc_status lbm_ibm_interpolate(lbm_t *lb, lbm_stencil s, const double *x, double *u, long n) {
+  return one_shot(lb, s, x, n, NULL, u);
 }

@@ -26,4 +26,14 @@ rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x,
 rc_status lbm_ibm_interpolate(lbm_t *lb, lbm_stencil s, const double *x,
                               double *u, long n);
 
+/* A plan holds the stencils of n points so that spreading (before the
+ * lattice step) and interpolation (after it) at the same positions compute
+ * them once. */
+typedef struct lbm_ibm_plan_s lbm_ibm_plan_t;
+rc_status lbm_ibm_plan_create(lbm_stencil s, lbm_ibm_plan_t **out);
+void lbm_ibm_plan_free(lbm_ibm_plan_t *p); /* NULL-safe */
+rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *x, long n);
+rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f);
+rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u);
+
 #endif

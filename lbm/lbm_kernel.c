@@ -240,30 +240,48 @@ void lbm_velocity_field(const lbm_t *lb, double *restrict ux, double *restrict u
     const double *jc = NULL;
     if (odd && lb->p.walls) jc = z == 0 ? jbot : (z == nz - 1 ? jtop : NULL);
     if (nz == 1) jc = NULL;
-    for (int x = 0; x < nx; x++) {
-      double rho = 0, j[3] = {0, 0, 0};
-      for (int i = 0; i < Q; i++) {
-        const double f = p[i][wrap(x + shift[i], nx)];
-        rho += f;
-        j[0] += CX[i] * f;
-        j[1] += CY[i] * f;
-        j[2] += CZ[i] * f;
+    const double *fx = lb->force[0] ? lb->force[0] + row : NULL;
+    const double *fy = lb->force[1] ? lb->force[1] + row : NULL;
+    const double *fz = lb->force[2] ? lb->force[2] + row : NULL;
+    const double jx0 = jc ? jc[0] : 0, jy0 = jc ? jc[1] : 0;
+    const double *q[Q];
+    /* the same split as the kernel: a vectorised interior, wrapped ends */
+    int lo = 0, hi = nx;
+    if (odd) {
+      lo = nx > 2 ? 1 : 0;
+      hi = nx > 2 ? nx - 1 : 0;
+    }
+    for (int part = 0; part < 3; part++) {
+      int xa, xb;
+      if (part == 0) {
+        xa = lo;
+        xb = hi;
+        for (int i = 0; i < Q; i++) q[i] = p[i] + shift[i];
+      } else {
+        xa = part == 1 ? 0 : hi;
+        xb = part == 1 ? lo : nx;
+        if (part == 2 && hi <= lo) xa = lo > hi ? lo : hi;
       }
-      if (jc) {
-        j[0] += jc[0];
-        j[1] += jc[1];
+      for (int x = xa; x < xb; x++) {
+        if (part != 0)
+          for (int i = 0; i < Q; i++) q[i] = p[i] + wrap(x + shift[i], nx) - x;
+        double rho = 0, jx = jx0, jy = jy0, jz = 0;
+#pragma GCC unroll 19
+        for (int i = 0; i < Q; i++) {
+          const double f = q[i][x];
+          rho += f;
+          jx += CX[i] * f;
+          jy += CY[i] * f;
+          jz += CZ[i] * f;
+        }
+        const double Fx = lb->p.force[0] + (fx ? fx[x] : 0);
+        const double Fy = lb->p.force[1] + (fy ? fy[x] : 0);
+        const double Fz = lb->p.force[2] + (fz ? fz[x] : 0);
+        const double ir = 1.0 / rho;
+        ux[row + x] = (jx + 0.5 * Fx) * ir;
+        uy[row + x] = (jy + 0.5 * Fy) * ir;
+        uz[row + x] = (jz + 0.5 * Fz) * ir;
       }
-      const long k = row + x;
-      double F[3] = {lb->p.force[0], lb->p.force[1], lb->p.force[2]};
-      if (lb->force[0]) {
-        F[0] += lb->force[0][k];
-        F[1] += lb->force[1][k];
-        F[2] += lb->force[2][k];
-      }
-      const double ir = 1.0 / rho;
-      ux[k] = (j[0] + 0.5 * F[0]) * ir;
-      uy[k] = (j[1] + 0.5 * F[1]) * ir;
-      uz[k] = (j[2] + 0.5 * F[2]) * ir;
     }
   }
 }
