@@ -316,7 +316,7 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   }
   /* time-series columns */
   c->ncell_cols = c->ncell < PER_CELL_COLUMNS_MAX ? c->ncell : PER_CELL_COLUMNS_MAX;
-  const int ncols = MEM_NMECH * 9 + 3 + 3 * c->ncell_cols;
+  const int ncols = MEM_NMECH * 9 + 4 + 3 * c->ncell_cols;
   c->colnames = calloc((size_t)ncols, sizeof *c->colnames);
   if (st == RC_OK && !c->colnames) st = rc_error(RC_ENOMEM, "out of memory");
   if (st == RC_OK) {
@@ -328,6 +328,7 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
         add_column(c, name);
       }
     add_column(c, "taylor_mean");
+    add_column(c, "taylor_xz_mean");
     add_column(c, "incl_xz_mean");
     add_column(c, "max_node_speed");
     for (int k = 0; k < c->ncell_cols; k++) {
@@ -480,8 +481,8 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
       for (int k = 0; k < c->ncell; k++) sum += c->acc[k].s[m][a];
       row[j++] = sum * norm;
     }
-  double dsum = 0, isum = 0;
-  double *per = row + j + 3;
+  double dsum = 0, dxz = 0, isum = 0;
+  double *per = row + j + 4;
   for (int k = 0; k < c->ncell; k++) {
     mem_shape_t sh;
     RC_TRY(mem_shape_compute(c->nper, c->x + 3 * c->off[k], c->nface, mem_mesh_triangles(c->mesh),
@@ -490,6 +491,7 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
     RC_TRY(mem_shape_node_angle(c->x + 3 * c->off[k], sh.centroid, c->box, c->periodic, &psi));
     RC_TRY(mem_phase_update(&c->phase[k], psi));
     dsum += sh.taylor;
+    dxz += sh.taylor_xz;
     isum += sh.incl_xz;
     if (k < c->ncell_cols) {
       per[3 * k] = sh.taylor;
@@ -498,6 +500,7 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
     }
   }
   row[j++] = dsum / c->ncell;
+  row[j++] = dxz / c->ncell;
   row[j++] = isum / c->ncell;
   row[j++] = c->max_speed;
   for (int k = 0; k < c->ncell; k++) mem_stress_zero(&c->acc[k]);
@@ -583,9 +586,11 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
   combo(ts, first, 3 * MEM_NMECH, p, w, &mean, &err);
   put(root, "N2", mean, err);
   const double one = 1;
-  const char *dn = "taylor_mean", *in = "incl_xz_mean";
+  const char *dn = "taylor_mean", *dxn = "taylor_xz_mean", *in = "incl_xz_mean";
   combo(ts, first, 1, &dn, &one, &mean, &err);
   put(root, "taylor_D", mean, err);
+  combo(ts, first, 1, &dxn, &one, &mean, &err);
+  put(root, "taylor_D_xz", mean, err);
   combo(ts, first, 1, &in, &one, &mean, &err);
   put(root, "inclination_xz", mean, err);
   cJSON_AddNumberToObject(root, "cells", c->ncell);
@@ -612,6 +617,10 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
     cJSON_AddStringToObject(u, "eta_rel_stresslet", "1 + sigma^P_xz / (eta0 shear_rate)");
     cJSON_AddStringToObject(u, "eta_in_wall", "(eta_rel - 1) / volume_fraction");
     cJSON_AddStringToObject(u, "particle_pressure", "-tr(sigma^P)/3 (l.u.); N1 = xx - zz, N2 = zz - yy");
+    cJSON_AddStringToObject(u, "taylor_D",
+                            "(a - c)/(a + c), largest and smallest axes of the equivalent "
+                            "inertia ellipsoid (the paper's); taylor_D_xz: (L - B)/(L + B) "
+                            "in the shear plane x-z (small-deformation theory)");
     cJSON_AddStringToObject(u, "marked_node_rate_cell0",
                             "d(phase of node 0 about y)/dt / shear_rate");
   }
