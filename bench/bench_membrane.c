@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "bench.h"
 #include "bench_util.h"
@@ -39,6 +40,12 @@ static void run_forces(void *ud) {
   }
 }
 
+static double cpu_seconds(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int usage(const char *msg) {
   fprintf(stderr, "rheocap bench membrane: %s\nusage: rheocap bench membrane "
           "[--cells N] [--reps R] [--threads T]\n", msg);
@@ -46,7 +53,7 @@ static int usage(const char *msg) {
 }
 
 int bench_membrane(int argc, char **argv) {
-  int ncells = 1000, reps = 5, nthreads = omp_get_max_threads();
+  int ncells = 1000, reps = 10, nthreads = omp_get_max_threads();
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
       printf("usage: rheocap bench membrane [--cells N] [--reps R] [--threads T]\n"
@@ -103,16 +110,22 @@ int bench_membrane(int argc, char **argv) {
   printf("fluid_update_ns_triad_roof %.3f\n", fu_ns);
   printf("fluid_reference_is_triad_roof 1\n");
   bench_ctx_t c = {m, &k, ncells, nn, nthreads, x, f, 0};
-  double ns[MEM_NTERMS + 1];
+  double ns[MEM_NTERMS + 1], cpu_all = 0;
   for (int t = 0; t <= MEM_NTERMS; t++) {
     c.term = t;
     run_forces(&c); /* warm-up */
+    double cpu0 = cpu_seconds();
     double sec = bench_best_time(run_forces, &c, reps);
+    if (t == MEM_NTERMS) cpu_all = (cpu_seconds() - cpu0) / reps;
     ns[t] = sec / ((double)ncells * nn) * 1e9;
   }
   for (int t = 0; t < MEM_NTERMS; t++)
     printf("membrane_%s_ns_per_node %.3f\n", mem_term_name((mem_term)t), ns[t]);
   printf("membrane_all_ns_per_node %.3f\n", ns[MEM_NTERMS]);
+  /* CPU time (all threads, mean over the repetitions): on a shared
+   * machine the wall-clock figures include time the threads waited. */
+  printf("membrane_all_cpu_ns_per_node %.3f\n",
+         cpu_all / ((double)ncells * nn) * 1e9);
   for (int t = 0; t < MEM_NTERMS; t++)
     printf("membrane_%s_fluid_updates_per_node %.3f\n",
            mem_term_name((mem_term)t), ns[t] / fu_ns);
