@@ -33,11 +33,25 @@
 rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
                              const double *restrict x, double *restrict f,
                              double *energy) {
-  const double kb = k->kappa_b;
-  if (kb == 0) {
+  if (k->kappa_b == 0) {
     if (energy) *energy = 0;
     return RC_OK;
   }
+  double area, volume;
+  return mem_bending_kernel_(m, k, x, f, energy, &area, &volume);
+}
+
+/* The edge loop.  It also returns the total area and volume, which come
+ * almost free from the face normals it has anyway (each face is seen by
+ * its three edges, and (x - o).N_f is the same for every node x of face
+ * f): A = sum_e (|N_a| + |N_b|)/6, V = sum_e (x_1 - o).(N_a + N_b)/18.
+ * mem_forces uses them to skip the totals pass of the penalties. */
+rc_status mem_bending_kernel_(const mem_mesh_t *m, const mem_moduli_t *k,
+                              const double *restrict x, double *restrict f,
+                              double *energy, double *area, double *volume) {
+  const double kb = k->kappa_b;
+  const double *o = x;
+  double at = 0, vt = 0;
   const int *restrict edge = m->edge;
   const mem_edge_ref_t *restrict ref = m->eref;
   double etot = 0;
@@ -46,7 +60,7 @@ rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
     double ed[3][MEM_BLOCK], ta[3][MEM_BLOCK], tb[3][MEM_BLOCK];
     double ua[3][MEM_BLOCK], ub[3][MEM_BLOCK], u1[3][MEM_BLOCK],
         u2[3][MEM_BLOCK], health[MEM_BLOCK], rc[MEM_BLOCK], rs[MEM_BLOCK],
-        rw[MEM_BLOCK], on[MEM_BLOCK];
+        rw[MEM_BLOCK], on[MEM_BLOCK], r1[3][MEM_BLOCK];
     /* A short last block repeats its last edge with weight 0, so that the
      * SIMD loop always has MEM_BLOCK lanes. */
     for (int j = 0; j < MEM_BLOCK; j++) {
@@ -56,6 +70,7 @@ rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
                    *xb = x + 3 * v[3];
       for (int d = 0; d < 3; d++) {
         ed[d][j] = x2[d] - x1[d];
+        r1[d][j] = x1[d] - o[d];
         ta[d][j] = xa[d] - x1[d];
         tb[d][j] = xb[d] - x2[d];
       }
@@ -64,8 +79,8 @@ rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
       rw[j] = ref[q].w;
       on[j] = j < nb;
     }
-    double eb = 0;
-#pragma omp simd reduction(+ : eb)
+    double eb = 0, ab = 0, vb = 0;
+#pragma omp simd reduction(+ : eb, ab, vb)
     for (int j = 0; j < MEM_BLOCK; j++) {
       /* Plain scalars, so that the loop vectorises across edges. */
       const double ex = ed[0][j], ey = ed[1][j], ez = ed[2][j];
@@ -79,8 +94,12 @@ rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
       const double na2 = nax * nax + nay * nay + naz * naz;
       const double nb2 = nbx * nbx + nby * nby + nbz * nbz;
       const double le2 = ex * ex + ey * ey + ez * ez;
-      /* One division and two roots for all the reciprocals. */
-      const double w = sqrt(na2 * nb2), le = sqrt(le2);
+      /* One division and three roots for all the reciprocals. */
+      const double sa = sqrt(na2), sb = sqrt(nb2), le = sqrt(le2);
+      const double w = sa * sb;
+      ab += on[j] * (sa + sb);
+      vb += on[j] * (r1[0][j] * (nax + nbx) + r1[1][j] * (nay + nby) +
+                     r1[2][j] * (naz + nbz));
       const double dd = w * le * na2 * nb2;
       health[j] = dd;
       const double rd = 1.0 / dd;
@@ -127,6 +146,8 @@ rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
                         m->cell_id, e0 + j, v[0], v[1]);
       }
     etot += eb;
+    at += ab;
+    vt += vb;
     if (!f) continue;
     for (int j = 0; j < nb; j++) {
       const int *v = edge + 4 * (e0 + j);
@@ -141,5 +162,7 @@ rc_status mem_bending_forces(const mem_mesh_t *m, const mem_moduli_t *k,
     }
   }
   if (energy) *energy = etot;
+  *area = at / 6.0;
+  *volume = vt / 18.0;
   return RC_OK;
 }

@@ -50,7 +50,7 @@ static rc_status sum_energies(const double *e, double *e_term,
  * loading each triangle once and scattering once. */
 static rc_status fused_faces(const mem_mesh_t *m, const mem_moduli_t *k,
                              const double *restrict x, double *restrict f,
-                             double *e) {
+                             const double *totals, double *e) {
   const double ks = k->kappa_s, ka = k->kappa_alpha;
   const int nh = k->law == MEM_LAW_NEOHOOKEAN;
   const int shear = !(ks == 0 && (nh || ka == 0));
@@ -60,7 +60,12 @@ static rc_status fused_faces(const mem_mesh_t *m, const mem_moduli_t *k,
         (k->kappa_v != 0 && !(m->volume0 > 0)))
       return mem_areavol_forces_(m, k, x, f, f, NULL, NULL); /* the message */
     double area, vol;
-    mem_areavol_totals_(m, x, &area, &vol);
+    if (totals) {
+      area = totals[0];
+      vol = totals[1];
+    } else {
+      mem_areavol_totals_(m, x, &area, &vol);
+    }
     const double dA = area - m->area0, dV = vol - m->volume0;
     e[MEM_TERM_AREA] = 0.5 * k->kappa_a * dA * dA / m->area0;
     e[MEM_TERM_VOLUME] = 0.5 * k->kappa_v * dV * dV / m->volume0;
@@ -90,8 +95,15 @@ rc_status mem_forces(const mem_mesh_t *m, const mem_moduli_t *k,
     }
   if (f_total) memset(f_total, 0, bytes);
   if (!split && f_total) {
-    RC_TRY(fused_faces(m, k, x, f_total, e));
-    RC_TRY(mem_bending_forces(m, k, x, f_total, &e[MEM_TERM_BENDING]));
+    /* Bending first: it yields A and V for the penalties on the way. */
+    double tot[2];
+    if (k->kappa_b != 0) {
+      RC_TRY(mem_bending_kernel_(m, k, x, f_total, &e[MEM_TERM_BENDING],
+                                 &tot[0], &tot[1]));
+      RC_TRY(fused_faces(m, k, x, f_total, tot, e));
+    } else {
+      RC_TRY(fused_faces(m, k, x, f_total, NULL, e));
+    }
     return sum_energies(e, e_term, e_total);
   }
   if (!split) /* energies only */

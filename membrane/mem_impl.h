@@ -76,6 +76,12 @@ enum { MEM_BLOCK = 16 };
 void mem_areavol_totals_(const mem_mesh_t *m, const double *restrict x,
                          double *area, double *volume);
 
+/* Bending forces added to f (may be NULL), energy to *energy (may be
+ * NULL), and as by-products the total area and volume (mem_bending.c). */
+rc_status mem_bending_kernel_(const mem_mesh_t *m, const mem_moduli_t *k,
+                              const double *restrict x, double *restrict f,
+                              double *energy, double *area, double *volume);
+
 /* The triangle kernel (mem_skalak.c): adds to f the shear forces (if
  * `shear`) and the area/volume penalty forces -ca dA/dx - cv dV/dx (if
  * either is nonzero) of every face, in one blocked SIMD pass; returns the
