@@ -119,6 +119,8 @@ int cmd_mesh(int argc, char **argv) {
   cJSON_AddNumberToObject(o, "min_edge", g.min_edge);
   cJSON_AddNumberToObject(o, "max_edge", g.max_edge);
   cJSON_AddNumberToObject(o, "mean_edge", g.mean_edge);
+  cJSON_AddNumberToObject(o, "bending_weights_clamped",
+                          mem_mesh_clamped_bending_weights(m));
   /* V / (4 pi/3 (A/4 pi)^(3/2)): 1 for a sphere, 0.644 for the RBC. */
   cJSON_AddNumberToObject(o, "reduced_volume",
                           g.volume / (4.0 * M_PI / 3.0 * pow(g.area / (4 * M_PI), 1.5)));

@@ -5,7 +5,7 @@
  * V = sum_f (x_a - o).((x_b - o) x (x_c - o))/6, whose exact gradient
  * sum_f (x_b - o) x (x_c - o)/6 equals sum_f N_f/6 (N_f = (x_b - x_a) x
  * (x_c - x_a)) on a closed surface: the origin terms cancel around each
- * node (mem_impl.h).  The origin o (node 0) only limits round-off.  Both
+ * node (the triangle kernel in mem_skalak.c applies it).  The origin o (node 0) only limits round-off.  Both
  * need the totals first, so each is two passes over the faces;
  * mem_areavol_forces_ does both terms in the same two passes. */
 #include <math.h>

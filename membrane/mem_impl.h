@@ -68,8 +68,8 @@ static inline double mem_dot3_(const double *a, const double *b) {
 /* Elements are processed in blocks: positions are gathered into small
  * structure-of-arrays buffers, the element algebra runs as one SIMD loop
  * over the block, and the forces are scattered afterwards.  Gathers and
- * scatters are short and stay in cache (a cell is ~20 KB); the arithmetic,
- * which dominates, vectorises.  No heap memory is touched. */
+ * scatters stay in cache (a cell is ~20 KB) and are now the larger part of
+ * the cost; the arithmetic vectorises.  No heap memory is touched. */
 enum { MEM_BLOCK = 16 };
 
 /* Total area and volume of positions x (one pass over the faces). */

@@ -7,10 +7,13 @@
 
 #include "mem_impl.h"
 
-/* Cotangent sums below this are clamped: a non-Delaunay edge (obtuse
- * opposite angles summing past pi) would otherwise get a negative or huge
- * bending weight.  The floor is 1/10 of the equilateral value 2/sqrt(3). */
-#define MEM_COT_FLOOR 0.11547005383792516
+/* Cotangent sums below this are clamped: an edge whose opposite angles
+ * sum to pi or more (non-Delaunay) would get a huge or negative bending
+ * weight, i.e. a hinge far stiffer than its neighbours (bad for explicit
+ * time stepping).  The floor 1/sqrt(3) is half the equilateral value, so
+ * no weight exceeds twice the equilateral sqrt(3)/2.  Sphere meshes never
+ * reach it; the n = 9 RBC has 520 of its 2430 edges capped (the rim). */
+#define MEM_COT_FLOOR 0.57735026918962573
 
 rc_status mem_mesh_alloc_(int nn, int nf, mem_mesh_t **out) {
   *out = NULL;
@@ -53,6 +56,9 @@ const double *mem_mesh_reference_positions(const mem_mesh_t *m) {
 const int *mem_mesh_triangles(const mem_mesh_t *m) { return m->tri; }
 const int *mem_mesh_edges(const mem_mesh_t *m) { return m->edge; }
 double mem_mesh_area0(const mem_mesh_t *m) { return m->area0; }
+int mem_mesh_clamped_bending_weights(const mem_mesh_t *m) {
+  return m->clamped_weights;
+}
 double mem_mesh_volume0(const mem_mesh_t *m) { return m->volume0; }
 
 /* One directed edge of a face, for matching the two sides of each edge. */
@@ -370,5 +376,10 @@ rc_status mem_mesh_set_flat_bending_reference(mem_mesh_t *m) {
     m->eref[e].cos0 = 1.0;
     m->eref[e].sin0 = 0.0;
   }
+  return RC_OK;
+}
+
+rc_status mem_mesh_set_uniform_bending_weights(mem_mesh_t *m) {
+  for (int e = 0; e < m->ne; e++) m->eref[e].w = 0.86602540378443865;
   return RC_OK;
 }

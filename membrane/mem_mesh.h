@@ -73,6 +73,10 @@ const int *mem_mesh_triangles(const mem_mesh_t *m);
  * opposite it in the face that runs v1->v2 and b in the face running
  * v2->v1. */
 const int *mem_mesh_edges(const mem_mesh_t *m);
+/* Edges whose bending weight 1/(cot alpha0 + cot beta0) was clamped
+ * because the reference angles opposite them sum past ~pi (non-Delaunay
+ * edges); 0 for the generated sphere, RBC and ellipsoid meshes we test. */
+int mem_mesh_clamped_bending_weights(const mem_mesh_t *m);
 /* Reference area and volume (of the mesh itself, not of the continuum). */
 double mem_mesh_area0(const mem_mesh_t *m);
 double mem_mesh_volume0(const mem_mesh_t *m);
@@ -81,6 +85,11 @@ double mem_mesh_volume0(const mem_mesh_t *m);
  * reference for bending), keeping the cotangent weights of the reference
  * mesh.  The default is the reference shape's own angles (the paper's). */
 rc_status mem_mesh_set_flat_bending_reference(mem_mesh_t *m);
+
+/* Uniform bending weights sqrt(3)/2 on every edge (the plain dihedral
+ * energy (sqrt(3)/2) kB sum (theta - theta0)^2 of Krueger/HemeLB, with
+ * HemeLB's kB = ours/2) instead of the cotangent weights. */
+rc_status mem_mesh_set_uniform_bending_weights(mem_mesh_t *m);
 
 typedef struct {
   double area, volume;

@@ -35,6 +35,9 @@ static const rc_key_spec specs[] = {
     {"membrane", "bending_reference", RC_KEY_CHOICE, "shape", 0, 0, 0,
      "shape|flat", "", "reference dihedral angles: the reference shape's "
      "(spontaneous curvature of the shape, the paper's) or flat (zero)"},
+    {"membrane", "bending_weights", RC_KEY_CHOICE, "cotangent", 0, 0, 0,
+     "cotangent|uniform", "", "per-edge bending weights: cotangent (converges "
+     "to Helfrich on a sphere) or uniform sqrt(3)/2 (plain dihedral)"},
     {"squeeze", "delta_min", RC_KEY_REAL, "0.005", 0, 1, RC_KEY_MIN_OPEN |
      RC_KEY_MAX_OPEN, NULL, "", "smallest indentation delta/r = 1 - H/(2r)"},
     {"squeeze", "delta_max", RC_KEY_REAL, "0.3", 0, 1, RC_KEY_MIN_OPEN |
@@ -91,6 +94,10 @@ rc_status mem_scene_mesh(const rc_scene_t *s, int cell_id, mem_mesh_t **out) {
     rc_status st = rc_scene_get_string(s, "membrane", "bending_reference", &txt);
     if (st == RC_OK && !strcmp(txt, "flat"))
       st = mem_mesh_set_flat_bending_reference(m);
+    if (st == RC_OK)
+      st = rc_scene_get_string(s, "membrane", "bending_weights", &txt);
+    if (st == RC_OK && !strcmp(txt, "uniform"))
+      st = mem_mesh_set_uniform_bending_weights(m);
     if (st != RC_OK) {
       mem_mesh_free(m);
       return st;

@@ -44,5 +44,33 @@ int main(void) {
   /* Scale invariance: kB is an energy, so E does not depend on r. */
   CHECK_REL(sphere_energy(8, 7.0, kb), sphere_energy(8, 0.5, kb), 1e-12,
             "radius independence");
+  /* Uniform weights sqrt(3)/2 (the plain dihedral energy): the geodesic
+   * mesh's irregularity stays, about +1 % at n = 9 (physics.md §2.2:
+   * sum theta^2 = 14.64 against 8 pi/sqrt(3) = 14.51). */
+  {
+    mem_mesh_params_t p = mem_mesh_params_default();
+    p.shape = MEM_SHAPE_SPHERE;
+    mem_mesh_t *m;
+    CHECK(mem_mesh_create(&p, &m) == RC_OK, "%s", rc_last_error());
+    CHECK(mem_mesh_clamped_bending_weights(m) == 0, "sphere: no capped weight");
+    mem_mesh_set_flat_bending_reference(m);
+    mem_mesh_set_uniform_bending_weights(m);
+    mem_moduli_t k = {.kappa_b = kb};
+    double e;
+    mem_bending_forces(m, &k, mem_mesh_positions(m), NULL, &e);
+    printf("uniform weights, n = 9: E_B/(4 pi kB) = %.5f\n", e / exact);
+    CHECK(e / exact > 1.0 && e / exact < 1.02, "uniform: %g", e / exact);
+    mem_mesh_free(m);
+  }
+  /* The RBC's rim has non-Delaunay edges: their weights are capped. */
+  {
+    mem_mesh_params_t p = mem_mesh_params_default();
+    mem_mesh_t *m;
+    CHECK(mem_mesh_create(&p, &m) == RC_OK, "%s", rc_last_error());
+    printf("rbc n = 9: %d of %d bending weights capped\n",
+           mem_mesh_clamped_bending_weights(m), mem_mesh_nedges(m));
+    CHECK(mem_mesh_clamped_bending_weights(m) > 0, "RBC rim weights capped");
+    mem_mesh_free(m);
+  }
   RC_TEST_END();
 }
