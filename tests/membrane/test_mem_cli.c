@@ -2,6 +2,7 @@
  * HDF5/XDMF output, bad mesh files exit 2 naming the element, and a
  * reduced squeeze scene writes summary.json and contact.csv in the format
  * `rheocap fit contact` reads. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +11,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "rc_h5.h"
 #include "rc_test.h"
 
 static char tmpdir[256];
@@ -81,6 +83,23 @@ int main(void) {
   free(xmf);
   snprintf(cmd, sizeof cmd, "%s/rbc.h5", tmpdir);
   CHECK(access(cmd, R_OK) == 0, "HDF5 written");
+  rc_h5_t *h = NULL;
+  size_t np = 0, nt = 0;
+  CHECK(rc_h5_open_read(cmd, &h) == RC_OK, "%s", rc_last_error());
+  if (h) {
+    CHECK(rc_h5_size(h, "/mesh/position", &np) == RC_OK && np == 3 * 812,
+          "position dataset 812 x 3 (%zu)", np);
+    CHECK(rc_h5_size(h, "/mesh/triangles", &nt) == RC_OK && nt == 3 * 1620,
+          "triangles dataset 1620 x 3 (%zu)", nt);
+    double *pos = malloc(sizeof(double) * 3 * 812);
+    CHECK(rc_h5_read_double(h, "/mesh/position", pos, 3 * 812) == RC_OK,
+          "read positions");
+    /* Node 0 is the north pole of the RBC: (0, 0, C0/2). */
+    CHECK(fabs(pos[0]) < 1e-15 && fabs(pos[2] - 0.5 * 0.207161) < 1e-12,
+          "node 0 at the dimple: %g %g %g", pos[0], pos[1], pos[2]);
+    free(pos);
+    rc_h5_close(h);
+  }
   /* The OFF written reads back to the same mesh. */
   snprintf(cmd, sizeof cmd, "%s mesh --input %s/rbc.off", exe, tmpdir);
   CHECK(sh(cmd, out, sizeof out) == 0 && strstr(out, "\"nodes\":\t812"),
