@@ -1,9 +1,11 @@
 /* rheocap bench membrane [--cells N] [--reps R] [--threads T]
  *
- * Membrane forces of N RBCs (default 1000) of 812 nodes (n = 9), OpenMP over
- * cells on one shared reference mesh: ns per node per evaluation for each
- * term and for all terms together (mem_forces), and the same expressed in
- * fluid-update equivalents.  The fluid kernel lives in another module and
+ * Membrane forces of N RBCs (default 1000) of 812 nodes (n = 9) on one
+ * shared reference mesh, in the batched form (mem_forces_batch: 16 cells
+ * per SIMD lane group, OpenMP over batches; N is padded to whole
+ * batches): ns per node per evaluation for each term alone and for all
+ * terms together, and the same in fluid-update equivalents; plus the
+ * one-cell-at-a-time mem_forces for comparison.  The fluid kernel lives in another module and
  * is not timed here: one fluid update is taken at the memory roof,
  * 304 bytes (D3Q19, double, read + write once) at the triad bandwidth
  * measured in the same run.  Last line: membrane_ratio = all terms, in
@@ -22,9 +24,22 @@ typedef struct {
   const mem_mesh_t *m;
   const mem_moduli_t *k;
   int ncells, nn, nthreads;
-  double *x, *f;
+  double *x, *f;   /* per-cell layout */
+  double *xb, *fb; /* batched layout, nbatch batches of MEM_BATCH cells */
+  int nbatch;
   int term; /* MEM_NTERMS: all, through mem_forces */
 } bench_ctx_t;
+
+/* The production path: batches of MEM_BATCH cells, OpenMP over batches.
+ * ctx->k carries the moduli of the term(s) being timed. */
+static void run_batches(void *ud) {
+  bench_ctx_t *c = ud;
+  const size_t stride = 3 * (size_t)c->nn * MEM_BATCH;
+#pragma omp parallel for schedule(static) num_threads(c->nthreads)
+  for (int b = 0; b < c->nbatch; b++)
+    mem_forces_batch(c->m, c->k, c->xb + stride * (size_t)b,
+                     c->fb + stride * (size_t)b, NULL);
+}
 
 static void run_forces(void *ud) {
   bench_ctx_t *c = ud;
@@ -57,8 +72,9 @@ int bench_membrane(int argc, char **argv) {
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
       printf("usage: rheocap bench membrane [--cells N] [--reps R] [--threads T]\n"
-             "Membrane force cost per node (812-node RBCs, all terms and each\n"
-             "term), in ns and in fluid-update equivalents at the triad roof.\n");
+             "Membrane force cost per node (812-node RBCs, batched, all terms and\n"
+             "each term alone), in ns and in fluid-update equivalents at the\n"
+             "triad roof (the fluid kernel is not timed here).\n");
       return 0;
     }
     if (i + 1 >= argc) return usage("option needs a value");
@@ -100,6 +116,31 @@ int bench_membrane(int argc, char **argv) {
       f[stride * (size_t)q + i] = 0;
     }
   }
+  /* The same cells in the batched layout (padded with copies of the last
+   * cell to a whole number of batches). */
+  const int nbatch = (ncells + MEM_BATCH - 1) / MEM_BATCH;
+  const size_t bstride = stride * MEM_BATCH;
+  double *xb = malloc(bstride * (size_t)nbatch * sizeof *xb);
+  double *fb = malloc(bstride * (size_t)nbatch * sizeof *fb);
+  if (!xb || !fb) {
+    free(x);
+    free(f);
+    free(xb);
+    free(fb);
+    mem_mesh_free(m);
+    fprintf(stderr, "rheocap bench membrane: out of memory\n");
+    return 1;
+  }
+#pragma omp parallel for schedule(static) num_threads(nthreads)
+  for (int b = 0; b < nbatch; b++) {
+    const double *cells[MEM_BATCH];
+    for (int c = 0; c < MEM_BATCH; c++) {
+      int q = b * MEM_BATCH + c;
+      cells[c] = x + stride * (size_t)(q < ncells ? q : ncells - 1);
+    }
+    mem_batch_pack(m, cells, xb + bstride * (size_t)b);
+    memset(fb + bstride * (size_t)b, 0, bstride * sizeof *fb);
+  }
   mem_moduli_t k = mem_moduli_default(); /* all terms on (tab_param) */
   double bw = bench_triad_bandwidth(nthreads);
   double fu_ns = BENCH_D3Q19_BYTES / bw * 1e9;
@@ -109,19 +150,36 @@ int bench_membrane(int argc, char **argv) {
   printf("triad_bandwidth_GBps %.3f\n", bw * 1e-9);
   printf("fluid_update_ns_triad_roof %.3f\n", fu_ns);
   printf("fluid_reference_is_triad_roof 1\n");
-  bench_ctx_t c = {m, &k, ncells, nn, nthreads, x, f, 0};
+  bench_ctx_t c = {m, &k, ncells, nn, nthreads, x, f, xb, fb, nbatch, 0};
+  /* Batched: each term alone (its modulus only), then all terms. */
+  const double bnodes = (double)nbatch * MEM_BATCH * nn;
   double ns[MEM_NTERMS + 1], cpu_all = 0;
   for (int t = 0; t <= MEM_NTERMS; t++) {
-    c.term = t;
-    run_forces(&c); /* warm-up */
+    mem_moduli_t kt = k;
+    if (t < MEM_NTERMS) {
+      kt.kappa_s = t == MEM_TERM_SHEAR ? k.kappa_s : 0;
+      kt.kappa_alpha = t == MEM_TERM_SHEAR ? k.kappa_alpha : 0;
+      kt.kappa_b = t == MEM_TERM_BENDING ? k.kappa_b : 0;
+      kt.kappa_a = t == MEM_TERM_AREA ? k.kappa_a : 0;
+      kt.kappa_v = t == MEM_TERM_VOLUME ? k.kappa_v : 0;
+    }
+    c.k = &kt;
+    run_batches(&c); /* warm-up */
     double cpu0 = cpu_seconds();
-    double sec = bench_best_time(run_forces, &c, reps);
+    double sec = bench_best_time(run_batches, &c, reps);
     if (t == MEM_NTERMS) cpu_all = (cpu_seconds() - cpu0) / reps;
-    ns[t] = sec / ((double)ncells * nn) * 1e9;
+    ns[t] = sec / bnodes * 1e9;
   }
+  c.k = &k;
+  /* One cell at a time (mem_forces on plain 3n arrays), for comparison. */
+  c.term = MEM_NTERMS;
+  run_forces(&c);
+  double ns_single = bench_best_time(run_forces, &c, reps) /
+                     ((double)ncells * nn) * 1e9;
   for (int t = 0; t < MEM_NTERMS; t++)
     printf("membrane_%s_ns_per_node %.3f\n", mem_term_name((mem_term)t), ns[t]);
   printf("membrane_all_ns_per_node %.3f\n", ns[MEM_NTERMS]);
+  printf("membrane_all_unbatched_ns_per_node %.3f\n", ns_single);
   /* CPU time (all threads, mean over the repetitions): on a shared
    * machine the wall-clock figures include time the threads waited. */
   printf("membrane_all_cpu_ns_per_node %.3f\n",
@@ -136,6 +194,8 @@ int bench_membrane(int argc, char **argv) {
   printf("membrane_ratio %.3f\n", ns[MEM_NTERMS] / fu_ns);
   free(x);
   free(f);
+  free(xb);
+  free(fb);
   mem_mesh_free(m);
   return 0;
 }

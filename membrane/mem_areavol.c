@@ -31,6 +31,34 @@ void mem_areavol_totals_(const mem_mesh_t *m, const double *restrict x,
   *volume = vt / 6.0;
 }
 
+void mem_areavol_totals_batch_(const mem_mesh_t *m, const double *restrict x,
+                               double *area, double *volume) {
+  const int L = MEM_BLOCK;
+  double at[MEM_BLOCK] = {0}, vt[MEM_BLOCK] = {0};
+  for (int t = 0; t < m->nf; t++) {
+    const int *v = m->tri + 3 * t;
+    const double *xa = x + 3 * L * v[0], *xb = x + 3 * L * v[1],
+                 *xc = x + 3 * L * v[2];
+#pragma omp simd
+    for (int j = 0; j < L; j++) {
+      const double ax = xa[j] - x[j], ay = xa[L + j] - x[L + j],
+                   az = xa[2 * L + j] - x[2 * L + j];
+      const double d1x = xb[j] - xa[j], d1y = xb[L + j] - xa[L + j],
+                   d1z = xb[2 * L + j] - xa[2 * L + j];
+      const double d2x = xc[j] - xa[j], d2y = xc[L + j] - xa[L + j],
+                   d2z = xc[2 * L + j] - xa[2 * L + j];
+      const double nx = d1y * d2z - d1z * d2y, ny = d1z * d2x - d1x * d2z,
+                   nz = d1x * d2y - d1y * d2x;
+      at[j] += sqrt(nx * nx + ny * ny + nz * nz);
+      vt[j] += ax * nx + ay * ny + az * nz;
+    }
+  }
+  for (int j = 0; j < L; j++) {
+    area[j] = 0.5 * at[j];
+    volume[j] = vt[j] / 6.0;
+  }
+}
+
 /* Both penalties; energies to ea/ev (may be NULL).  fa, fv: where each
  * term's forces go (may be the same array, or NULL to skip the forces). */
 rc_status mem_areavol_forces_(const mem_mesh_t *m, const mem_moduli_t *k,

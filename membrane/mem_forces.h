@@ -69,4 +69,23 @@ rc_status mem_forces(const mem_mesh_t *m, const mem_moduli_t *k,
                      double *const f_term[MEM_NTERMS],
                      double e_term[MEM_NTERMS], double *e_total);
 
+/* Batched evaluation: MEM_BATCH cells sharing the reference mesh m, at
+ * once, one cell per SIMD lane.  Positions and forces are interleaved by
+ * cell ("array of structures of arrays"): coordinate d of node i of cell
+ * c is at  x[(3 * i + d) * MEM_BATCH + c].  Every load and store of the
+ * kernels is then a contiguous vector, which is what makes this form the
+ * fast one (bench membrane).  f is OVERWRITTEN with the total force;
+ * energy[c] (may be NULL) gets each cell's total energy.  For fewer cells
+ * pad the batch with copies.  mem_batch_pack/unpack convert from/to one
+ * plain 3n array per cell. */
+enum { MEM_BATCH = 16 };
+
+rc_status mem_forces_batch(const mem_mesh_t *m, const mem_moduli_t *k,
+                           const double *x, double *f,
+                           double energy[MEM_BATCH]);
+void mem_batch_pack(const mem_mesh_t *m, const double *const x[MEM_BATCH],
+                    double *xb);
+void mem_batch_unpack(const mem_mesh_t *m, const double *fb,
+                      double *const f[MEM_BATCH]);
+
 #endif

@@ -70,7 +70,7 @@ static inline double mem_dot3_(const double *a, const double *b) {
  * over the block, and the forces are scattered afterwards.  Gathers and
  * scatters stay in cache (a cell is ~20 KB) and are now the larger part of
  * the cost; the arithmetic vectorises.  No heap memory is touched. */
-enum { MEM_BLOCK = 16 };
+enum { MEM_BLOCK = MEM_BATCH }; /* lanes: elements, or cells of a batch */
 
 /* Total area and volume of positions x (one pass over the faces). */
 void mem_areavol_totals_(const mem_mesh_t *m, const double *restrict x,
@@ -81,6 +81,18 @@ void mem_areavol_totals_(const mem_mesh_t *m, const double *restrict x,
 rc_status mem_bending_kernel_(const mem_mesh_t *m, const mem_moduli_t *k,
                               const double *restrict x, double *restrict f,
                               double *energy, double *area, double *volume);
+
+/* Batched forms (mem_forces_batch): one cell per lane, interleaved
+ * layout; per-cell outputs are arrays of MEM_BATCH. */
+rc_status mem_bending_batch_(const mem_mesh_t *m, const mem_moduli_t *k,
+                             const double *restrict x, double *restrict f,
+                             double *energy, double *area, double *volume);
+void mem_face_batch_(const mem_mesh_t *m, const mem_moduli_t *k, int shear,
+                     const double *cal, const double *cvl, int av,
+                     const double *restrict x, double *restrict f,
+                     double *esum);
+void mem_areavol_totals_batch_(const mem_mesh_t *m, const double *restrict x,
+                               double *area, double *volume);
 
 /* The triangle kernel (mem_skalak.c): adds to f the shear forces (if
  * `shear`) and the area/volume penalty forces -ca dA/dx - cv dV/dx (if

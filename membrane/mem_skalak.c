@@ -41,19 +41,20 @@ static double shear_energy(const mem_mesh_t *m, const mem_moduli_t *k,
 /* One block of MEM_BLOCK faces; `shear`, `nh` and `av` are compile-time
  * constants at each call site below, so that the loop has no branches
  * and vectorises. */
-static inline __attribute__((always_inline)) double face_block(
+static inline __attribute__((always_inline)) void face_block(
     const int shear, const int nh, const int av, double ks, double ka,
-    double ca, double cv, const double (*p1)[MEM_BLOCK],
+    const double *ca, const double *cv, double *es,
+    const double (*p1)[MEM_BLOCK],
     const double (*p2)[MEM_BLOCK], const double *a0, const double *b00,
     const double *b01, const double *b11, double (*qa)[MEM_BLOCK],
     double (*qb)[MEM_BLOCK], double (*qc)[MEM_BLOCK]) {
-  double eb = 0;
-#pragma omp simd reduction(+ : eb)
+#pragma omp simd
   for (int j = 0; j < MEM_BLOCK; j++) {
     const double d1x = p1[0][j], d1y = p1[1][j], d1z = p1[2][j];
     const double d2x = p2[0][j], d2y = p2[1][j], d2z = p2[2][j];
     double fbx = 0, fby = 0, fbz = 0, fcx = 0, fcy = 0, fcz = 0;
     double vax = 0, vay = 0, vaz = 0;
+    es[j] = 0;
     if (shear) {
       /* F = X B: columns F0 = b00 d1, F1 = b01 d1 + b11 d2. */
       const double F0x = b00[j] * d1x, F0y = b00[j] * d1y, F0z = b00[j] * d1z;
@@ -75,7 +76,7 @@ static inline __attribute__((always_inline)) double face_block(
         w1 = ks / 6.0 * (i1 + 1.0);
         w2 = (-ks + ka * i2) / 6.0;
       }
-      eb += a0[j] * w;
+      es[j] = a0[j] * w;
       /* S = dw/dC = w1 Id + w2 adj(C); P = 2 F S; f = -A0 P B^T. */
       const double s11 = w1 + w2 * c22, s12 = -w2 * c12, s22 = w1 + w2 * c11;
       const double sc = -2.0 * a0[j];
@@ -96,8 +97,8 @@ static inline __attribute__((always_inline)) double face_block(
       const double on = a0[j] > 0 ? 1.0 : 0.0;
       const double nx = d1y * d2z - d1z * d2y, ny = d1z * d2x - d1x * d2z,
                    nz = d1x * d2y - d1y * d2x;
-      const double h = on * 0.5 * ca / sqrt(nx * nx + ny * ny + nz * nz);
-      const double v = -on * cv / 6.0;
+      const double h = on * 0.5 * ca[j] / sqrt(nx * nx + ny * ny + nz * nz);
+      const double v = -on * cv[j] / 6.0;
       fbx += h * (ny * d2z - nz * d2y) + v * nx;
       fby += h * (nz * d2x - nx * d2z) + v * ny;
       fbz += h * (nx * d2y - ny * d2x) + v * nz;
@@ -120,22 +121,40 @@ static inline __attribute__((always_inline)) double face_block(
     qa[1][j] = vay - fby - fcy;
     qa[2][j] = vaz - fbz - fcz;
   }
-  return eb;
 }
+
+#define MEM_FACE_BLOCK(S, N, A)                                           \
+  face_block(S, N, A, ks, ka, cal, cvl, es, (const double(*)[MEM_BLOCK])p1, \
+             (const double(*)[MEM_BLOCK])p2, a0, b00, b01, b11, qa, qb, qc)
+/* Dispatch to the specialisation without branches in the SIMD loop. */
+#define MEM_FACE_DISPATCH()                                         \
+  do {                                                              \
+    if (shear && !nh) {                                             \
+      if (av) MEM_FACE_BLOCK(1, 0, 1); else MEM_FACE_BLOCK(1, 0, 0); \
+    } else if (shear) {                                             \
+      if (av) MEM_FACE_BLOCK(1, 1, 1); else MEM_FACE_BLOCK(1, 1, 0); \
+    } else {                                                        \
+      MEM_FACE_BLOCK(0, 0, 1);                                      \
+    }                                                               \
+  } while (0)
 
 void mem_face_forces_(const mem_mesh_t *m, const mem_moduli_t *k, int shear,
                       double ca, double cv, const double *restrict x,
-                      double *restrict f, double *es) {
+                      double *restrict f, double *esum) {
   const double ks = shear ? k->kappa_s : 0, ka = shear ? k->kappa_alpha : 0;
   const int nh = k->law == MEM_LAW_NEOHOOKEAN, av = ca != 0 || cv != 0;
   const int *restrict tri = m->tri;
   const mem_face_ref_t *restrict ref = m->fref;
-  double etot = 0;
+  double etot = 0, cal[MEM_BLOCK], cvl[MEM_BLOCK];
+  for (int j = 0; j < MEM_BLOCK; j++) {
+    cal[j] = ca;
+    cvl[j] = cv;
+  }
   for (int t0 = 0; t0 < m->nf; t0 += MEM_BLOCK) {
     const int nb = m->nf - t0 < MEM_BLOCK ? m->nf - t0 : MEM_BLOCK;
     double p1[3][MEM_BLOCK], p2[3][MEM_BLOCK], qa[3][MEM_BLOCK],
         qb[3][MEM_BLOCK], qc[3][MEM_BLOCK], a0[MEM_BLOCK], b00[MEM_BLOCK],
-        b01[MEM_BLOCK], b11[MEM_BLOCK];
+        b01[MEM_BLOCK], b11[MEM_BLOCK], es[MEM_BLOCK];
     /* A short last block repeats its last face with zero weight. */
     for (int j = 0; j < MEM_BLOCK; j++) {
       const int q = t0 + (j < nb ? j : nb - 1);
@@ -150,19 +169,11 @@ void mem_face_forces_(const mem_mesh_t *m, const mem_moduli_t *k, int shear,
       b01[j] = ref[q].b01;
       b11[j] = ref[q].b11;
     }
-#define MEM_FACE_BLOCK(S, N, A)                                            \
-  face_block(S, N, A, ks, ka, ca, cv, (const double(*)[MEM_BLOCK])p1,     \
-             (const double(*)[MEM_BLOCK])p2, a0, b00, b01, b11, qa, qb, qc)
-    if (shear && !nh)
-      etot += av ? MEM_FACE_BLOCK(1, 0, 1) : MEM_FACE_BLOCK(1, 0, 0);
-    else if (shear)
-      etot += av ? MEM_FACE_BLOCK(1, 1, 1) : MEM_FACE_BLOCK(1, 1, 0);
-    else
-      etot += MEM_FACE_BLOCK(0, 0, 1);
-#undef MEM_FACE_BLOCK
+    MEM_FACE_DISPATCH();
     for (int j = 0; j < nb; j++) {
       const int *v = tri + 3 * (t0 + j);
       double *fa = f + 3 * v[0], *fb = f + 3 * v[1], *fc = f + 3 * v[2];
+      etot += es[j];
       for (int d = 0; d < 3; d++) {
         fa[d] += qa[d][j];
         fb[d] += qb[d][j];
@@ -170,7 +181,52 @@ void mem_face_forces_(const mem_mesh_t *m, const mem_moduli_t *k, int shear,
       }
     }
   }
-  *es = etot;
+  *esum = etot;
+}
+
+/* MEM_BATCH cells at once, one per lane (mem_forces.h layout); ca, cv
+ * and the shear energies es per cell. */
+void mem_face_batch_(const mem_mesh_t *m, const mem_moduli_t *k, int shear,
+                     const double *cal, const double *cvl, int av,
+                     const double *restrict x, double *restrict f,
+                     double *esum) {
+  const double ks = shear ? k->kappa_s : 0, ka = shear ? k->kappa_alpha : 0;
+  const int nh = k->law == MEM_LAW_NEOHOOKEAN;
+  const int *restrict tri = m->tri;
+  const mem_face_ref_t *restrict ref = m->fref;
+  const int L = MEM_BLOCK;
+  for (int j = 0; j < L; j++) esum[j] = 0;
+  for (int t = 0; t < m->nf; t++) {
+    const int *v = tri + 3 * t;
+    const double *xa = x + 3 * L * v[0], *xb = x + 3 * L * v[1],
+                 *xc = x + 3 * L * v[2];
+    double p1[3][MEM_BLOCK], p2[3][MEM_BLOCK], qa[3][MEM_BLOCK],
+        qb[3][MEM_BLOCK], qc[3][MEM_BLOCK], a0[MEM_BLOCK], b00[MEM_BLOCK],
+        b01[MEM_BLOCK], b11[MEM_BLOCK], es[MEM_BLOCK];
+    for (int d = 0; d < 3; d++)
+#pragma omp simd
+      for (int j = 0; j < L; j++) {
+        p1[d][j] = xb[d * L + j] - xa[d * L + j];
+        p2[d][j] = xc[d * L + j] - xa[d * L + j];
+      }
+    for (int j = 0; j < L; j++) {
+      a0[j] = ref[t].a0;
+      b00[j] = ref[t].b00;
+      b01[j] = ref[t].b01;
+      b11[j] = ref[t].b11;
+    }
+    MEM_FACE_DISPATCH();
+    double *fa = f + 3 * L * v[0], *fb = f + 3 * L * v[1],
+           *fc = f + 3 * L * v[2];
+    for (int d = 0; d < 3; d++)
+#pragma omp simd
+      for (int j = 0; j < L; j++) {
+        fa[d * L + j] += qa[d][j];
+        fb[d * L + j] += qb[d][j];
+        fc[d * L + j] += qc[d][j];
+      }
+    for (int j = 0; j < L; j++) esum[j] += es[j];
+  }
 }
 
 rc_status mem_shear_forces(const mem_mesh_t *m, const mem_moduli_t *k,
