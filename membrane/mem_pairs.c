@@ -28,6 +28,7 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -55,6 +56,9 @@ struct mem_pairs_s {
   size_t tcap;              /* capacity of tbuf in doubles */
   mem_pairs_stats_t *tstat; /* 2 per thread: pairs and guard (OpenMP path) */
   int *layers;              /* nz: z layers in phase order */
+  unsigned char *cand;      /* cap: node may have a partner (prefilter) */
+  double *cbox;             /* 6 per capsule: bounding-box centre, half extent */
+  int cbox_cap;
   int tstat_cap;            /* threads tstat has room for */
 };
 
@@ -214,6 +218,8 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->tbuf);
   free(p->tstat);
   free(p->layers);
+  free(p->cand);
+  free(p->cbox);
   free(p);
 }
 
@@ -237,6 +243,8 @@ static rc_status reserve(mem_pairs_t *p, size_t n) {
   free(p->sy);
   free(p->sz);
   free(p->wbuf);
+  free(p->cand);
+  p->cand = malloc(cap);
   p->srun = malloc(cap * sizeof(int));
   p->wbuf = malloc(3 * cap * sizeof(double));
   p->gcell = malloc(cap * sizeof(int));
@@ -246,7 +254,7 @@ static rc_status reserve(mem_pairs_t *p, size_t n) {
   p->sy = malloc(cap * sizeof(double));
   p->sz = malloc(cap * sizeof(double));
   if (!p->gcell || !p->sidx || !p->scap || !p->sx || !p->sy || !p->sz ||
-      !p->wbuf || !p->srun) {
+      !p->wbuf || !p->srun || !p->cand) {
     p->cap = 0;
     return rc_error(RC_ENOMEM, "mem_pairs: no memory for %zu nodes", n);
   }
@@ -544,6 +552,71 @@ static rc_status pairs_loop(mem_pairs_t *p, int ncell, double *f, double *s_int,
   return RC_OK;
 }
 
+static inline double image(double d, double L, int per) {
+  return per ? d - L * floor(d / L + 0.5) : d;
+}
+
+static inline int in_grown_box(const mem_pairs_params_t *par, const double *q,
+                               const double *b, double g) {
+  for (int d = 0; d < 3; d++)
+    if (fabs(image(q[d] - b[d], par->box[d], par->periodic[d])) > b[3 + d] + g) return 0;
+  return 1;
+}
+
+/* Prefilter: a node can only have a partner if it lies inside the bounding
+ * box, grown by the cutoff, of another capsule whose grown box overlaps its
+ * own.  Only those nodes are binned; the result is the same as binning
+ * all.  Boxes are taken in unwrapped coordinates per capsule, so this is
+ * used only when every capsule is smaller than half the box (else all
+ * nodes are candidates). */
+static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
+                            const double *x, int *all) {
+  const mem_pairs_params_t *par = &p->par;
+  const int base = off[0];
+  const double g = par->cutoff;
+  if (ncell > p->cbox_cap) {
+    double *b = realloc(p->cbox, sizeof(double) * 6 * (size_t)ncell);
+    if (!b) return rc_error(RC_ENOMEM, "mem_pairs: out of memory");
+    p->cbox = b;
+    p->cbox_cap = ncell;
+  }
+  *all = ncell > 4096; /* the O(ncell^2) box test would cost more */
+  for (int k = 0; k < ncell && !*all; k++) {
+    double lo[3], hi[3];
+    const double *x0 = x + 3 * (size_t)off[k];
+    for (int d = 0; d < 3; d++) lo[d] = hi[d] = x0[d];
+    for (int i = off[k]; i < off[k + 1]; i++)
+      for (int d = 0; d < 3; d++) {
+        const double v = x[3 * (size_t)i + d];
+        lo[d] = v < lo[d] ? v : lo[d];
+        hi[d] = v > hi[d] ? v : hi[d];
+      }
+    for (int d = 0; d < 3; d++) {
+      p->cbox[6 * k + d] = 0.5 * (lo[d] + hi[d]);
+      p->cbox[6 * k + 3 + d] = 0.5 * (hi[d] - lo[d]);
+      if (par->periodic[d] && 2 * (hi[d] - lo[d] + 2 * g) > par->box[d]) *all = 1;
+    }
+  }
+  unsigned char *cand = p->cand;
+  const size_t n = (size_t)(off[ncell] - base);
+  memset(cand, *all ? 1 : 0, n);
+  if (*all) return RC_OK;
+  for (int k = 0; k < ncell; k++)
+    for (int l = k + 1; l < ncell; l++) {
+      const double *bk = p->cbox + 6 * k, *bl = p->cbox + 6 * l;
+      int overlap = 1;
+      for (int d = 0; d < 3 && overlap; d++)
+        overlap = fabs(image(bk[d] - bl[d], par->box[d], par->periodic[d])) <=
+                  bk[3 + d] + bl[3 + d] + g;
+      if (!overlap) continue;
+      for (int i = off[k]; i < off[k + 1]; i++)
+        if (!cand[i - base] && in_grown_box(par, x + 3 * (size_t)i, bl, g)) cand[i - base] = 1;
+      for (int i = off[l]; i < off[l + 1]; i++)
+        if (!cand[i - base] && in_grown_box(par, x + 3 * (size_t)i, bk, g)) cand[i - base] = 1;
+    }
+  return RC_OK;
+}
+
 rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
                             const double *x, double *f, double *s_int,
                             mem_pairs_stats_t *stats) {
@@ -560,6 +633,9 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   const int base = off[0];
   const size_t n = (size_t)(off[ncell] - base);
   RC_TRY(reserve(p, n));
+  int all = 1;
+  RC_TRY(candidates(p, ncell, off, x, &all));
+  const unsigned char *cand = p->cand;
 
   const int nx = p->ng[0], ny = p->ng[1];
   const size_t ncg = p->ncg;
@@ -578,6 +654,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
       const double *xi = x + 3 * (size_t)i;
       if (!(isfinite(xi[0]) && isfinite(xi[1]) && isfinite(xi[2])))
         return bad_position(k, i, off, x);
+      if (!cand[i - base]) continue;
       int ic[3];
       double *wi = wb + 3 * (size_t)(i - base);
       for (int d = 0; d < 3; d++)
@@ -594,6 +671,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   }
   for (int k = 0; k < ncell; k++) {
     for (int i = off[k]; i < off[k + 1]; i++) {
+      if (!cand[i - base]) continue;
       const double *wi = wb + 3 * (size_t)(i - base);
       int t = cursor[gcell[i - base]]++;
       p->sx[t] = wi[0];
