@@ -23,6 +23,18 @@ typedef struct {
 
 enum { FORCE_NONE = 0, FORCE_UNIFORM = 1, FORCE_FIELD = 2 };
 
+/* Density and momentum sum_i f_i c_i of the 19 populations (the velocity
+ * set of lbm_d3q19.h written out, so that the sums vectorise). */
+static inline __attribute__((always_inline)) void moments19(const double *f, double *rho,
+                                                            double *jx, double *jy,
+                                                            double *jz) {
+  *rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8] + f[9] + f[10] + f[11] +
+         f[12] + f[13] + f[14] + f[15] + f[16] + f[17] + f[18];
+  *jx = f[1] + f[4] + f[5] + f[6] + f[7] - f[10] - f[13] - f[14] - f[15] - f[16];
+  *jy = f[2] + f[4] - f[5] + f[8] + f[9] - f[11] - f[13] + f[14] - f[17] - f[18];
+  *jz = f[3] + f[6] - f[7] + f[8] - f[9] - f[12] - f[15] + f[16] - f[17] + f[18];
+}
+
 /* TRT collision with Guo forcing; BGK is the case omm == omp. */
 static inline __attribute__((always_inline)) void run(
     double *const *restrict q, long n, const kparams_t *kp, const int fmode,
@@ -207,6 +219,36 @@ void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *out) {
   out->drhomax = dmax;
 }
 
+/* Guo velocity along a run of n nodes read through q (kernel addressing);
+ * jx0, jy0: a moving-wall correction of the momentum. */
+static void vel_run(const double *const *q, long n, const double *F0,
+                    const double *restrict fx, const double *restrict fy,
+                    const double *restrict fz, double jx0, double jy0,
+                    double *restrict ux, double *restrict uy, double *restrict uz) {
+  const double *restrict q0 = q[0], *restrict q1 = q[1], *restrict q2 = q[2],
+                         *restrict q3 = q[3], *restrict q4 = q[4], *restrict q5 = q[5],
+                         *restrict q6 = q[6], *restrict q7 = q[7], *restrict q8 = q[8],
+                         *restrict q9 = q[9], *restrict q10 = q[10], *restrict q11 = q[11],
+                         *restrict q12 = q[12], *restrict q13 = q[13], *restrict q14 = q[14],
+                         *restrict q15 = q[15], *restrict q16 = q[16], *restrict q17 = q[17],
+                         *restrict q18 = q[18];
+  const double F0x = F0[0], F0y = F0[1], F0z = F0[2];
+#pragma omp simd
+  for (long k = 0; k < n; k++) {
+    const double f[19] = {q0[k],  q1[k],  q2[k],  q3[k],  q4[k],  q5[k],  q6[k],
+                          q7[k],  q8[k],  q9[k],  q10[k], q11[k], q12[k], q13[k],
+                          q14[k], q15[k], q16[k], q17[k], q18[k]};
+    double rho, jx, jy, jz;
+    moments19(f, &rho, &jx, &jy, &jz);
+    const double Fx = F0x + (fx ? fx[k] : 0), Fy = F0y + (fy ? fy[k] : 0),
+                 Fz = F0z + (fz ? fz[k] : 0);
+    const double ir = 1.0 / rho;
+    ux[k] = (jx + jx0 + 0.5 * Fx) * ir;
+    uy[k] = (jy + jy0 + 0.5 * Fy) * ir;
+    uz[k] = (jz + 0.5 * Fz) * ir;
+  }
+}
+
 /* Guo velocity of every node at the current time, one pass with the
  * kernel's addressing (for interpolating many immersed-boundary points). */
 void lbm_velocity_field(const lbm_t *lb, double *restrict ux, double *restrict uy,
@@ -251,37 +293,16 @@ void lbm_velocity_field(const lbm_t *lb, double *restrict ux, double *restrict u
       lo = nx > 2 ? 1 : 0;
       hi = nx > 2 ? nx - 1 : 0;
     }
-    for (int part = 0; part < 3; part++) {
-      int xa, xb;
-      if (part == 0) {
-        xa = lo;
-        xb = hi;
-        for (int i = 0; i < Q; i++) q[i] = p[i] + shift[i];
-      } else {
-        xa = part == 1 ? 0 : hi;
-        xb = part == 1 ? lo : nx;
-        if (part == 2 && hi <= lo) xa = lo > hi ? lo : hi;
-      }
-      for (int x = xa; x < xb; x++) {
-        if (part != 0)
-          for (int i = 0; i < Q; i++) q[i] = p[i] + wrap(x + shift[i], nx) - x;
-        double rho = 0, jx = jx0, jy = jy0, jz = 0;
-#pragma GCC unroll 19
-        for (int i = 0; i < Q; i++) {
-          const double f = q[i][x];
-          rho += f;
-          jx += CX[i] * f;
-          jy += CY[i] * f;
-          jz += CZ[i] * f;
-        }
-        const double Fx = lb->p.force[0] + (fx ? fx[x] : 0);
-        const double Fy = lb->p.force[1] + (fy ? fy[x] : 0);
-        const double Fz = lb->p.force[2] + (fz ? fz[x] : 0);
-        const double ir = 1.0 / rho;
-        ux[row + x] = (jx + 0.5 * Fx) * ir;
-        uy[row + x] = (jy + 0.5 * Fy) * ir;
-        uz[row + x] = (jz + 0.5 * Fz) * ir;
-      }
+    if (hi > lo) {
+      for (int i = 0; i < Q; i++) q[i] = p[i] + shift[i] + lo;
+      vel_run(q, hi - lo, lb->p.force, fx ? fx + lo : NULL, fy ? fy + lo : NULL,
+              fz ? fz + lo : NULL, jx0, jy0, ux + row + lo, uy + row + lo, uz + row + lo);
+    }
+    for (int x = 0; x < nx; x++) {
+      if (x >= lo && x < hi) continue;
+      for (int i = 0; i < Q; i++) q[i] = p[i] + wrap(x + shift[i], nx);
+      vel_run(q, 1, lb->p.force, fx ? fx + x : NULL, fy ? fy + x : NULL, fz ? fz + x : NULL,
+              jx0, jy0, ux + row + x, uy + row + x, uz + row + x);
     }
   }
 }
