@@ -485,8 +485,18 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
   double *per = row + j + 4;
   for (int k = 0; k < c->ncell; k++) {
     mem_shape_t sh;
-    RC_TRY(mem_shape_compute(c->nper, c->x + 3 * c->off[k], c->nface, mem_mesh_triangles(c->mesh),
-                             c->box, c->periodic, &sh));
+    rc_status st = mem_shape_compute(c->nper, c->x + 3 * c->off[k], c->nface,
+                                     mem_mesh_triangles(c->mesh), c->box, c->periodic, &sh);
+    if (st != RC_OK) {
+      /* a cell that turned inside out is a breakdown of the run, not input */
+      char msg[1800];
+      snprintf(msg, sizeof msg, "%s", rc_last_error());
+      return rc_error(RC_EUNSTABLE,
+                      "unstable: shape check tripped after %ld coupled steps, cell %d: %s; "
+                      "raise the membrane moduli ([membrane] kappa_s, kappa_alpha, kappa_v) "
+                      "or lower [membrane] capillary_number",
+                      c->steps, k, msg);
+    }
     double psi;
     RC_TRY(mem_shape_node_angle(c->x + 3 * c->off[k], sh.centroid, c->box, c->periodic, &psi));
     RC_TRY(mem_phase_update(&c->phase[k], psi));

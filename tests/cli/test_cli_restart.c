@@ -10,53 +10,15 @@
 
 #include "rc_h5.h"
 #include "rc_output.h"
+#include "rc_cli.h"
 #include "rc_test.h"
 
-static const char *exe;
 static char out[8192];
 
-static int run(const char *args) {
-  char cmd[20000];
-  snprintf(cmd, sizeof cmd, "'%s' %s 2>&1", exe, args);
-  FILE *p = popen(cmd, "r");
-  if (!p) return -1;
-  size_t n = fread(out, 1, sizeof out - 1, p);
-  out[n] = '\0';
-  int st = pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static double *populations(const char *path, size_t *n) {
-  rc_h5_t *h;
-  if (rc_h5_open_read(path, &h) != RC_OK) return NULL;
-  double *buf = NULL;
-  if (rc_h5_size(h, "/lattice/populations", n) == RC_OK) {
-    buf = malloc(sizeof(double) * *n);
-    if (buf && rc_h5_read_double(h, "/lattice/populations", buf, *n) != RC_OK) {
-      free(buf);
-      buf = NULL;
-    }
-  }
-  rc_h5_close(h);
-  return buf;
-}
-
-static double summary_value(const char *dir, const char *key) {
-  char path[4200];
-  snprintf(path, sizeof path, "%s/summary.json", dir);
-  cJSON *js = NULL;
-  double v = NAN;
-  if (rc_json_read_file(path, &js) == RC_OK) {
-    const cJSON *it = cJSON_GetObjectItem(js, key);
-    if (cJSON_IsNumber(it)) v = it->valuedouble;
-    cJSON_Delete(js);
-  }
-  return v;
-}
+static int run(const char *args) { return rc_cli_run(args, out, sizeof out); }
 
 int main(void) {
-  exe = getenv("RHEOCAP");
-  if (!exe) return 1;
+  if (!getenv("RHEOCAP")) return 1;
   char dir[] = "/tmp/rheocap_restart_XXXXXX";
   CHECK(mkdtemp(dir) != NULL, "mkdtemp");
   char args[16384], a[512], b[512], da[256], db[256];
@@ -75,15 +37,16 @@ int main(void) {
   snprintf(a, sizeof a, "%s/checkpoint.h5", da);
   snprintf(b, sizeof b, "%s/checkpoint.h5", db);
   size_t na = 0, nb = 0;
-  double *pa = populations(a, &na), *pb = populations(b, &nb);
+  double *pa = rc_cli_dataset(a, "/lattice/populations", &na),
+         *pb = rc_cli_dataset(b, "/lattice/populations", &nb);
   CHECK(pa && pb && na == nb && na > 0, "final checkpoints readable (%zu, %zu)", na, nb);
   if (pa && pb && na == nb)
     CHECK(memcmp(pa, pb, na * sizeof(double)) == 0, "restart is bitwise identical");
   free(pa);
   free(pb);
-  const double ea = summary_value(da, "sigma_xz_wall"), eb = summary_value(db, "sigma_xz_wall");
+  const double ea = rc_cli_summary(da, "sigma_xz_wall"), eb = rc_cli_summary(db, "sigma_xz_wall");
   CHECK(ea == eb, "averaged wall stress identical: %.17g vs %.17g", ea, eb);
-  CHECK(summary_value(db, "steps_this_run") == 11000, "restart ran the remaining 11000 steps");
+  CHECK(rc_cli_summary(db, "steps_this_run") == 11000, "restart ran the remaining 11000 steps");
 
   snprintf(args, sizeof args, "run scenes/good.ini -q -o %s/other --set fluid.tau=0.9 --restart %s", dir, b);
   CHECK(run(args) == 2 && strstr(out, "checkpoint was written with [fluid] tau = 0.8"),

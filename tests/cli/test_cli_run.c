@@ -11,22 +11,12 @@
 #include <cjson/cJSON.h>
 
 #include "rc_output.h"
+#include "rc_cli.h"
 #include "rc_test.h"
 
-static const char *exe;
 static char out[8192];
 
-/* Runs `rheocap ARGS` with stdout+stderr captured; returns exit status. */
-static int run(const char *args) {
-  char cmd[8192];
-  snprintf(cmd, sizeof cmd, "'%s' %s 2>&1", exe, args);
-  FILE *p = popen(cmd, "r");
-  if (!p) return -1;
-  size_t n = fread(out, 1, sizeof out - 1, p);
-  out[n] = '\0';
-  int st = pclose(p);
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
+static int run(const char *args) { return rc_cli_run(args, out, sizeof out); }
 
 static int exists(const char *path) {
   struct stat sb;
@@ -62,8 +52,7 @@ static const struct {
 };
 
 int main(void) {
-  exe = getenv("RHEOCAP");
-  if (!exe) {
+  if (!getenv("RHEOCAP")) {
     printf("RHEOCAP (path of the rheocap executable) is not set\n");
     return 1;
   }
