@@ -14,35 +14,6 @@
 #include "bench_util.h"
 #include "lbm.h"
 
-typedef struct {
-  lbm_t *lb;
-  long steps;
-  rc_status st;
-} run_t;
-
-static void steps_fn(void *ud) {
-  run_t *r = ud;
-  if (r->st == RC_OK) r->st = lbm_step(r->lb, r->steps);
-}
-
-static double mlups(int n, int walls, int threads, long steps, int reps) {
-  lbm_params_t p;
-  lbm_params_default(&p);
-  p.nx = p.ny = p.nz = n;
-  p.walls = walls;
-  p.wall_velocity = walls ? 0.01 : 0;
-  p.nthreads = threads;
-  run_t r = {.steps = steps};
-  if (lbm_create(&p, &r.lb) != RC_OK) return 0;
-  r.steps = 2; /* first touch and warm-up */
-  steps_fn(&r);
-  r.steps = steps;
-  const double t = bench_best_time(steps_fn, &r, reps);
-  const double m = r.st == RC_OK ? (double)steps * lbm_nodes(r.lb) / t / 1e6 : 0;
-  lbm_free(r.lb);
-  return m;
-}
-
 int bench_lbm(int argc, char **argv) {
   int n = 128;
   long steps = 10;
@@ -87,8 +58,8 @@ int bench_lbm(int argc, char **argv) {
     const char *tag = t == 0 ? "1t" : "all";
     printf("triad_bandwidth_GBs_%s %.2f\n", tag, bw / 1e9);
     printf("lbm_roof_mlups_%s %.1f\n", tag, roof);
-    const double mp = mlups(n, 0, threads[t], steps, 3);
-    const double mw = mlups(n, 1, threads[t], steps, 3);
+    const double mp = bench_lbm_mlups(n, 0, threads[t], steps, 3);
+    const double mw = bench_lbm_mlups(n, 1, threads[t], steps, 3);
     printf("lbm_mlups_periodic_%s %.1f\n", tag, mp);
     printf("lbm_mlups_walls_%s %.1f\n", tag, mw);
     printf("lbm_roof_ratio_periodic_%s %.3f\n", tag, mp / roof);

@@ -5,11 +5,11 @@
  * per SIMD lane group, OpenMP over batches; N is padded to whole
  * batches): ns per node per evaluation for each term alone and for all
  * terms together, and the same in fluid-update equivalents; plus the
- * one-cell-at-a-time mem_forces for comparison.  The fluid kernel lives in another module and
- * is not timed here: one fluid update is taken at the memory roof,
- * 304 bytes (D3Q19, double, read + write once) at the triad bandwidth
- * measured in the same run.  Last line: membrane_ratio = all terms, in
- * fluid-update equivalents per membrane node. */
+ * one-cell-at-a-time mem_forces for comparison.  One fluid update is the
+ * time per node of the fluid kernel (128^3, periodic, same threads) timed
+ * in the same run; the update at the memory roof (304 B at the triad
+ * bandwidth) is printed beside it.  Last line: membrane_ratio = all terms,
+ * in fluid-update equivalents (of the kernel) per membrane node. */
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -73,8 +73,8 @@ int bench_membrane(int argc, char **argv) {
     if (!strcmp(argv[i], "-h") || !strcmp(argv[i], "--help")) {
       printf("usage: rheocap bench membrane [--cells N] [--reps R] [--threads T]\n"
              "Membrane force cost per node (812-node RBCs, batched, all terms and\n"
-             "each term alone), in ns and in fluid-update equivalents at the\n"
-             "triad roof (the fluid kernel is not timed here).\n");
+             "each term alone), in ns and in fluid-update equivalents of the\n"
+             "fluid kernel timed in the same run (128^3, same threads).\n");
       return 0;
     }
     if (i + 1 >= argc) return usage("option needs a value");
@@ -143,13 +143,16 @@ int bench_membrane(int argc, char **argv) {
   }
   mem_moduli_t k = mem_moduli_default(); /* all terms on (tab_param) */
   double bw = bench_triad_bandwidth(nthreads);
-  double fu_ns = BENCH_D3Q19_BYTES / bw * 1e9;
+  double roof_ns = BENCH_D3Q19_BYTES / bw * 1e9;
+  const double fluid_mlups = bench_lbm_mlups(128, 0, nthreads, 10, 3);
+  double fu_ns = fluid_mlups > 0 ? 1e3 / fluid_mlups : roof_ns;
   printf("membrane_cells %d\n", ncells);
   printf("membrane_nodes_per_cell %d\n", nn);
   printf("membrane_threads %d\n", nthreads);
   printf("triad_bandwidth_GBps %.3f\n", bw * 1e-9);
-  printf("fluid_update_ns_triad_roof %.3f\n", fu_ns);
-  printf("fluid_reference_is_triad_roof 1\n");
+  printf("fluid_update_ns_triad_roof %.3f\n", roof_ns);
+  printf("fluid_kernel_mlups %.1f\n", fluid_mlups);
+  printf("fluid_update_ns_kernel %.3f\n", fu_ns);
   bench_ctx_t c = {m, &k, ncells, nn, nthreads, x, f, xb, fb, nbatch, 0};
   /* Batched: each term alone (its modulus only), then all terms. */
   const double bnodes = (double)nbatch * MEM_BATCH * nn;
@@ -187,10 +190,12 @@ int bench_membrane(int argc, char **argv) {
   for (int t = 0; t < MEM_NTERMS; t++)
     printf("membrane_%s_fluid_updates_per_node %.3f\n",
            mem_term_name((mem_term)t), ns[t] / fu_ns);
-  fprintf(stderr, "(fluid update = %.0f B at the triad roof, %.1f GB/s, %d "
-          "threads; the fluid kernel is not timed here.  Best of %d; timings "
-          "are noisy on a shared machine)\n",
-          BENCH_D3Q19_BYTES, bw * 1e-9, nthreads, reps);
+  for (int t = 0; t < MEM_NTERMS; t++)
+    printf("membrane_%s_roof_updates_per_node %.3f\n", mem_term_name((mem_term)t),
+           ns[t] / roof_ns);
+  printf("membrane_all_roof_updates_per_node %.3f\n", ns[MEM_NTERMS] / roof_ns);
+  fprintf(stderr, "(fluid update = the fluid kernel, %.1f MLUPS on %d threads; at the triad "
+          "roof it would be %.3f ns.  Best of %d)\n", fluid_mlups, nthreads, roof_ns, reps);
   printf("membrane_ratio %.3f\n", ns[MEM_NTERMS] / fu_ns);
   free(x);
   free(f);

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <stdlib.h>
 
+#include "lbm.h"
 #include "rc_clock.h"
 
 double bench_best_time(void (*fn)(void *), void *ud, int reps) {
@@ -47,4 +48,32 @@ double bench_triad_bandwidth(int nthreads) {
   free(b);
   free(c);
   return 4.0 * 8.0 * (double)n / best;
+}
+
+typedef struct {
+  lbm_t *lb;
+  long steps;
+  rc_status st;
+} lbm_run_t;
+
+static void lbm_steps_fn(void *ud) {
+  lbm_run_t *r = ud;
+  if (r->st == RC_OK) r->st = lbm_step(r->lb, r->steps);
+}
+
+double bench_lbm_mlups(int n, int walls, int threads, long steps, int reps) {
+  lbm_params_t p;
+  lbm_params_default(&p);
+  p.nx = p.ny = p.nz = n;
+  p.walls = walls;
+  p.wall_velocity = walls ? 0.01 : 0;
+  p.nthreads = threads;
+  lbm_run_t r = {.steps = 2}; /* first touch and warm-up */
+  if (lbm_create(&p, &r.lb) != RC_OK) return 0;
+  lbm_steps_fn(&r);
+  r.steps = steps;
+  const double t = bench_best_time(lbm_steps_fn, &r, reps);
+  const double m = r.st == RC_OK ? (double)steps * lbm_nodes(r.lb) / t / 1e6 : 0;
+  lbm_free(r.lb);
+  return m;
 }

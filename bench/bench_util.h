@@ -11,6 +11,10 @@ double bench_triad_bandwidth(int nthreads);
 /* Best-of-`reps` wall seconds of fn(ud). */
 double bench_best_time(void (*fn)(void *), void *ud, int reps);
 
+/* MLUPS of the fluid kernel on an n^3 box (periodic, or with moving
+ * walls), best of `reps` runs of `steps` steps; 0 on failure. */
+double bench_lbm_mlups(int n, int walls, int threads, long steps, int reps);
+
 /* The least traffic of one double-precision D3Q19 update: 19 populations
  * read once and written once. */
 #define BENCH_D3Q19_BYTES 304.0
