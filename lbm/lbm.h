@@ -55,6 +55,8 @@ long lbm_time(const lbm_t *lb);
 long lbm_nodes(const lbm_t *lb);
 const lbm_params_t *lbm_params(const lbm_t *lb);
 double lbm_viscosity(const lbm_t *lb); /* eta0 = (tau - 1/2)/3 */
+/* Threads the kernel uses (nthreads, or 1 for small lattices). */
+int lbm_threads(const lbm_t *lb);
 
 /* Density and Guo velocity at one node, at the current time. */
 void lbm_node_moments(const lbm_t *lb, int x, int y, int z, double *rho,

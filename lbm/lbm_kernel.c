@@ -167,6 +167,12 @@ static void row_setup(const lbm_t *lb, int odd, int y, int z, double *p[Q],
   }
 }
 
+int lbm_threads(const lbm_t *lb) {
+  /* Small lattices run on one thread: below ~16k nodes the fork/join of a
+   * parallel region per step costs more than the update itself. */
+  return lb->p.nthreads > 0 ? lb->p.nthreads : (lb->n < 16384 ? 1 : omp_get_max_threads());
+}
+
 void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *out) {
   const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
   const int odd = (int)(lb->t & 1);
@@ -177,10 +183,7 @@ void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *out) {
                                  : (lb->has_force ? FORCE_UNIFORM : FORCE_NONE);
   double mass = 0, umax2 = 0, dmax = 0;
   const long rows = (long)ny * nz;
-  /* Small lattices run on one thread: below ~64k nodes the fork/join of a
-   * parallel region per step costs more than the update itself. */
-  const int nt = lb->p.nthreads > 0 ? lb->p.nthreads
-                                    : (lb->n < 65536 ? 1 : omp_get_max_threads());
+  const int nt = lbm_threads(lb);
 #pragma omp parallel for schedule(static) reduction(+ : mass) \
     reduction(max : umax2, dmax) num_threads(nt)
   for (long rz = 0; rz < rows; rz++) {
@@ -270,8 +273,7 @@ void lbm_velocity_field(const lbm_t *lb, double *restrict ux, double *restrict u
     }
   }
   const long rows = (long)ny * nz;
-  const int nt = lb->p.nthreads > 0 ? lb->p.nthreads
-                                    : (lb->n < 65536 ? 1 : omp_get_max_threads());
+  const int nt = lbm_threads(lb);
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (long rz = 0; rz < rows; rz++) {
     const int y = (int)(rz % ny), z = (int)(rz / ny);

@@ -306,7 +306,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     lbm_cells_free(cells);
     return st;
   }
-  const int threads = omp_get_max_threads();
+  const int threads = lbm_threads(lb);
   print_derived(&p, &d, threads);
   if (cells) lbm_cells_print(cells);
 
