@@ -26,15 +26,28 @@ double lbm_ibm_kernel(lbm_stencil s, double r) {
 /* First node and weights of the 1D stencil around coordinate c. */
 static int weights(lbm_stencil s, double c, double w[4]) {
   const int width = (int)s;
+  if (s == LBM_STENCIL_2) { /* the paper's, and the common case: no kernel calls */
+    const double fl = floor(c), r = c - fl;
+    w[0] = 1 - r;
+    w[1] = r;
+    return (int)fl;
+  }
   /* 2 and 4 points: nodes floor(c) - (w/2 - 1) ...; 3 points: round(c) - 1 */
   const int first = width == 3 ? (int)floor(c + 0.5) - 1 : (int)floor(c) - width / 2 + 1;
   for (int k = 0; k < width; k++) w[k] = lbm_ibm_kernel(s, c - (first + k));
   return first;
 }
 
+/* Points stay within a box length or so of the box: one conditional
+ * shift, with the division only for points far outside. */
 static inline int wrap(int i, int n) {
-  i %= n;
-  return i < 0 ? i + n : i;
+  if (i >= n) i -= n;
+  else if (i < 0) i += n;
+  if (i < 0 || i >= n) {
+    i %= n;
+    if (i < 0) i += n;
+  }
+  return i;
 }
 
 typedef struct {
