@@ -222,9 +222,10 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
              es->valuedouble, ee->valuedouble);
     printf("%ld steps in %.2f s, %.1f MLUPS\n", d->steps_run, seconds,
            (double)d->steps_run * lbm_nodes(lb) / seconds / 1e6);
-    printf("outputs: %s, %s%s%s\n", out->summary, out->h5,
+    const int cx = cells && (out->cells_final || out->cells_all);
+    printf("outputs: %s, %s%s%s%s%s\n", out->summary, out->h5,
            (out->velocity || out->density) ? ", " : "",
-           (out->velocity || out->density) ? out->xmf : "");
+           (out->velocity || out->density) ? out->xmf : "", cx ? ", " : "", cx ? out->cxmf : "");
   }
   cJSON_Delete(root);
   return st;
