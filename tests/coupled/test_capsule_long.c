@@ -1,4 +1,4 @@
-/* Validation (label "validation", ~15 min on 2 cores):
+/* Validation (label "validation", 18 min on 2 cores):
  *  - spherical capsule, no bending: steady Taylor deformation against the
  *    small-deformation theory D = (15/4) Ca (2 + 3C)/(1 + 2C), C = ka/kS
  *    (physics.md 4a), within 10 % for Ca = 0.01 and 0.02 at r = 9;
