@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""Single-cell intrinsic viscosity table eta_in(Ca) from direct simulations.
+
+Runs data/scenes/rbc_single.ini for each Ca (one process per core, one
+thread each) and appends one row per finished point to the run record
+data/eta_in/rbc_ORIENT_r6_runs.csv (provenance in '#' lines: scene,
+overrides, commit, resolution, runtime per point).  After every point the
+table `rheocap predict` reads, data/eta_in/rbc_ORIENT_r6.csv (ca,eta_in,
+sorted by Ca, same provenance), is rewritten from the record.  Points
+already in the record are skipped, so the script resumes where a previous
+session stopped.
+
+  scripts/eta_in_table.py perpendicular   # axis z: major plane perpendicular to the shear plane
+  scripts/eta_in_table.py inplane         # axis y: major plane in the shear plane
+"""
+import json, os, subprocess, sys, time
+from concurrent.futures import ThreadPoolExecutor
+
+orient = sys.argv[1] if len(sys.argv) > 1 else "perpendicular"
+axis = {"perpendicular": "z", "inplane": "y"}[orient]
+exe = os.environ.get("RHEOCAP", "build/rheocap")
+cas = [1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2, 5e-2, 1e-1, 3e-1]
+table = f"data/eta_in/rbc_{orient}_r6_runs.csv"
+predict_table = f"data/eta_in/rbc_{orient}_r6.csv"
+work = f"out/eta_in_{orient}"
+commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True,
+                        text=True).stdout.strip()
+done = set()
+if os.path.exists(table):
+    for line in open(table):
+        if line[0].isdigit():
+            done.add(float(line.split(",")[0]))
+else:
+    os.makedirs(os.path.dirname(table), exist_ok=True)
+    with open(table, "w") as f:
+        f.write(f"# eta_in(Ca) of one RBC, major plane {orient} to the shear plane (axis {axis})\n"
+                f"# scene data/scenes/rbc_single.ini --set cells.axis={axis} --set membrane.capillary_number=CA\n"
+                "# resolution: r = 6 l.u., 812 nodes, box 48^3 between walls (chi = 2r/H = 0.25), tau = 1,\n"
+                "#   shear rate 4.6e-4 (particle Re 0.1), strain 40 after 10 discarded, 2-point IBM stencil\n"
+                "# eta_in = (eta_rel - 1)/phi_bare from the wall stress; eta_in_err from 10-block averaging\n"
+                "# produced by scripts/eta_in_table.py; one row per point with its commit and wall seconds\n"
+                "ca,eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,commit\n")
+
+def run(ca):
+    out = f"{work}/ca{ca:g}"
+    t0 = time.time()
+    subprocess.run([exe, "run", "data/scenes/rbc_single.ini", "-q", "-o", out,
+                    "--set", f"cells.axis={axis}", "--set", f"membrane.capillary_number={ca:g}"],
+                   check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    s = json.load(open(f"{out}/summary.json"))
+    row = (f"{ca:g},{s['eta_in_wall']:.6f},{s['eta_rel_err'] / s['volume_fraction']:.6f},"
+           f"{s['eta_in_stresslet']:.6f},{s['taylor_D']:.6f},{time.time() - t0:.0f},{commit}\n")
+    with open(table, "a") as f:
+        f.write(row)
+    write_predict_table()
+    print(row, end="", flush=True)
+
+
+def write_predict_table():
+    """The ca,eta_in table for `rheocap predict`, sorted, from the record."""
+    head, rows = [], []
+    for line in open(table):
+        if line.startswith("#"):
+            head.append(line)
+        elif line[0].isdigit():
+            v = line.split(",")
+            rows.append((float(v[0]), v[1]))
+    rows.sort()
+    tmp = predict_table + ".tmp"
+    with open(tmp, "w") as f:
+        f.writelines(head)
+        f.write(f"# derived from {os.path.basename(table)} (all columns and per-point commits there)\n")
+        f.write("ca,eta_in\n")
+        for ca, eta in rows:
+            f.write(f"{ca:g},{eta}\n")
+    os.replace(tmp, predict_table)
+
+todo = [ca for ca in cas if ca not in done]
+with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+    list(pool.map(run, todo))
+write_predict_table()
+print(f"{table}: {len(cas) - len(todo)} points were there, {len(todo)} computed; "
+      f"{predict_table} rewritten")
