@@ -13,7 +13,7 @@
 
 static void help(FILE *fp) {
   fprintf(fp,
-"usage: rheocap predict --model dilute|krieger|confined --table FILE\n"
+"usage: rheocap predict --model dilute|krieger|confined [--table FILE]\n"
 "                       --ca LIST|a:b:n --phi LIST|a:b:n [options]   -> CSV\n"
 "       rheocap predict --check [--rtol R] [--method M]\n"
 "       rheocap predict --work-precision [--out FILE]\n"
@@ -28,7 +28,10 @@ static void help(FILE *fp) {
 "\n"
 "options:\n"
 "  --model M        dilute | krieger | confined (required for a prediction)\n"
-"  --table FILE     single-cell intrinsic viscosity table (required), see below\n"
+"  --table FILE     single-cell intrinsic viscosity table, see below; default:\n"
+"                   data/eta_in/rbc_perpendicular_r6.csv (dilute, krieger) or\n"
+"                   data/eta_in/rbc_confined_r6.csv (confined), the simulated\n"
+"                   tables of this repository (scripts/eta_in_table.py)\n"
 "  --ca SPEC        bare capillary numbers: a comma list (0.01,0.1,1) or a:b:n,\n"
 "                   n points LOGARITHMICALLY spaced from a to b (a, b > 0)\n"
 "  --phi SPEC       volume fractions, nondecreasing: a comma list or a:b:n,\n"
@@ -282,9 +285,22 @@ static int run_predict(const opts_t *o) {
   if (!o->model)
     return cli_fail(rc_error(RC_EINPUT, "predict: --model is required "
                              "(dilute, krieger or confined; see --help)"));
-  if (!o->table)
-    return cli_fail(rc_error(RC_EINPUT, "predict: --table FILE is required "
-                             "(formats: see rheocap predict --help)"));
+  char deftable[1024];
+  const char *table = o->table;
+  if (!table) {
+    /* the tables the direct simulator produced (data/eta_in, with
+     * provenance) are the default */
+    const int confined = !strcmp(o->model, "confined");
+    snprintf(deftable, sizeof deftable, "%s/eta_in/rbc_%s_r6.csv", RHEOCAP_DATA_DIR,
+             confined ? "confined" : "perpendicular");
+    FILE *fp = fopen(deftable, "r");
+    if (!fp)
+      return cli_fail(rc_error(RC_EINPUT, "predict: no --table FILE given and the default "
+                               "table %s is not there (formats: see rheocap predict --help)",
+                               deftable));
+    fclose(fp);
+    table = deftable;
+  }
   if (!o->ca || !o->phi)
     return cli_fail(rc_error(RC_EINPUT, "predict: --%s is required (a comma "
                              "list or a:b:n)", o->ca ? "phi" : "ca"));
@@ -310,7 +326,7 @@ static int run_predict(const opts_t *o) {
   for (int i = 0; st == RC_OK && i < nca; i++)
     if (!(ca[i] > 0)) st = rc_error(RC_EINPUT, "--ca: %g; allowed: Ca > 0", ca[i]);
   if (!st) st = rc_range_parse(o->phi, RC_RANGE_LIN, "--phi", &phi, &nphi);
-  if (!st) st = effmed_table_read(o->table, &t);
+  if (!st) st = effmed_table_read(table, &t);
   if (!st) st = effmed_solver_create(&p, t, &s);
   if (!st) {
     eta = malloc((size_t)nphi * sizeof *eta);

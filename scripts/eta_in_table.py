@@ -12,14 +12,19 @@ session stopped.
 
   scripts/eta_in_table.py perpendicular   # axis z: major plane perpendicular to the shear plane
   scripts/eta_in_table.py inplane         # axis y: major plane in the shear plane
+  scripts/eta_in_table.py confined        # axis z between walls at H = 2r/chi (table ca,chi,eta_in)
 """
 import json, os, subprocess, sys, time
 from concurrent.futures import ThreadPoolExecutor
 
 orient = sys.argv[1] if len(sys.argv) > 1 else "perpendicular"
-axis = {"perpendicular": "z", "inplane": "y"}[orient]
+axis = {"perpendicular": "z", "inplane": "y", "confined": "z"}[orient]
+radius = 6
+# confined: walls at H = nz (halfway bounce-back), nz = round(2 r / chi)
+chis = [0.5, 0.9, 1.2, 1.5, 1.8] if orient == "confined" else [None]
 exe = os.environ.get("RHEOCAP", "build/rheocap")
 cas = [1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2, 5e-2, 1e-1, 3e-1]
+points = [(ca, chi) for chi in chis for ca in cas]
 table = f"data/eta_in/rbc_{orient}_r6_runs.csv"
 predict_table = f"data/eta_in/rbc_{orient}_r6.csv"
 work = f"out/eta_in_{orient}"
@@ -29,7 +34,8 @@ done = set()
 if os.path.exists(table):
     for line in open(table):
         if line[0].isdigit():
-            done.add(float(line.split(",")[0]))
+            v = line.split(",")
+            done.add((float(v[0]), float(v[1]) if orient == "confined" else None))
 else:
     os.makedirs(os.path.dirname(table), exist_ok=True)
     with open(table, "w") as f:
@@ -39,16 +45,26 @@ else:
                 "#   shear rate 4.6e-4 (particle Re 0.1), strain 40 after 10 discarded, 2-point IBM stencil\n"
                 "# eta_in = (eta_rel - 1)/phi_bare from the wall stress; eta_in_err from 10-block averaging\n"
                 "# produced by scripts/eta_in_table.py; one row per point with its commit and wall seconds\n"
-                "ca,eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,commit\n")
+                + ("# confined: walls at H = nz = round(2 r / chi_target); chi = 2 r / nz is the one simulated\n"
+                   if orient == "confined" else "")
+                + ("ca,chi,chi_target," if orient == "confined" else "ca,")
+                + "eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,commit\n")
 
-def run(ca):
-    out = f"{work}/ca{ca:g}"
+def run(point):
+    ca, chi = point
+    out = f"{work}/ca{ca:g}" + (f"_chi{chi:g}" if chi else "")
+    extra, lead = [], f"{ca:g},"
+    if chi:
+        nz = round(2 * radius / chi)
+        extra = ["--set", f"box.nz={nz}", "--set", f"cells.center_z={(nz - 1) / 2}"]
+        lead = f"{ca:g},{2 * radius / nz:.6g},{chi:g},"
     t0 = time.time()
     subprocess.run([exe, "run", "data/scenes/rbc_single.ini", "-q", "-o", out,
-                    "--set", f"cells.axis={axis}", "--set", f"membrane.capillary_number={ca:g}"],
-                   check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
+                    "--set", f"cells.axis={axis}", "--set", f"membrane.capillary_number={ca:g}"]
+                   + extra, check=True, stdout=subprocess.DEVNULL,
+                   env=dict(os.environ, OMP_NUM_THREADS="1"))
     s = json.load(open(f"{out}/summary.json"))
-    row = (f"{ca:g},{s['eta_in_wall']:.6f},{s['eta_rel_err'] / s['volume_fraction']:.6f},"
+    row = (lead + f"{s['eta_in_wall']:.6f},{s['eta_rel_err'] / s['volume_fraction']:.6f},"
            f"{s['eta_in_stresslet']:.6f},{s['taylor_D']:.6f},{time.time() - t0:.0f},{commit}\n")
     with open(table, "a") as f:
         f.write(row)
@@ -64,20 +80,23 @@ def write_predict_table():
             head.append(line)
         elif line[0].isdigit():
             v = line.split(",")
-            rows.append((float(v[0]), v[1]))
+            if orient == "confined":  # sorted by chi, then Ca
+                rows.append((float(v[1]), float(v[0]), f"{float(v[0]):g},{v[1]},{v[3]}"))
+            else:
+                rows.append((0.0, float(v[0]), f"{float(v[0]):g},{v[1]}"))
     rows.sort()
     tmp = predict_table + ".tmp"
     with open(tmp, "w") as f:
         f.writelines(head)
         f.write(f"# derived from {os.path.basename(table)} (all columns and per-point commits there)\n")
-        f.write("ca,eta_in\n")
-        for ca, eta in rows:
-            f.write(f"{ca:g},{eta}\n")
+        f.write("ca,chi,eta_in\n" if orient == "confined" else "ca,eta_in\n")
+        for _, _, text in rows:
+            f.write(text + "\n")
     os.replace(tmp, predict_table)
 
-todo = [ca for ca in cas if ca not in done]
+todo = [p for p in points if p not in done]
 with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
     list(pool.map(run, todo))
 write_predict_table()
-print(f"{table}: {len(cas) - len(todo)} points were there, {len(todo)} computed; "
+print(f"{table}: {len(points) - len(todo)} points were there, {len(todo)} computed; "
       f"{predict_table} rewritten")

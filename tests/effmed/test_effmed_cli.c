@@ -60,7 +60,8 @@ int main(void) {
          "bad_negative_chi.csv:4");
 
   /* Bad options: exit 2 with what is allowed. */
-  expect("predict --model dilute --ca 0.1 --phi 0.5", 2, "--table FILE is required");
+  /* Without --table the simulated table in data/eta_in is used. */
+  expect("predict --model dilute --ca 0.1 --phi 0.5", 0, "data/eta_in/rbc_perpendicular_r6.csv");
   expect("predict --model viscous --table rbc_like_toy.csv --ca 0.1 --phi 0.5", 2,
          "allowed: dilute, krieger, confined");
   expect("predict --model dilute --table rbc_like_toy.csv --ca 0:1:3 --phi 0.5", 2,
