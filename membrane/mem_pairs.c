@@ -203,10 +203,8 @@ rc_status mem_pairs_create(const mem_pairs_params_t *params,
   return RC_OK;
 }
 
-void mem_pairs_free(mem_pairs_t *p) {
-  if (p == NULL) return;
-  free(p->start);
-  free(p->cursor);
+/* The per-node buffers, sized by reserve(). */
+static void free_node_buffers(mem_pairs_t *p) {
   free(p->gcell);
   free(p->sidx);
   free(p->scap);
@@ -215,10 +213,17 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->sy);
   free(p->sz);
   free(p->wbuf);
+  free(p->cand);
+}
+
+void mem_pairs_free(mem_pairs_t *p) {
+  if (p == NULL) return;
+  free(p->start);
+  free(p->cursor);
+  free_node_buffers(p);
   free(p->tbuf);
   free(p->tstat);
   free(p->layers);
-  free(p->cand);
   free(p->cbox);
   free(p);
 }
@@ -235,15 +240,7 @@ static rc_status reserve(mem_pairs_t *p, size_t n) {
   if (n <= p->cap) return RC_OK;
   size_t cap = p->cap ? p->cap : 1024;
   while (cap < n) cap *= 2;
-  free(p->gcell);
-  free(p->sidx);
-  free(p->scap);
-  free(p->srun);
-  free(p->sx);
-  free(p->sy);
-  free(p->sz);
-  free(p->wbuf);
-  free(p->cand);
+  free_node_buffers(p);
   p->cand = malloc(cap);
   p->srun = malloc(cap * sizeof(int));
   p->wbuf = malloc(3 * cap * sizeof(double));
