@@ -13,6 +13,8 @@ session stopped.
   scripts/eta_in_table.py perpendicular   # axis z: major plane perpendicular to the shear plane
   scripts/eta_in_table.py inplane         # axis y: major plane in the shear plane
   scripts/eta_in_table.py confined        # axis z between walls at H = 2r/chi (table ca,chi,eta_in)
+  scripts/eta_in_table.py ORIENT --table-only   # rewrite the predict table from the record
+The confined predict table holds only chi blocks whose Ca sweep is complete.
 """
 import json, os, subprocess, sys, time
 from concurrent.futures import ThreadPoolExecutor
@@ -73,7 +75,7 @@ def run(point):
 
 
 def write_predict_table():
-    """The ca,eta_in table for `rheocap predict`, sorted, from the record."""
+    """The table for `rheocap predict`, sorted, from the record."""
     head, rows = [], []
     for line in open(table):
         if line.startswith("#"):
@@ -84,6 +86,11 @@ def write_predict_table():
                 rows.append((float(v[1]), float(v[0]), f"{float(v[0]):g},{v[1]},{v[3]}"))
             else:
                 rows.append((0.0, float(v[0]), f"{float(v[0]):g},{v[1]}"))
+    if orient == "confined":  # complete chi blocks only, so the table always reads
+        count = {}
+        for chi, _, _ in rows:
+            count[chi] = count.get(chi, 0) + 1
+        rows = [r for r in rows if count[r[0]] == len(cas)]
     rows.sort()
     tmp = predict_table + ".tmp"
     with open(tmp, "w") as f:
@@ -94,6 +101,9 @@ def write_predict_table():
             f.write(text + "\n")
     os.replace(tmp, predict_table)
 
+if "--table-only" in sys.argv:
+    write_predict_table()
+    sys.exit(0)
 todo = [p for p in points if p not in done]
 with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
     list(pool.map(run, todo))
