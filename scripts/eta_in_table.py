@@ -15,6 +15,11 @@ session stopped.
   scripts/eta_in_table.py confined        # axis z between walls at H = 2r/chi (table ca,chi,eta_in)
   scripts/eta_in_table.py ORIENT --table-only   # rewrite the predict table from the record
 The confined predict table holds only chi blocks whose Ca sweep is complete.
+Known limit: there is no cell-wall repulsion yet, so for chi >= 1.2 (the
+disc, 2r wide, tumbles between walls closer than 2r) membrane nodes are
+pushed through the walls (Ca = 1e-3 stopped with "point ... is outside the
+walls"; the Ca = 2.5e-3 .. 2.5e-2 runs that finished gave 31 .. 8.8 and were
+discarded).  Add the repulsion before sweeping chi >= 1.2.
 """
 import json, os, subprocess, sys, time
 from concurrent.futures import ThreadPoolExecutor
@@ -37,7 +42,7 @@ if os.path.exists(table):
     for line in open(table):
         if line[0].isdigit():
             v = line.split(",")
-            done.add((float(v[0]), float(v[1]) if orient == "confined" else None))
+            done.add((float(v[0]), float(v[2]) if orient == "confined" else None))
 else:
     os.makedirs(os.path.dirname(table), exist_ok=True)
     with open(table, "w") as f:
