@@ -62,6 +62,24 @@ static void add_about(const moments_t *m, const double *c, double *s) {
       s[3 * a + b] += -m->fd[3 * a + b] + m->fsum[a] * c[b];
 }
 
+/* Adds cell k's stresslet about its node mean to dst + k * stride (in
+ * doubles): the per-cell loop of mem_stresslet_cells and
+ * mem_stress_add_cells, which differ only in where the tensors go. */
+static rc_status add_cells(int ncell, const int *off, const double *x,
+                           const double *f, const double *box,
+                           const int *periodic, double *dst, size_t stride) {
+  RC_TRY(check_box(box, periodic));
+  for (int k = 0; k < ncell; k++) {
+    int n = off[k + 1] - off[k];
+    moments_t m;
+    RC_TRY(cell_moments(k, n, x + 3 * (size_t)off[k], f + 3 * (size_t)off[k],
+                        box, periodic, &m));
+    double c[3] = {m.dsum[0] / n, m.dsum[1] / n, m.dsum[2] / n};
+    add_about(&m, c, dst + stride * (size_t)k);
+  }
+  return RC_OK;
+}
+
 rc_status mem_stresslet_cells(int ncell, const int *off, const double *x,
                               const double *f, const double *box,
                               const int *periodic, double *s) {
@@ -70,16 +88,7 @@ rc_status mem_stresslet_cells(int ncell, const int *off, const double *x,
   if (ncell == 0) return RC_OK;
   if (!off || !x || !f || !s)
     return rc_error(RC_EINPUT, "mem_stresslet_cells: NULL argument");
-  RC_TRY(check_box(box, periodic));
-  for (int k = 0; k < ncell; k++) {
-    int n = off[k + 1] - off[k];
-    moments_t m;
-    RC_TRY(cell_moments(k, n, x + 3 * (size_t)off[k], f + 3 * (size_t)off[k],
-                        box, periodic, &m));
-    double c[3] = {m.dsum[0] / n, m.dsum[1] / n, m.dsum[2] / n};
-    add_about(&m, c, s + 9 * (size_t)k);
-  }
-  return RC_OK;
+  return add_cells(ncell, off, x, f, box, periodic, s, 9);
 }
 
 rc_status mem_stresslet_about(int n, const double *x, const double *f,
@@ -189,15 +198,8 @@ rc_status mem_stress_add_cells(mem_stress_t *st, mem_mech_t m, int ncell,
                     (int)m);
   if (ncell < 0 || (ncell > 0 && (!off || !x || !f)))
     return rc_error(RC_EINPUT, "mem_stress_add_cells: bad arguments");
-  RC_TRY(check_box(box, periodic));
-  for (int k = 0; k < ncell; k++) {
-    int n = off[k + 1] - off[k];
-    moments_t mo;
-    RC_TRY(cell_moments(k, n, x + 3 * (size_t)off[k], f + 3 * (size_t)off[k],
-                        box, periodic, &mo));
-    double c[3] = {mo.dsum[0] / n, mo.dsum[1] / n, mo.dsum[2] / n};
-    add_about(&mo, c, st[k].s[m]);
-  }
+  RC_TRY(add_cells(ncell, off, x, f, box, periodic, st[0].s[m],
+                   sizeof(mem_stress_t) / sizeof(double)));
   return RC_OK;
 }
 
