@@ -20,6 +20,7 @@
 #include "mem_scene.h"
 #include "mem_shape.h"
 #include "mem_stresslet.h"
+#include "mem_wall.h"
 #include "rc_output.h"
 #include "rc_provenance.h"
 #include "rc_clock.h"
@@ -45,6 +46,9 @@ static const rc_key_spec specs[] = {
      "rotation about y (in the shear plane) after aligning the axis"},
     {"cells", "kappa_int", RC_KEY_REAL, "0.001", 0, 1e3, 0, NULL, "l.u.",
      "node-node repulsion between cells (eq_mem_force_int); 0: none"},
+    {"cells", "kappa_wall", RC_KEY_REAL, "0.001", 0, 1e3, 0, NULL, "l.u.",
+     "node-wall repulsion (the law of eq_mem_force_int with the distance to the wall, "
+     "cutoff 1 l.u.); needed when the walls are closer than a cell's diameter; 0: none"},
     {"cells", "check_every", RC_KEY_INT, "10", 1, 1e9, 0, NULL, "steps",
      "interval of the collapsed/folded-triangle check"},
     {"membrane", "capillary_number", RC_KEY_REAL, NULL, 0, 1e6, RC_KEY_MIN_OPEN, NULL, "",
@@ -69,6 +73,8 @@ struct lbm_cells_s {
   double *s_int;
   int use_term[MEM_NTERMS];
   mem_pairs_t *pairs;
+  mem_wall_params_t wall;
+  int use_wall;
   lbm_stencil stencil;
   lbm_ibm_plan_t *plan;
   long check_every, steps;
@@ -314,6 +320,14 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
     pp.nthreads = c->nnode >= 32768 ? 0 : 1;
     st = mem_pairs_create(&pp, &c->pairs);
   }
+  if (st == RC_OK && lp->walls) { /* no walls: no wall pass */
+    c->wall = mem_wall_params_default();
+    c->wall.z_lo = -0.5;
+    c->wall.z_hi = lp->nz - 0.5;
+    st = rc_scene_get_real(s, "cells", "kappa_wall", &c->wall.kappa_wall);
+    c->use_wall = c->wall.kappa_wall > 0;
+    if (st == RC_OK && c->use_wall) st = mem_wall_params_check(&c->wall);
+  }
   /* time-series columns */
   c->ncell_cols = c->ncell < PER_CELL_COLUMNS_MAX ? c->ncell : PER_CELL_COLUMNS_MAX;
   const int ncols = MEM_NMECH * 9 + 4 + 3 * c->ncell_cols;
@@ -361,6 +375,8 @@ void lbm_cells_print(const lbm_cells_t *c) {
   printf("  %-28s %12.6g  %s\n", "kappa_a", c->k.kappa_a, c->use_term[MEM_TERM_AREA] ? "l.u." : "(off)");
   printf("  %-28s %12.6g  %s\n", "kappa_v", c->k.kappa_v, c->use_term[MEM_TERM_VOLUME] ? "l.u." : "(off)");
   printf("  %-28s %12d  %s\n", "IBM stencil", (int)c->stencil, "points");
+  printf("  %-28s %12.6g  %s\n", "kappa_wall (node-wall)", c->use_wall ? c->wall.kappa_wall : 0.0,
+         c->use_wall ? "l.u." : "(off)");
   printf("  %-28s %12s  %s\n", "pair repulsion", c->pairs ? "on" : "off",
          c->ncell > 1 ? "" : "(one cell: no pair search)");
   fflush(stdout);
@@ -392,13 +408,26 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   }
   if (st != RC_OK) return st;
   PHASE(LBM_CELLS_MEMBRANE);
-  if (c->pairs) {
+  if (c->pairs || c->use_wall) {
     memset(c->s_int, 0, sizeof(double) * 9 * (size_t)c->ncell);
-    mem_pairs_stats_t ps;
-    st = mem_pairs_compute(c->pairs, c->ncell, c->off, c->x, c->f, c->s_int, &ps);
-    if (st != RC_OK)
-      return rc_error(st, "%s at step %ld; lower [walls] shear_rate or raise [cells] kappa_int",
-                      rc_last_error(), t);
+    char msg[1800];
+    if (c->pairs) {
+      mem_pairs_stats_t ps;
+      st = mem_pairs_compute(c->pairs, c->ncell, c->off, c->x, c->f, c->s_int, &ps);
+      if (st != RC_OK) {
+        snprintf(msg, sizeof msg, "%s", rc_last_error());
+        return rc_error(st, "unstable: %s at step %ld; lower [walls] shear_rate or raise [cells] "
+                        "kappa_int", msg, t);
+      }
+    }
+    if (c->use_wall) {
+      st = mem_wall_compute(&c->wall, c->ncell, c->off, c->x, c->f, c->s_int, NULL);
+      if (st != RC_OK) {
+        snprintf(msg, sizeof msg, "%s", rc_last_error());
+        return rc_error(st, "unstable: %s at step %ld; raise [cells] kappa_wall or lower "
+                        "[walls] shear_rate", msg, t);
+      }
+    }
     RC_TRY(mem_stress_add_tensors(c->acc, MEM_MECH_INT, c->ncell, c->s_int));
   }
   PHASE(LBM_CELLS_PAIRS);
@@ -409,7 +438,16 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   c->nacc++;
   PHASE(LBM_CELLS_STRESSLET);
   RC_TRY(lbm_ibm_clear(lb));
-  RC_TRY(lbm_ibm_plan_update(c->plan, lb, c->x, c->nnode));
+  st = lbm_ibm_plan_update(c->plan, lb, c->x, c->nnode);
+  if (st != RC_OK) {
+    const long bad = lbm_ibm_plan_first_bad(c->plan);
+    if (bad < 0) return st;
+    char msg[1800];
+    snprintf(msg, sizeof msg, "%s", rc_last_error());
+    const int k = (int)(bad / c->nper);
+    return rc_error(st, "unstable: %s: cell %d, node %ld, step %ld; raise [cells] kappa_wall, "
+                    "or lower [walls] shear_rate", msg, k, bad - c->off[k], t);
+  }
   RC_TRY(lbm_ibm_spread_plan(lb, c->plan, c->f));
   PHASE(LBM_CELLS_SPREAD);
   st = lbm_step(lb, 1);

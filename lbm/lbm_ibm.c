@@ -96,6 +96,7 @@ rc_status lbm_ibm_clear(lbm_t *lb) {
 struct lbm_ibm_plan_s {
   lbm_stencil s;
   long n, cap;
+  long first_bad; /* lowest point whose stencil failed in the last update, or -1 */
   stencil_t *st;
 };
 
@@ -103,6 +104,7 @@ rc_status lbm_ibm_plan_create(lbm_stencil s, lbm_ibm_plan_t **out) {
   lbm_ibm_plan_t *p = calloc(1, sizeof *p);
   if (!p) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
   p->s = s;
+  p->first_bad = -1;
   *out = p;
   return RC_OK;
 }
@@ -121,16 +123,16 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
     p->cap = n;
   }
   p->n = n;
-  rc_status bad = RC_OK;
-#pragma omp parallel for schedule(static) if (n > 20000)
-  for (long m = 0; m < n; m++) {
-    rc_status sm = stencil_at(lb, p->s, x + 3 * m, m, &p->st[m]);
-    if (sm != RC_OK) {
-#pragma omp critical
-      bad = sm;
-    }
-  }
-  return bad;
+  long first = n;
+#pragma omp parallel for schedule(static) reduction(min : first) if (n > 20000)
+  for (long m = 0; m < n; m++)
+    if (stencil_at(lb, p->s, x + 3 * m, m, &p->st[m]) != RC_OK && m < first) first = m;
+  p->first_bad = first < n ? first : -1;
+  /* the message of the lowest failing point, whatever the thread order */
+  return first < n ? stencil_at(lb, p->s, x + 3 * first, first, &p->st[first]) : RC_OK;
+}
+
+long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p) { return p->first_bad;
 }
 
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f) {

@@ -33,6 +33,9 @@ typedef struct lbm_ibm_plan_s lbm_ibm_plan_t;
 rc_status lbm_ibm_plan_create(lbm_stencil s, lbm_ibm_plan_t **out);
 void lbm_ibm_plan_free(lbm_ibm_plan_t *p); /* NULL-safe */
 rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *x, long n);
+/* The lowest point the last update failed on (non-finite, or outside the
+ * walls), or -1: callers name the cell and node. */
+long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p);
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f);
 rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u);
 

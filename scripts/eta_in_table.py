@@ -14,21 +14,24 @@ session stopped.
   scripts/eta_in_table.py inplane         # axis y: major plane in the shear plane
   scripts/eta_in_table.py confined        # axis z between walls at H = 2r/chi (table ca,chi,eta_in)
   scripts/eta_in_table.py ORIENT --table-only   # rewrite the predict table from the record
-The confined predict table holds only chi blocks whose Ca sweep is complete.
-Known limit: there is no cell-wall repulsion yet, so for chi >= 1.2 (the
-disc, 2r wide, tumbles between walls closer than 2r) membrane nodes are
-pushed through the walls (Ca = 1e-3 stopped with "point ... is outside the
-walls"; the Ca = 2.5e-3 .. 2.5e-2 runs that finished gave 31 .. 8.8 and were
-discarded).  Add the repulsion before sweeping chi >= 1.2.
+The confined predict table holds only chi blocks whose Ca sweep is complete;
+its chi = 0.25 block is the perpendicular record (the same scene: 48^3 box).
+Walls closer than 2r (chi > 1) press the cell against them: the node-wall
+repulsion ([cells] kappa_wall, on by default) keeps the nodes inside.
+chi = 1.8 asks for H = 6.67; the lattice has H = nz = 7 (chi = 1.714), so
+chi = 2.0 (nz = 6) is run too and the table brackets 1.8.
+Every new point also leaves its summary.json (the resolved scene, all
+averages) under data/eta_in/summaries/ORIENT/.
+  RC_WORKERS=N     processes at once (default: the number of cores)
 """
-import json, os, subprocess, sys, time
+import json, os, shutil, subprocess, sys, time
 from concurrent.futures import ThreadPoolExecutor
 
 orient = sys.argv[1] if len(sys.argv) > 1 else "perpendicular"
 axis = {"perpendicular": "z", "inplane": "y", "confined": "z"}[orient]
 radius = 6
 # confined: walls at H = nz (halfway bounce-back), nz = round(2 r / chi)
-chis = [0.5, 0.9, 1.2, 1.5, 1.8] if orient == "confined" else [None]
+chis = [0.5, 0.9, 1.2, 1.5, 1.8, 2.0] if orient == "confined" else [None]
 exe = os.environ.get("RHEOCAP", "build/rheocap")
 cas = [1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2, 5e-2, 1e-1, 3e-1]
 points = [(ca, chi) for chi in chis for ca in cas]
@@ -46,7 +49,7 @@ if os.path.exists(table):
 else:
     os.makedirs(os.path.dirname(table), exist_ok=True)
     with open(table, "w") as f:
-        f.write(f"# eta_in(Ca) of one RBC, major plane {orient} to the shear plane (axis {axis})\n"
+        f.write(f"# eta_in(Ca) of one RBC, axis {axis} (" + ("major plane in the shear plane" if axis == "y" else "major plane perpendicular to the shear plane") + (", between walls at H = 2r/chi" if orient == "confined" else "") + ")\n"
                 f"# scene data/scenes/rbc_single.ini --set cells.axis={axis} --set membrane.capillary_number=CA\n"
                 "# resolution: r = 6 l.u., 812 nodes, box 48^3 between walls (chi = 2r/H = 0.25), tau = 1,\n"
                 "#   shear rate 4.6e-4 (particle Re 0.1), strain 40 after 10 discarded, 2-point IBM stencil\n"
@@ -71,6 +74,9 @@ def run(point):
                    + extra, check=True, stdout=subprocess.DEVNULL,
                    env=dict(os.environ, OMP_NUM_THREADS="1"))
     s = json.load(open(f"{out}/summary.json"))
+    keep = f"data/eta_in/summaries/{orient}"
+    os.makedirs(keep, exist_ok=True)
+    shutil.copyfile(f"{out}/summary.json", f"{keep}/{os.path.basename(out)}.json")
     row = (lead + f"{s['eta_in_wall']:.6f},{s['eta_rel_err'] / s['volume_fraction']:.6f},"
            f"{s['eta_in_stresslet']:.6f},{s['taylor_D']:.6f},{time.time() - t0:.0f},{commit}\n")
     with open(table, "a") as f:
@@ -91,6 +97,12 @@ def write_predict_table():
                 rows.append((float(v[1]), float(v[0]), f"{float(v[0]):g},{v[1]},{v[3]}"))
             else:
                 rows.append((0.0, float(v[0]), f"{float(v[0]):g},{v[1]}"))
+    if orient == "confined" and os.path.exists("data/eta_in/rbc_perpendicular_r6_runs.csv"):
+        head.append("# chi = 0.25 block: rbc_perpendicular_r6_runs.csv (the same scene, box 48^3)\n")
+        for line in open("data/eta_in/rbc_perpendicular_r6_runs.csv"):
+            if line[0].isdigit():
+                v = line.split(",")
+                rows.append((0.25, float(v[0]), f"{float(v[0]):g},0.25,{v[1]}"))
     if orient == "confined":  # complete chi blocks only, so the table always reads
         count = {}
         for chi, _, _ in rows:
@@ -110,7 +122,7 @@ if "--table-only" in sys.argv:
     write_predict_table()
     sys.exit(0)
 todo = [p for p in points if p not in done]
-with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+with ThreadPoolExecutor(max_workers=int(os.environ.get("RC_WORKERS", os.cpu_count() or 1))) as pool:
     list(pool.map(run, todo))
 write_predict_table()
 print(f"{table}: {len(points) - len(todo)} points were there, {len(todo)} computed; "
