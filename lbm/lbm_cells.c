@@ -52,8 +52,8 @@ static const rc_key_spec specs[] = {
     {"cells", "check_every", RC_KEY_INT, "10", 1, 1e9, 0, NULL, "steps",
      "interval of the collapsed/folded-triangle check"},
     {"membrane", "capillary_number", RC_KEY_REAL, NULL, 0, 1e6, RC_KEY_MIN_OPEN, NULL, "",
-     "Ca = eta0 shear_rate r / kappa_s (eq_Ca): sets kappa_s, and kappa_b = kappa_s/5 "
-     "unless kappa_b is given"},
+     "Ca = eta0 shear_rate r / kappa_s (eq_Ca): sets kappa_s, and kappa_b = 2.47e-3 r^2 "
+     "kappa_s (tab_param; kappa_s/5 at r = 9) unless kappa_b is given"},
     {"ibm", "stencil", RC_KEY_INT, "2", 2, 4, 0, NULL, "points",
      "immersed-boundary stencil: 2 (the paper's), 3 or 4 points per direction"},
 };
@@ -75,6 +75,7 @@ struct lbm_cells_s {
   mem_pairs_t *pairs;
   mem_wall_params_t wall;
   int use_wall;
+  int spread_before; /* the force field holds only the plan's last spread */
   lbm_stencil stencil;
   lbm_ibm_plan_t *plan;
   long check_every, steps;
@@ -231,7 +232,10 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
                               "needs a sheared scene ([walls] with a shear rate); give kappa_s");
     if (st == RC_OK) {
       c->k.kappa_s = eta0 * fabs(shear_rate) * c->radius / c->ca;
-      if (!rc_scene_is_given(s, "membrane", "kappa_b")) c->k.kappa_b = c->k.kappa_s / 5;
+      /* the paper keeps kappa_b / (kappa_s r^2) fixed (tab_param), so a
+       * resolution change keeps the same cell */
+      if (!rc_scene_is_given(s, "membrane", "kappa_b"))
+        c->k.kappa_b = LBM_CELLS_KB_RATIO * c->radius * c->radius * c->k.kappa_s;
     }
   } else if (st == RC_OK) {
     c->ca = c->k.kappa_s > 0 ? eta0 * fabs(shear_rate) * c->radius / c->k.kappa_s : INFINITY;
@@ -437,7 +441,9 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
                                   c->box, c->periodic));
   c->nacc++;
   PHASE(LBM_CELLS_STRESSLET);
-  RC_TRY(lbm_ibm_clear(lb));
+  /* the field holds only the previous step's stencils: zero just those */
+  RC_TRY(c->spread_before ? lbm_ibm_clear_plan(lb, c->plan) : lbm_ibm_clear(lb));
+  c->spread_before = 1;
   st = lbm_ibm_plan_update(c->plan, lb, c->x, c->nnode);
   if (st != RC_OK) {
     const long bad = lbm_ibm_plan_first_bad(c->plan);

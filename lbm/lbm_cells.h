@@ -14,6 +14,10 @@
 
 typedef struct lbm_cells_s lbm_cells_t;
 
+/* kappa_b / (kappa_s r^2) of the paper (tab_param: kappa_b = kappa_s/5 at
+ * r = 9 l.u.), used when [membrane] capillary_number sets the moduli. */
+#define LBM_CELLS_KB_RATIO 2.47e-3
+
 /* Phases of a coupled step, timed separately. */
 enum {
   LBM_CELLS_MEMBRANE = 0, /* membrane forces per term */

@@ -159,55 +159,92 @@ rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *
   return RC_OK;
 }
 
-/* Velocity at a lattice node: from the field when it was computed. */
-static inline void node_velocity(const lbm_t *lb, const double *const *vel, long k, int x,
-                                 int y, int z, double un[3]) {
-  if (vel) {
-    un[0] = vel[0][k];
-    un[1] = vel[1][k];
-    un[2] = vel[2][k];
-  } else {
-    double rho;
-    lbm_node_moments(lb, x, y, z, &rho, un);
+rc_status lbm_ibm_clear_plan(lbm_t *lb, const lbm_ibm_plan_t *p) {
+  if (!lb->force[0])
+    return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
+  const double width = (double)p->s;
+  if ((double)p->n * width * width * width > 0.25 * (double)lb->n) return lbm_ibm_clear(lb);
+  double *restrict F0 = lb->force[0], *restrict F1 = lb->force[1], *restrict F2 = lb->force[2];
+  for (long m = 0; m < p->n; m++) {
+    const stencil_t *st = &p->st[m];
+    for (int c = 0; c < st->width; c++)
+      for (int b = 0; b < st->width; b++) {
+        const long row = lbm_idx(lb, 0, st->iy[b], st->iz[c]);
+        for (int a = 0; a < st->width; a++) F0[row + st->ix[a]] = F1[row + st->ix[a]] = F2[row + st->ix[a]] = 0;
+      }
   }
+  return RC_OK;
+}
+
+/* Few points: the velocity of each stencil node is computed once per call
+ * (a stencil node is shared by about four membrane nodes) and kept in the
+ * field arrays, marked with the call's epoch. */
+static inline void node_velocity_cached(lbm_t *lb, long k, int x, int y, int z, double un[3]) {
+  if (lb->vel_stamp[k] != lb->vel_epoch) {
+    double rho, v[3];
+    lbm_node_moments(lb, x, y, z, &rho, v);
+    lb->vel[0][k] = v[0];
+    lb->vel[1][k] = v[1];
+    lb->vel[2][k] = v[2];
+    lb->vel_stamp[k] = lb->vel_epoch;
+  }
+  un[0] = lb->vel[0][k];
+  un[1] = lb->vel[1][k];
+  un[2] = lb->vel[2][k];
+}
+
+static void interpolate_point(lbm_t *lb, const stencil_t *st, int whole_field, double *u) {
+  double v[3] = {0, 0, 0};
+  for (int c = 0; c < st->width; c++)
+    for (int b = 0; b < st->width; b++) {
+      const double wyz = st->wy[b] * st->wz[c];
+      if (wyz == 0) continue;
+      const long row = lbm_idx(lb, 0, st->iy[b], st->iz[c]);
+      for (int a = 0; a < st->width; a++) {
+        const long k = row + st->ix[a];
+        double un[3];
+        if (whole_field) {
+          un[0] = lb->vel[0][k];
+          un[1] = lb->vel[1][k];
+          un[2] = lb->vel[2][k];
+        } else {
+          node_velocity_cached(lb, k, st->ix[a], st->iy[b], st->iz[c], un);
+        }
+        const double w = st->wx[a] * wyz;
+        v[0] += w * un[0];
+        v[1] += w * un[1];
+        v[2] += w * un[2];
+      }
+    }
+  u[0] = v[0];
+  u[1] = v[1];
+  u[2] = v[2];
 }
 
 rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u) {
+  for (int a = 0; a < 3; a++) {
+    if (!lb->vel[a]) lb->vel[a] = malloc(sizeof(double) * (size_t)lb->n);
+    if (!lb->vel[a]) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
+  }
   /* Many points: one pass computing the whole velocity field beats
-   * gathering 19 populations for every stencil node. */
+   * gathering 19 populations for the stencil nodes. */
   const double width = (double)p->s;
-  const double *vel[3] = {NULL, NULL, NULL};
   if ((double)p->n * width * width * width > 0.25 * (double)lb->n) {
-    for (int a = 0; a < 3; a++) {
-      if (!lb->vel[a]) lb->vel[a] = malloc(sizeof(double) * (size_t)lb->n);
-      if (!lb->vel[a]) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
-      vel[a] = lb->vel[a];
-    }
     lbm_velocity_field(lb, lb->vel[0], lb->vel[1], lb->vel[2]);
-  }
-  const double *const *vp = vel[0] ? vel : NULL;
 #pragma omp parallel for schedule(static) if (p->n > 20000)
-  for (long m = 0; m < p->n; m++) {
-    const stencil_t *st = &p->st[m];
-    double v[3] = {0, 0, 0};
-    for (int c = 0; c < st->width; c++)
-      for (int b = 0; b < st->width; b++) {
-        const double wyz = st->wy[b] * st->wz[c];
-        if (wyz == 0) continue;
-        const long row = lbm_idx(lb, 0, st->iy[b], st->iz[c]);
-        for (int a = 0; a < st->width; a++) {
-          double un[3];
-          node_velocity(lb, vp, row + st->ix[a], st->ix[a], st->iy[b], st->iz[c], un);
-          const double w = st->wx[a] * wyz;
-          v[0] += w * un[0];
-          v[1] += w * un[1];
-          v[2] += w * un[2];
-        }
-      }
-    u[3 * m] = v[0];
-    u[3 * m + 1] = v[1];
-    u[3 * m + 2] = v[2];
+    for (long m = 0; m < p->n; m++) interpolate_point(lb, &p->st[m], 1, u + 3 * m);
+    return RC_OK;
   }
+  if (!lb->vel_stamp) {
+    lb->vel_stamp = calloc((size_t)lb->n, sizeof(unsigned));
+    if (!lb->vel_stamp) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
+    lb->vel_epoch = 0;
+  }
+  if (++lb->vel_epoch == 0) { /* wrapped: every stamp is stale again */
+    memset(lb->vel_stamp, 0, sizeof(unsigned) * (size_t)lb->n);
+    lb->vel_epoch = 1;
+  }
+  for (long m = 0; m < p->n; m++) interpolate_point(lb, &p->st[m], 0, u + 3 * m);
   return RC_OK;
 }
 

@@ -38,5 +38,9 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
 long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p);
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f);
 rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u);
+/* Zeroes the force field where the plan's stencils touch it (all of it
+ * when they cover much of the lattice): after the step that used the
+ * spread forces, it leaves the field as lbm_ibm_clear does. */
+rc_status lbm_ibm_clear_plan(lbm_t *lb, const lbm_ibm_plan_t *p);
 
 #endif

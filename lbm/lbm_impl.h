@@ -20,6 +20,8 @@ struct lbm_s {
   double *f[Q];    /* f[i] = mem + i * stride */
   double *force[3];
   double *vel[3];  /* velocity field for IBM interpolation, allocated lazily */
+  unsigned *vel_stamp; /* per node: the epoch vel[] was computed in (sparse interpolation) */
+  unsigned vel_epoch;
   long t;          /* completed steps; its parity selects the addressing */
   double omega_p, omega_m;
   int has_force;   /* uniform force non-zero */

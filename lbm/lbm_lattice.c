@@ -82,6 +82,7 @@ void lbm_free(lbm_t *lb) {
     free(lb->force[a]);
     free(lb->vel[a]);
   }
+  free(lb->vel_stamp);
   free(lb);
 }
 

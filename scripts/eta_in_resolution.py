@@ -1,0 +1,78 @@
+#!/usr/bin/python3
+"""Resolution error of the single-cell intrinsic viscosity: error against run time.
+
+One RBC (the paper's 812-node mesh), major plane perpendicular to the shear
+plane, at one capillary number, for cell radii r = 4.5, 6, 9 l.u.: the box
+is 8r on a side between walls (chi = 0.25, the perpendicular table's
+scene), the shear rate keeps the particle Reynolds number at 0.1
+(rate = 4.6e-4 (6/r)^2), strain 40 after 10 discarded, tau = 1, 2-point
+stencil.  Writes data/eta_in/resolution_caCA.csv: eta_in (wall and
+stresslet), Taylor D, wall seconds (one thread), and the relative
+difference to the finest radius; provenance in '#' lines.  Resumes: radii
+already in the file are skipped.
+
+  scripts/eta_in_resolution.py [CA]        # default CA = 0.01
+  RC_WORKERS=N  processes at once (default 1: the seconds are timings)
+"""
+import json, os, subprocess, sys, time
+from concurrent.futures import ThreadPoolExecutor
+
+ca = float(sys.argv[1]) if len(sys.argv) > 1 else 0.01
+radii = [4.5, 6.0, 9.0]
+exe = os.environ.get("RHEOCAP", "build/rheocap")
+path = f"data/eta_in/resolution_ca{ca:g}.csv"
+commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True,
+                        text=True).stdout.strip()
+rows = {}
+if os.path.exists(path):
+    for line in open(path):
+        if line[0].isdigit():
+            v = line.strip().split(",")
+            rows[float(v[0])] = v
+
+
+def run(r):
+    n = round(8 * r)
+    rate = 4.6e-4 * (6 / r) ** 2
+    out = f"out/eta_in_resolution/ca{ca:g}_r{r:g}"
+    t0 = time.time()
+    subprocess.run([exe, "run", "data/scenes/rbc_single.ini", "-q", "-o", out,
+                    "--set", f"capsule.radius={r:g}", "--set", f"box.nx={n}",
+                    "--set", f"box.ny={n}", "--set", f"box.nz={n}",
+                    "--set", f"walls.shear_rate={rate:.6g}",
+                    "--set", f"membrane.capillary_number={ca:g}"],
+                   check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    s = json.load(open(f"{out}/summary.json"))
+    os.makedirs("data/eta_in/summaries/resolution", exist_ok=True)
+    with open(f"data/eta_in/summaries/resolution/ca{ca:g}_r{r:g}.json", "w") as f:
+        json.dump(s, f, indent=1)
+    rows[r] = [f"{r:g}", str(n), f"{rate:.6g}", str(s["steps"]), f"{s['eta_in_wall']:.6f}",
+               f"{s['eta_rel_err'] / s['volume_fraction']:.6f}", f"{s['eta_in_stresslet']:.6f}",
+               f"{s['taylor_D']:.6f}", f"{s['wall_seconds']:.0f}", f"{time.time() - t0:.0f}",
+               commit]
+    write()
+    print(",".join(rows[r]), flush=True)
+
+
+def write():
+    ref = rows.get(max(radii))
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(f"# resolution error of eta_in at Ca = {ca:g}: one RBC (812 nodes), axis z, box (8r)^3 between walls,\n"
+                "#   rate = 4.6e-4 (6/r)^2 (particle Re 0.1), tau = 1, strain 40 after 10, 2-point stencil, 1 thread\n"
+                "# scene data/scenes/rbc_single.ini --set capsule.radius=R --set box.n?=8R --set walls.shear_rate=RATE\n"
+                "# produced by scripts/eta_in_resolution.py; rel_diff = eta_in / eta_in(r = 9) - 1\n"
+                "# seconds: the run's own wall time (summary.json wall_seconds); process_seconds: with start-up and output\n"
+                "r,n,shear_rate,steps,eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,process_seconds,commit,rel_diff\n")
+        for r in sorted(rows):
+            v = rows[r][:11]
+            rel = float(v[4]) / float(ref[4]) - 1 if ref else float("nan")
+            f.write(",".join(v) + f",{rel:.4f}\n")
+    os.replace(tmp, path)
+
+
+todo = [r for r in radii if r not in rows]
+with ThreadPoolExecutor(max_workers=int(os.environ.get("RC_WORKERS", "1"))) as pool:
+    list(pool.map(run, sorted(todo, reverse=True)))
+write()
+print(f"{path}: {len(radii) - len(todo)} radii were there, {len(todo)} computed")
