@@ -51,8 +51,10 @@ else:
     with open(table, "w") as f:
         f.write(f"# eta_in(Ca) of one RBC, axis {axis} (" + ("major plane in the shear plane" if axis == "y" else "major plane perpendicular to the shear plane") + (", between walls at H = 2r/chi" if orient == "confined" else "") + ")\n"
                 f"# scene data/scenes/rbc_single.ini --set cells.axis={axis} --set membrane.capillary_number=CA\n"
-                "# resolution: r = 6 l.u., 812 nodes, box 48^3 between walls (chi = 2r/H = 0.25), tau = 1,\n"
-                "#   shear rate 4.6e-4 (particle Re 0.1), strain 40 after 10 discarded, 2-point IBM stencil\n"
+                + ("# resolution: r = 6 l.u., 812 nodes, box 48 x 48 x H between walls (H = nz), tau = 1,\n" if orient == "confined" else "# resolution: r = 6 l.u., 812 nodes, box 48^3 between walls (chi = 2r/H = 0.25), tau = 1,\n")
+                + "#   shear rate 4.6e-4 (particle Re 0.1), strain 40 after 10 discarded, 2-point IBM stencil,\n"
+                "#   kappa_b = 2.47e-3 r^2 kappa_s (tab_param; 0.0889 kappa_s at r = 6), kappa_alpha = kappa_A = kappa_V = 1,\n"
+                "#   node-wall repulsion kappa_wall = 1e-3 (acts only within 1 l.u. of a wall)\n"
                 "# eta_in = (eta_rel - 1)/phi_bare from the wall stress; eta_in_err from 10-block averaging\n"
                 "# produced by scripts/eta_in_table.py; one row per point with its commit and wall seconds\n"
                 + ("# confined: walls at H = nz = round(2 r / chi_target); chi = 2 r / nz is the one simulated\n"
