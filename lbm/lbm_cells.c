@@ -595,6 +595,12 @@ static void all_mech(const char *comp, char names[MEM_NMECH][32], const char *pt
   }
 }
 
+const char *lbm_cells_motion(double node_rate, double body_rate) {
+  if (!(fabs(node_rate) >= 0.01)) return "static";
+  const double q = body_rate / node_rate;
+  return q >= 0.75 ? "tumbling" : (q <= 0.25 ? "tank-treading" : "intermediate");
+}
+
 rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long first,
                             double eta0, double shear_rate, double eta_rel_wall,
                             double eta_rel_wall_err, cJSON *root) {
@@ -651,10 +657,18 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
   cJSON_AddNumberToObject(root, "nodes_per_cell", c->nper);
   cJSON_AddNumberToObject(root, "volume_fraction", c->phi);
   cJSON_AddNumberToObject(root, "cell_volume", c->cell_volume);
+  cJSON_AddNumberToObject(root, "cell_area", mem_mesh_area0(c->mesh));
   cJSON_AddNumberToObject(root, "cell_radius", c->radius);
   rc_json_number_or_null(root, "capillary_number", c->ca);
   cJSON_AddNumberToObject(root, "kappa_s", c->k.kappa_s);
   cJSON_AddNumberToObject(root, "kappa_b", c->k.kappa_b);
+  /* the echoed scene shows the moduli the run used, not the defaults that
+   * capillary_number replaced */
+  cJSON *mem = cJSON_GetObjectItem(cJSON_GetObjectItem(root, "scene"), "membrane");
+  if (mem && cJSON_GetObjectItem(mem, "capillary_number")) {
+    cJSON_ReplaceItemInObject(mem, "kappa_s", cJSON_CreateNumber(c->k.kappa_s));
+    cJSON_ReplaceItemInObject(mem, "kappa_b", cJSON_CreateNumber(c->k.kappa_b));
+  }
   cJSON_AddNumberToObject(root, "ibm_stencil", (int)c->stencil);
   /* rotation of the marked node (node 0 of each cell) about y, in units of
    * the shear rate, over the averaged window */
@@ -662,7 +676,21 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
   if (col >= 0 && ts->n - first >= 2 && shear_rate != 0) {
     const double dphi = rc_series_get(ts, ts->n - 1, col) - rc_series_get(ts, first, col);
     const double dt = rc_series_get(ts, ts->n - 1, cs) - rc_series_get(ts, first, cs);
-    cJSON_AddNumberToObject(root, "marked_node_rate_cell0", dphi / dt / fabs(shear_rate));
+    const double node_rate = dphi / dt / fabs(shear_rate);
+    cJSON_AddNumberToObject(root, "marked_node_rate_cell0", node_rate);
+    /* rotation of the body: the x-z major axis, unwrapped modulo pi (a
+     * sample interval must stay below a quarter turn); positive in the
+     * sense of the flow's rotation, like the marked node */
+    const int ci = rc_series_col(ts, "incl_xz_0");
+    double turn = 0;
+    for (long r = first + 1; r < ts->n; r++) {
+      double d = rc_series_get(ts, r, ci) - rc_series_get(ts, r - 1, ci);
+      d -= M_PI * floor(d / M_PI + 0.5);
+      turn += d;
+    }
+    const double body_rate = -turn / dt / fabs(shear_rate);
+    cJSON_AddNumberToObject(root, "body_rotation_rate_cell0", body_rate);
+    cJSON_AddStringToObject(root, "motion_cell0", lbm_cells_motion(node_rate, body_rate));
   }
   cJSON *u = cJSON_GetObjectItem(root, "units");
   if (u) {
@@ -677,6 +705,12 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
                             "in the shear plane x-z (small-deformation theory)");
     cJSON_AddStringToObject(u, "marked_node_rate_cell0",
                             "d(phase of node 0 about y)/dt / shear_rate");
+    cJSON_AddStringToObject(u, "body_rotation_rate_cell0",
+                            "-d(inclination of the x-z major axis, unwrapped mod pi)/dt / shear_rate");
+    cJSON_AddStringToObject(u, "motion_cell0",
+                            "tumbling: body rate >= 0.75 marked-node rate; tank-treading: body "
+                            "rate <= 0.25 of it; static: |marked-node rate| < 0.01; else "
+                            "intermediate");
   }
   return RC_OK;
 }

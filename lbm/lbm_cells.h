@@ -60,6 +60,13 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row);
 rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long first,
                             double eta0, double shear_rate, double eta_rel_wall,
                             double eta_rel_wall_err, cJSON *root);
+/* The rotational state of a cell from the rotation rates (units of the
+ * shear rate, over the same window) of a marked membrane node and of the
+ * body's x-z major axis: "tumbling" when the body turns with the node
+ * (ratio >= 0.75), "tank-treading" when the membrane circulates around a
+ * body that keeps its inclination (ratio <= 0.25), "intermediate" between,
+ * "static" when the node does not turn (|rate| < 0.01). */
+const char *lbm_cells_motion(double node_rate, double body_rate);
 /* /cells/triangles: every cell's faces with global node indices. */
 rc_status lbm_cells_topology(const lbm_cells_t *c, rc_h5_t *h);
 /* Positions at `step` under /cells/STEP/positions (each cell shifted by

@@ -1,0 +1,79 @@
+/* Validation (label "validation"): one RBC (r = 6, 812 nodes, the scene of
+ * the eta_in tables, data/scenes/rbc_single.ini, strain 24 after 6) with
+ * its major plane perpendicular to the shear plane, at Ca = 1e-3 ... 0.3:
+ *  - tumbling at Ca = 1e-3 and tank-treading at Ca = 0.3, told apart by the
+ *    marked node against the body's x-z major axis (motion_cell0);
+ *  - the Taylor deformation D linear in Ca for Ca <= 0.1 (the paper's
+ *    inset to fig_singlecell_visc): the chord slopes (D(Ca) - D(1e-3)) /
+ *    (Ca - 1e-3) at Ca = 0.01, 0.05, 0.1 agree within 30 %;
+ *  - eta_in(Ca -> 0) against the paper's 2.8: the bare eta_in(1e-3) is
+ *    divided by the volume the 2-point IBM adds around the membrane,
+ *    phi_eff/phi_bare = 1 + delta A/V with delta = 0.47 l.u. (the
+ *    effective-radius excess of the quasi-rigid sphere, test_capsule_long);
+ *    accepted within 20 % (the walls at H = 8r are not removed).
+ *  - wall and stresslet viscosity agree within 2 % at every Ca. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+
+#include "rc_cli.h"
+#include "rc_output.h"
+#include "rc_test.h"
+
+static char out[16384];
+
+static int motion_is(const char *dir, const char *want, char *got, size_t n) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/summary.json", dir);
+  cJSON *js = NULL;
+  snprintf(got, n, "?");
+  if (rc_json_read_file(path, &js) != RC_OK) return 0;
+  const cJSON *it = cJSON_GetObjectItem(js, "motion_cell0");
+  if (cJSON_IsString(it)) snprintf(got, n, "%s", it->valuestring);
+  cJSON_Delete(js);
+  return strcmp(got, want) == 0;
+}
+
+int main(void) {
+  const char *src = getenv("RHEOCAP_SOURCE");
+  if (!getenv("RHEOCAP") || !src) return 1;
+  char dir[] = "/tmp/rheocap_rbc_XXXXXX";
+  CHECK(mkdtemp(dir) != NULL, "mkdtemp");
+  const double cas[5] = {1e-3, 0.01, 0.05, 0.1, 0.3};
+  double D[5], ein[5];
+  char args[4096], d[5][256], motion[32];
+  for (int i = 0; i < 5; i++) {
+    snprintf(d[i], sizeof d[i], "%s/ca%g", dir, cas[i]);
+    snprintf(args, sizeof args,
+             "run '%s/data/scenes/rbc_single.ini' -q -o %s --set run.strain=24 "
+             "--set run.transient_strain=6 --set membrane.capillary_number=%g",
+             src, d[i], cas[i]);
+    CHECK(rc_cli_run(args, out, sizeof out) == 0, "RBC run Ca = %g: %s", cas[i], out);
+    D[i] = rc_cli_summary(d[i], "taylor_D");
+    ein[i] = rc_cli_summary(d[i], "eta_in_wall");
+    const double ew = rc_cli_summary(d[i], "eta_rel"), es = rc_cli_summary(d[i], "eta_rel_stresslet");
+    motion_is(d[i], "", motion, sizeof motion);
+    printf("Ca = %-6g eta_in %.4f (stresslet %.4f)  D %.5f  marked node %.4f  body %.4f  %s\n",
+           cas[i], ein[i], rc_cli_summary(d[i], "eta_in_stresslet"), D[i],
+           rc_cli_summary(d[i], "marked_node_rate_cell0"),
+           rc_cli_summary(d[i], "body_rotation_rate_cell0"), motion);
+    CHECK_REL(es - 1, ew - 1, 0.02, "stresslet against wall particle viscosity");
+  }
+  CHECK(motion_is(d[0], "tumbling", motion, sizeof motion), "Ca = 1e-3 tumbles: %s", motion);
+  CHECK(motion_is(d[4], "tank-treading", motion, sizeof motion), "Ca = 0.3 tank-treads: %s",
+        motion);
+  double slope[3];
+  for (int i = 1; i <= 3; i++) slope[i - 1] = (D[i] - D[0]) / (cas[i] - cas[0]);
+  printf("D chord slopes: %.4f %.4f %.4f\n", slope[0], slope[1], slope[2]);
+  for (int i = 0; i < 2; i++) CHECK_REL(slope[i], slope[2], 0.30, "D linear in Ca for Ca <= 0.1");
+  const double A = rc_cli_summary(d[0], "cell_area"), V = rc_cli_summary(d[0], "cell_volume");
+  const double ratio = 1 + 0.47 * A / V, e0 = ein[0] / ratio;
+  printf("eta_in(1e-3): bare %.4f, A/V %.4f, phi_eff/phi_bare %.4f, effective %.4f (paper 2.8)\n",
+         ein[0], A / V, ratio, e0);
+  CHECK_REL(e0, 2.8, 0.20, "eta_in(Ca -> 0) with the effective volume fraction");
+  snprintf(args, sizeof args, "rm -rf '%s'", dir);
+  CHECK(system(args) == 0, "cleanup");
+  RC_TEST_END();
+}
