@@ -1,0 +1,53 @@
+#!/usr/bin/python3
+"""phi_eff / phi_bare of the immersed boundary at each resolution.
+
+Runs data/scenes/sphere_rigid.ini (a quasi-rigid sphere, Ca = 1e-3) for
+r = 4.5, 6, 9 l.u. in a box of 8r between walls (chi = 0.25) at particle
+Re 0.1 (rate = 4.6e-4 (6/r)^2), mesh subdivision round(1.5 r) (edge
+~0.8 l.u.), 2-point stencil, and writes data/eta_in/ibm_volume_factor.csv:
+factor = eta_in / 2.5 (Einstein), the factor the paper divides phi_bare by
+("phi = (1.20 +- 0.05) phi_bare" at r = 9), and the effective radius
+r factor^(1/3).  The walls at H = 8r are part of the factor, as they are of
+the single-cell tables it corrects.  Resumes: radii in the file are kept.
+
+  scripts/ibm_volume_factor.py
+"""
+import json, os, subprocess, time
+
+exe = os.environ.get("RHEOCAP", "build/rheocap")
+path = "data/eta_in/ibm_volume_factor.csv"
+commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True,
+                        text=True).stdout.strip()
+rows = {}
+if os.path.exists(path):
+    for line in open(path):
+        if line[0].isdigit():
+            rows[float(line.split(",")[0])] = line.strip()
+for r in [4.5, 6.0, 9.0]:
+    if r in rows:
+        continue
+    n, sub, rate = round(8 * r), round(1.5 * r), 4.6e-4 * (6 / r) ** 2
+    out = f"out/ibm_volume_factor/r{r:g}"
+    t0 = time.time()
+    subprocess.run([exe, "run", "data/scenes/sphere_rigid.ini", "-q", "-o", out,
+                    "--set", f"capsule.radius={r:g}", "--set", f"capsule.subdivision={sub}",
+                    "--set", f"box.nx={n}", "--set", f"box.ny={n}", "--set", f"box.nz={n}",
+                    "--set", f"walls.shear_rate={rate:.6g}"],
+                   check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
+    s = json.load(open(f"{out}/summary.json"))
+    f = s["eta_in_wall"] / 2.5
+    rows[r] = (f"{r:g},{n},{sub},{s['nodes_per_cell']},{rate:.6g},{s['eta_in_wall']:.5f},"
+               f"{s['eta_in_stresslet']:.5f},{s['taylor_D_xz']:.5f},{f:.5f},{r * f ** (1 / 3):.4f},"
+               f"{s['wall_seconds']:.0f},{commit}")
+    print(rows[r], flush=True)
+    tmp = path + ".tmp"
+    with open(tmp, "w") as fh:
+        fh.write("# phi_eff/phi_bare of the 2-point immersed boundary: a quasi-rigid sphere (Ca = 1e-3, Skalak,\n"
+                 "#   kappa_alpha = kappa_A = kappa_V = 1, no bending) in a box (8r)^3 between walls (chi = 0.25),\n"
+                 "#   rate 4.6e-4 (6/r)^2 (particle Re 0.1), tau = 1, strain 6 after 3, 1 thread\n"
+                 "# scene data/scenes/sphere_rigid.ini; produced by scripts/ibm_volume_factor.py\n"
+                 "# factor = eta_in / 2.5 (Einstein); effective radius = r factor^(1/3)\n"
+                 "r,n,subdivision,nodes,shear_rate,eta_in,eta_in_stresslet,taylor_D_xz,factor,effective_radius,seconds,commit\n")
+        for k in sorted(rows):
+            fh.write(rows[k] + "\n")
+    os.replace(tmp, path)
