@@ -54,8 +54,21 @@ def run(r):
     print(",".join(rows[r]), flush=True)
 
 
+def factors():
+    """phi_eff/phi_bare per radius (scripts/ibm_volume_factor.py)."""
+    out, path = {}, "data/eta_in/ibm_volume_factor.csv"
+    if os.path.exists(path):
+        for line in open(path):
+            if line[0].isdigit():
+                v = line.split(",")
+                out[float(v[0])] = float(v[8])
+    return out
+
+
 def write():
     ref = rows.get(max(radii))
+    fac = factors()
+    ref_eff = float(ref[4]) / fac[max(radii)] if ref and max(radii) in fac else None
     tmp = path + ".tmp"
     with open(tmp, "w") as f:
         f.write(f"# resolution error of eta_in at Ca = {ca:g}: one RBC (812 nodes), axis z, box (8r)^3 between walls,\n"
@@ -63,11 +76,16 @@ def write():
                 "# scene data/scenes/rbc_single.ini --set capsule.radius=R --set box.n?=8R --set walls.shear_rate=RATE\n"
                 "# produced by scripts/eta_in_resolution.py; rel_diff = eta_in / eta_in(r = 9) - 1\n"
                 "# seconds: the run's own wall time (summary.json wall_seconds); process_seconds: with start-up and output\n"
-                "r,n,shear_rate,steps,eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,process_seconds,commit,rel_diff\n")
+                "# factor: phi_eff/phi_bare of the quasi-rigid sphere at the same r (data/eta_in/ibm_volume_factor.csv);\n"
+                "#   eta_in_eff = eta_in / factor (per effective volume fraction, the paper's); rel_diff_eff likewise\n"
+                "r,n,shear_rate,steps,eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,process_seconds,commit,rel_diff,"
+                "factor,eta_in_eff,rel_diff_eff\n")
         for r in sorted(rows):
             v = rows[r][:11]
             rel = float(v[4]) / float(ref[4]) - 1 if ref else float("nan")
-            f.write(",".join(v) + f",{rel:.4f}\n")
+            e = float(v[4]) / fac[r] if r in fac else float("nan")
+            rel_e = e / ref_eff - 1 if ref_eff else float("nan")
+            f.write(",".join(v) + f",{rel:.4f},{fac.get(r, float('nan')):.5f},{e:.4f},{rel_e:.4f}\n")
     os.replace(tmp, path)
 
 

@@ -87,8 +87,24 @@ def run(point):
     print(row, end="", flush=True)
 
 
+def volume_factor():
+    """phi_eff/phi_bare at r = 6 (scripts/ibm_volume_factor.py), or None."""
+    path = "data/eta_in/ibm_volume_factor.csv"
+    if os.path.exists(path):
+        for line in open(path):
+            if line[0].isdigit() and float(line.split(",")[0]) == radius:
+                return float(line.split(",")[8])
+    return None
+
+
 def write_predict_table():
-    """The table for `rheocap predict`, sorted, from the record."""
+    """The table for `rheocap predict`, sorted, from the record.
+
+    Like the paper, the table is per EFFECTIVE volume fraction: the bare
+    eta_in of the record divided by phi_eff/phi_bare of the quasi-rigid
+    sphere at the same resolution (data/eta_in/ibm_volume_factor.csv)."""
+    fac = volume_factor()
+    eff = lambda text: f"{float(text) / fac:.6f}" if fac else text
     head, rows = [], []
     for line in open(table):
         if line.startswith("#"):
@@ -96,15 +112,15 @@ def write_predict_table():
         elif line[0].isdigit():
             v = line.split(",")
             if orient == "confined":  # sorted by chi, then Ca
-                rows.append((float(v[1]), float(v[0]), f"{float(v[0]):g},{v[1]},{v[3]}"))
+                rows.append((float(v[1]), float(v[0]), f"{float(v[0]):g},{v[1]},{eff(v[3])}"))
             else:
-                rows.append((0.0, float(v[0]), f"{float(v[0]):g},{v[1]}"))
+                rows.append((0.0, float(v[0]), f"{float(v[0]):g},{eff(v[1])}"))
     if orient == "confined" and os.path.exists("data/eta_in/rbc_perpendicular_r6_runs.csv"):
         head.append("# chi = 0.25 block: rbc_perpendicular_r6_runs.csv (the same scene, box 48^3)\n")
         for line in open("data/eta_in/rbc_perpendicular_r6_runs.csv"):
             if line[0].isdigit():
                 v = line.split(",")
-                rows.append((0.25, float(v[0]), f"{float(v[0]):g},0.25,{v[1]}"))
+                rows.append((0.25, float(v[0]), f"{float(v[0]):g},0.25,{eff(v[1])}"))
     if orient == "confined":  # complete chi blocks only, so the table always reads
         count = {}
         for chi, _, _ in rows:
@@ -115,6 +131,9 @@ def write_predict_table():
     with open(tmp, "w") as f:
         f.writelines(head)
         f.write(f"# derived from {os.path.basename(table)} (all columns and per-point commits there)\n")
+        f.write(f"# eta_in per effective volume fraction (the paper's convention): record / {fac:.5f} = phi_eff/phi_bare\n"
+                f"#   of the quasi-rigid sphere at r = {radius:g} (ibm_volume_factor.csv)\n" if fac else
+                "# eta_in per BARE volume fraction (data/eta_in/ibm_volume_factor.csv has no r = 6 row yet)\n")
         f.write("ca,chi,eta_in\n" if orient == "confined" else "ca,eta_in\n")
         for _, _, text in rows:
             f.write(text + "\n")

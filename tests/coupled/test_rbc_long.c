@@ -1,17 +1,18 @@
 /* Validation (label "validation"): one RBC (r = 6, 812 nodes, the scene of
  * the eta_in tables, data/scenes/rbc_single.ini, strain 24 after 6) with
- * its major plane perpendicular to the shear plane, at Ca = 1e-3 ... 0.3:
+ * its major plane perpendicular to the shear plane, at Ca = 1e-3 ... 0.3
+ * (about 20 min on 2 cores):
  *  - tumbling at Ca = 1e-3 and tank-treading at Ca = 0.3, told apart by the
  *    marked node against the body's x-z major axis (motion_cell0);
  *  - the Taylor deformation D linear in Ca for Ca <= 0.1 (the paper's
  *    inset to fig_singlecell_visc): the chord slopes (D(Ca) - D(1e-3)) /
  *    (Ca - 1e-3) at Ca = 0.01, 0.05, 0.1 agree within 30 %;
- *  - eta_in(Ca -> 0) against the paper's 2.8: the bare eta_in(1e-3) is
- *    divided by the volume the 2-point IBM adds around the membrane,
- *    phi_eff/phi_bare = 1 + delta A/V with delta = 0.47 l.u. (the
- *    effective-radius excess of the quasi-rigid sphere, test_capsule_long);
- *    accepted within 20 % (the walls at H = 8r are not removed).
- *  - wall and stresslet viscosity agree within 2 % at every Ca. */
+ *  - wall and stresslet viscosity agree within 2 % at every Ca;
+ *  - eta_in(Ca -> 0) against the paper's 2.8 at the paper's resolution
+ *    (r = 9, 812 nodes; box 72^3, Ca = 1e-3), per effective volume fraction
+ *    as in the paper: phi_eff/phi_bare = eta_in/2.5 of a quasi-rigid sphere
+ *    in the same box (data/scenes/sphere_rigid.ini); within 15 % (the
+ *    walls at H = 8r are not removed). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -68,11 +69,26 @@ int main(void) {
   for (int i = 1; i <= 3; i++) slope[i - 1] = (D[i] - D[0]) / (cas[i] - cas[0]);
   printf("D chord slopes: %.4f %.4f %.4f\n", slope[0], slope[1], slope[2]);
   for (int i = 0; i < 2; i++) CHECK_REL(slope[i], slope[2], 0.30, "D linear in Ca for Ca <= 0.1");
-  const double A = rc_cli_summary(d[0], "cell_area"), V = rc_cli_summary(d[0], "cell_volume");
-  const double ratio = 1 + 0.47 * A / V, e0 = ein[0] / ratio;
-  printf("eta_in(1e-3): bare %.4f, A/V %.4f, phi_eff/phi_bare %.4f, effective %.4f (paper 2.8)\n",
-         ein[0], A / V, ratio, e0);
-  CHECK_REL(e0, 2.8, 0.20, "eta_in(Ca -> 0) with the effective volume fraction");
+  /* the paper's resolution: r = 9 in (8r)^3 at particle Re 0.1 */
+  const char *r9 = "--set capsule.radius=9 --set box.nx=72 --set box.ny=72 --set box.nz=72 "
+                   "--set walls.shear_rate=0.000204444";
+  char drbc[300], dsph[300];
+  snprintf(drbc, sizeof drbc, "%s/rbc_r9", dir);
+  snprintf(args, sizeof args,
+           "run '%s/data/scenes/rbc_single.ini' -q -o %s %s --set run.strain=24 "
+           "--set run.transient_strain=6 --set membrane.capillary_number=0.001",
+           src, drbc, r9);
+  CHECK(rc_cli_run(args, out, sizeof out) == 0, "RBC r = 9: %s", out);
+  snprintf(dsph, sizeof dsph, "%s/sphere_r9", dir);
+  snprintf(args, sizeof args,
+           "run '%s/data/scenes/sphere_rigid.ini' -q -o %s %s --set capsule.subdivision=14", src,
+           dsph, r9);
+  CHECK(rc_cli_run(args, out, sizeof out) == 0, "sphere r = 9: %s", out);
+  const double bare = rc_cli_summary(drbc, "eta_in_wall");
+  const double factor = rc_cli_summary(dsph, "eta_in_wall") / 2.5, e0 = bare / factor;
+  printf("r = 9, Ca = 1e-3: eta_in bare %.4f, phi_eff/phi_bare %.4f (sphere), effective %.4f "
+         "(paper 2.8); r = 6 bare %.4f\n", bare, factor, e0, ein[0]);
+  CHECK_REL(e0, 2.8, 0.15, "eta_in(Ca -> 0) per effective volume fraction at r = 9");
   snprintf(args, sizeof args, "rm -rf '%s'", dir);
   CHECK(system(args) == 0, "cleanup");
   RC_TEST_END();
