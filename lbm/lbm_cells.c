@@ -403,8 +403,14 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   for (int k = 0; k < c->ncell; k++) {
     double *ft[MEM_NTERMS];
     for (int m = 0; m < MEM_NTERMS; m++) ft[m] = c->fterm[m] ? c->fterm[m] + 3 * c->off[k] : NULL;
-    rc_status sk = mem_forces(c->mesh, &c->k, c->x + 3 * c->off[k], c->f + 3 * c->off[k], ft,
-                              NULL, NULL);
+    const double *xk = c->x + 3 * c->off[k];
+    rc_status sk = mem_forces(c->mesh, &c->k, xk, c->f + 3 * c->off[k], ft, NULL, NULL);
+    /* the stresslets per mechanism while the cell's forces are in cache */
+    const int own[2] = {0, c->nper};
+    for (int m = 0; m < MEM_NTERMS && sk == RC_OK; m++)
+      if (ft[m])
+        sk = mem_stress_add_cells(&c->acc[k], term_mech[m], 1, own, xk, ft[m], c->box,
+                                  c->periodic);
     if (sk != RC_OK) {
 #pragma omp critical
       st = sk;
@@ -435,10 +441,6 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     RC_TRY(mem_stress_add_tensors(c->acc, MEM_MECH_INT, c->ncell, c->s_int));
   }
   PHASE(LBM_CELLS_PAIRS);
-  for (int m = 0; m < MEM_NTERMS; m++)
-    if (c->fterm[m])
-      RC_TRY(mem_stress_add_cells(c->acc, term_mech[m], c->ncell, c->off, c->x, c->fterm[m],
-                                  c->box, c->periodic));
   c->nacc++;
   PHASE(LBM_CELLS_STRESSLET);
   /* the field holds only the previous step's stencils: zero just those */

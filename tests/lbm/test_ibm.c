@@ -119,6 +119,65 @@ int main(void) {
     free(xm);
     free(um);
   }
+  /* Many points: the slab-parallel spreading equals point-by-point
+   * spreading to round-off (walls, and periodic z with an even and an odd
+   * number of slabs), and the sparse clear leaves a zero field. */
+  lbm_free(lb);
+  const int nzs[3] = {20, 16, 12};
+  const int walls[3] = {1, 0, 0};
+  for (int c = 0; c < 3; c++) {
+    lbm_params_default(&p);
+    p.nx = 16;
+    p.ny = 12;
+    p.nz = nzs[c];
+    p.walls = walls[c];
+    p.force_field = 1;
+    CHECK(lbm_create(&p, &lb) == RC_OK, "%s", rc_last_error());
+    const long big = 25000, nn = lbm_nodes(lb);
+    double *xb = malloc(sizeof(double) * 3 * big), *fb = malloc(sizeof(double) * 3 * big);
+    double *ref[3];
+    for (long m = 0; m < big; m++) {
+      xb[3 * m] = 40 * urand() - 12;
+      xb[3 * m + 1] = 40 * urand() - 12;
+      xb[3 * m + 2] = walls[c] ? 0.3 + (p.nz - 1.6) * urand() : 3 * p.nz * urand() - p.nz;
+      for (int a = 0; a < 3; a++) fb[3 * m + a] = urand() - 0.5;
+    }
+    lbm_ibm_clear(lb);
+    for (long m = 0; m < big; m++) lbm_ibm_spread(lb, LBM_STENCIL_2, xb + 3 * m, fb + 3 * m, 1);
+    for (int a = 0; a < 3; a++) {
+      ref[a] = malloc(sizeof(double) * (size_t)nn);
+      for (long k = 0; k < nn; k++) ref[a][k] = lbm_force_field(lb, a)[k];
+    }
+    lbm_ibm_plan_t *plan;
+    CHECK(lbm_ibm_plan_create(LBM_STENCIL_2, &plan) == RC_OK, "plan");
+    lbm_ibm_clear(lb);
+    CHECK(lbm_ibm_plan_update(plan, lb, xb, big) == RC_OK, "%s", rc_last_error());
+    CHECK(lbm_ibm_spread_plan(lb, plan, fb) == RC_OK, "%s", rc_last_error());
+    double err = 0, scale = 0;
+    for (int a = 0; a < 3; a++)
+      for (long k = 0; k < nn; k++) {
+        err = fmax(err, fabs(lbm_force_field(lb, a)[k] - ref[a][k]));
+        scale = fmax(scale, fabs(ref[a][k]));
+      }
+    CHECK(err <= 1e-13 * scale, "slab spreading (nz %d, walls %d): max diff %.3g of %.3g", p.nz,
+          walls[c], err, scale);
+    CHECK(lbm_ibm_clear_plan(lb, plan) == RC_OK, "clear");
+    double left = 0;
+    for (int a = 0; a < 3; a++)
+      for (long k = 0; k < nn; k++) left = fmax(left, fabs(lbm_force_field(lb, a)[k]));
+    CHECK(left == 0, "sparse clear leaves %.3g", left);
+    lbm_ibm_plan_free(plan);
+    for (int a = 0; a < 3; a++) free(ref[a]);
+    free(xb);
+    free(fb);
+    lbm_free(lb);
+  }
+  lbm_params_default(&p);
+  p.nx = 8;
+  p.ny = 6;
+  p.nz = 10;
+  p.walls = 1;
+  CHECK(lbm_create(&p, &lb) == RC_OK, "%s", rc_last_error());
   double bad[3] = {1, 2, NAN};
   CHECK(lbm_ibm_interpolate(lb, LBM_STENCIL_2, bad, u, 1) == RC_EUNSTABLE, "NaN position");
   free(uf);
