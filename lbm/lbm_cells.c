@@ -76,6 +76,7 @@ struct lbm_cells_s {
   mem_wall_params_t wall;
   int use_wall;
   int spread_before; /* the force field holds only the plan's last spread */
+  int marked;        /* the marked node: the one farthest from the vorticity axis at the start */
   lbm_stencil stencil;
   lbm_ibm_plan_t *plan;
   long check_every, steps;
@@ -291,6 +292,17 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
         shape[3 * i + a] = y;
         half[a] = fmax(half[a], fabs(y));
       }
+    /* a node near the y axis through the centre has no well-defined angle
+     * about it (an RBC's pole when its axis is y): mark the node farthest
+     * from that axis */
+    double far = -1;
+    for (int i = 0; i < c->nper; i++) {
+      const double d2 = shape[3 * i] * shape[3 * i] + shape[3 * i + 2] * shape[3 * i + 2];
+      if (d2 > far) {
+        far = d2;
+        c->marked = i;
+      }
+    }
     st = place(c, s, lp, half, centres);
   }
   if (st == RC_OK) {
@@ -544,7 +556,8 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
                       c->steps, k, msg);
     }
     double psi;
-    RC_TRY(mem_shape_node_angle(c->x + 3 * c->off[k], sh.centroid, c->box, c->periodic, &psi));
+    RC_TRY(mem_shape_node_angle(c->x + 3 * (c->off[k] + c->marked), sh.centroid, c->box,
+                                c->periodic, &psi));
     RC_TRY(mem_phase_update(&c->phase[k], psi));
     dsum += sh.taylor;
     dxz += sh.taylor_xz;
@@ -672,6 +685,7 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
     cJSON_ReplaceItemInObject(mem, "kappa_b", cJSON_CreateNumber(c->k.kappa_b));
   }
   cJSON_AddNumberToObject(root, "ibm_stencil", (int)c->stencil);
+  cJSON_AddNumberToObject(root, "marked_node", c->marked);
   /* rotation of the marked node (node 0 of each cell) about y, in units of
    * the shear rate, over the averaged window */
   const int col = rc_series_col(ts, "phase_0"), cs = rc_series_col(ts, "step");
@@ -706,7 +720,8 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
                             "inertia ellipsoid (the paper's); taylor_D_xz: (L - B)/(L + B) "
                             "in the shear plane x-z (small-deformation theory)");
     cJSON_AddStringToObject(u, "marked_node_rate_cell0",
-                            "d(phase of node 0 about y)/dt / shear_rate");
+                            "d(phase of the marked node about y)/dt / shear_rate; the marked "
+                            "node is the one farthest from the vorticity axis at the start");
     cJSON_AddStringToObject(u, "body_rotation_rate_cell0",
                             "-d(inclination of the x-z major axis, unwrapped mod pi)/dt / shear_rate");
     cJSON_AddStringToObject(u, "motion_cell0",
