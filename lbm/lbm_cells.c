@@ -154,7 +154,10 @@ static rc_status place(lbm_cells_t *c, const rc_scene_t *s, const lbm_params_t *
                        const double half[3], double *centres) {
   const char *placement;
   RC_TRY(rc_scene_get_string(s, "cells", "placement", &placement));
-  const double wallgap = 0.5 * (double)c->stencil + 0.5;
+  /* the node-wall repulsion's range: a cell placed closer would start
+   * with a kick (the stencil itself may reach the wall: its weights
+   * beyond it are dropped) */
+  const double wallgap = 1.0;
   const double zlo = lp->walls ? -0.5 + wallgap : -0.5,
                zhi = lp->walls ? lp->nz - 0.5 - wallgap : lp->nz - 0.5;
   const double L[3] = {lp->nx, lp->ny, zhi - zlo};

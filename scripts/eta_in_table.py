@@ -23,20 +23,28 @@ chi = 2.0 (nz = 6) is run too and the table brackets 1.8.
 Every new point also leaves its summary.json (the resolved scene, all
 averages) under data/eta_in/summaries/ORIENT/.
   RC_WORKERS=N     processes at once (default: the number of cores)
+  RC_RADIUS=R      cell radius (default 6): box 8R x 8R (x H), shear rate
+                   4.6e-4 (6/R)^2 (particle Re 0.1), files rbc_ORIENT_rR*.csv;
+                   the predict default tables are the r = 6 ones
 """
 import json, os, shutil, subprocess, sys, time
 from concurrent.futures import ThreadPoolExecutor
 
 orient = sys.argv[1] if len(sys.argv) > 1 else "perpendicular"
 axis = {"perpendicular": "z", "inplane": "y", "confined": "z"}[orient]
-radius = 6
+radius = float(os.environ.get("RC_RADIUS", "6"))
+tag = f"r{radius:g}"
+nbox = round(8 * radius)
+rate = 4.6e-4 * (6 / radius) ** 2
+scale = [] if radius == 6 else ["--set", f"capsule.radius={radius:g}", "--set", f"box.nx={nbox}",
+                                "--set", f"box.ny={nbox}", "--set", f"walls.shear_rate={rate:.6g}"]
 # confined: walls at H = nz (halfway bounce-back), nz = round(2 r / chi)
 chis = [0.5, 0.9, 1.2, 1.5, 1.8, 2.0] if orient == "confined" else [None]
 exe = os.environ.get("RHEOCAP", "build/rheocap")
 cas = [1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2, 5e-2, 1e-1, 3e-1]
 points = [(ca, chi) for chi in chis for ca in cas]
-table = f"data/eta_in/rbc_{orient}_r6_runs.csv"
-predict_table = f"data/eta_in/rbc_{orient}_r6.csv"
+table = f"data/eta_in/rbc_{orient}_{tag}_runs.csv"
+predict_table = f"data/eta_in/rbc_{orient}_{tag}.csv"
 work = f"out/eta_in_{orient}"
 commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True,
                         text=True).stdout.strip()
@@ -50,9 +58,9 @@ else:
     os.makedirs(os.path.dirname(table), exist_ok=True)
     with open(table, "w") as f:
         f.write(f"# eta_in(Ca) of one RBC, axis {axis} (" + ("major plane in the shear plane" if axis == "y" else "major plane perpendicular to the shear plane") + (", between walls at H = 2r/chi" if orient == "confined" else "") + ")\n"
-                f"# scene data/scenes/rbc_single.ini --set cells.axis={axis} --set membrane.capillary_number=CA\n"
-                + ("# resolution: r = 6 l.u., 812 nodes, box 48 x 48 x H between walls (H = nz), tau = 1,\n" if orient == "confined" else "# resolution: r = 6 l.u., 812 nodes, box 48^3 between walls (chi = 2r/H = 0.25), tau = 1,\n")
-                + "#   shear rate 4.6e-4 (particle Re 0.1), strain 40 after 10 discarded, 2-point IBM stencil,\n"
+                f"# scene data/scenes/rbc_single.ini --set cells.axis={axis} --set membrane.capillary_number=CA {' '.join(scale[1::2])}\n"
+                + (f"# resolution: r = {radius:g} l.u., 812 nodes, box {nbox} x {nbox} x H between walls (H = nz), tau = 1,\n" if orient == "confined" else f"# resolution: r = {radius:g} l.u., 812 nodes, box {nbox}^3 between walls (chi = 2r/H = 0.25), tau = 1,\n")
+                + f"#   shear rate {rate:.6g} (particle Re 0.1), strain 40 after 10 discarded, 2-point IBM stencil,\n"
                 "#   kappa_b = 2.47e-3 r^2 kappa_s (tab_param; 0.0889 kappa_s at r = 6), kappa_alpha = kappa_A = kappa_V = 1,\n"
                 "#   node-wall repulsion kappa_wall = 1e-3 (acts only within 1 l.u. of a wall)\n"
                 "# eta_in = (eta_rel - 1)/phi_bare from the wall stress; eta_in_err from 10-block averaging\n"
@@ -64,14 +72,14 @@ else:
 
 def run(point):
     ca, chi = point
-    out = f"{work}/ca{ca:g}" + (f"_chi{chi:g}" if chi else "")
-    extra, lead = [], f"{ca:g},"
+    out = f"{work}/ca{ca:g}" + (f"_chi{chi:g}" if chi else "") + ("" if radius == 6 else f"_{tag}")
+    extra, lead = ([] if radius == 6 else ["--set", f"box.nz={nbox}"]), f"{ca:g},"
     if chi:
         nz = round(2 * radius / chi)
         extra = ["--set", f"box.nz={nz}", "--set", f"cells.center_z={(nz - 1) / 2}"]
         lead = f"{ca:g},{2 * radius / nz:.6g},{chi:g},"
     t0 = time.time()
-    subprocess.run([exe, "run", "data/scenes/rbc_single.ini", "-q", "-o", out,
+    subprocess.run([exe, "run", "data/scenes/rbc_single.ini", "-q", "-o", out] + scale + [
                     "--set", f"cells.axis={axis}", "--set", f"membrane.capillary_number={ca:g}"]
                    + extra, check=True, stdout=subprocess.DEVNULL,
                    env=dict(os.environ, OMP_NUM_THREADS="1"))
@@ -115,12 +123,30 @@ def write_predict_table():
                 rows.append((float(v[1]), float(v[0]), f"{float(v[0]):g},{v[1]},{eff(v[3])}"))
             else:
                 rows.append((0.0, float(v[0]), f"{float(v[0]):g},{eff(v[1])}"))
-    if orient == "confined" and os.path.exists("data/eta_in/rbc_perpendicular_r6_runs.csv"):
-        head.append("# chi = 0.25 block: rbc_perpendicular_r6_runs.csv (the same scene, box 48^3)\n")
-        for line in open("data/eta_in/rbc_perpendicular_r6_runs.csv"):
+    free = f"data/eta_in/rbc_perpendicular_{tag}_runs.csv"
+    if orient == "confined" and os.path.exists(free):
+        head.append(f"# chi = 0.25 block: {os.path.basename(free)} (the same scene, box {nbox}^3)\n")
+        for line in open(free):
             if line[0].isdigit():
                 v = line.split(",")
                 rows.append((0.25, float(v[0]), f"{float(v[0]):g},0.25,{eff(v[1])}"))
+    if orient == "confined":
+        # The paper leaves out chi close to 1: the cell takes a static
+        # orientation across the gap and eta_in rises spuriously.  A chi
+        # block where the marked node stands still (motion_cell0 "static",
+        # from the point's summary) at any Ca is left out likewise.
+        static = set()
+        for chi_t in chis:
+            for ca in cas:
+                path = f"data/eta_in/summaries/confined/ca{ca:g}_chi{chi_t:g}" + (
+                    "" if radius == 6 else f"_{tag}") + ".json"
+                if os.path.exists(path) and json.load(open(path)).get("motion_cell0") == "static":
+                    static.add(round(2 * radius / round(2 * radius / chi_t), 6))
+        if static:
+            head.append("# left out (the cell stands still across the gap at some Ca, the paper's "
+                        "spurious rise near chi = 1): chi = "
+                        + ", ".join(f"{c:g}" for c in sorted(static)) + " (in the record)\n")
+            rows = [r for r in rows if round(r[0], 6) not in static]
     if orient == "confined":  # complete chi blocks only, so the table always reads
         count = {}
         for chi, _, _ in rows:
