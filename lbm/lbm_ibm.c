@@ -93,21 +93,11 @@ rc_status lbm_ibm_clear(lbm_t *lb) {
   return RC_OK;
 }
 
-/* Many points are spread in parallel over z slabs of 2 stencil widths:
- * slabs of one parity touch disjoint lattice rows, so the even slabs run
- * at once, then the odd ones.  Every lattice node then sums its
- * contributions in the same order for any thread count. */
-enum { SLAB_MIN_POINTS = 20000 };
-
 struct lbm_ibm_plan_s {
   lbm_stencil s;
   long n, cap;
   long first_bad; /* lowest point whose stencil failed in the last update, or -1 */
   stencil_t *st;
-  int nslab;      /* 0: serial spreading */
-  long *order;    /* points sorted by slab (cap) */
-  long *slab;     /* nslab + 1 starts into order */
-  int slab_cap;
 };
 
 rc_status lbm_ibm_plan_create(lbm_stencil s, lbm_ibm_plan_t **out) {
@@ -121,38 +111,8 @@ rc_status lbm_ibm_plan_create(lbm_stencil s, lbm_ibm_plan_t **out) {
 
 void lbm_ibm_plan_free(lbm_ibm_plan_t *p) {
   if (!p) return;
-  free(p->order);
-  free(p->slab);
   free(p->st);
   free(p);
-}
-
-/* Counting sort of the points by the slab of their first z node. */
-static rc_status slabs_sort(lbm_ibm_plan_t *p, const lbm_t *lb) {
-  const int nz = lb->p.nz, w = 2 * (int)p->s;
-  int ns = (nz + w - 1) / w;
-  /* periodic z: the last slab wraps onto slab 0, so their parities must differ */
-  p->nslab = p->n >= SLAB_MIN_POINTS && ns >= 2 && (lb->p.walls || ns % 2 == 0) ? ns : 0;
-  if (!p->nslab) return RC_OK;
-  if (p->slab_cap < ns + 1 || !p->order) {
-    long *sl = realloc(p->slab, sizeof(long) * (size_t)(ns + 1));
-    if (!sl) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
-    p->slab = sl;
-    p->slab_cap = ns + 1;
-  }
-  long *ord = realloc(p->order, sizeof(long) * (size_t)p->cap);
-  if (!ord) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
-  p->order = ord;
-  for (int k = 0; k <= ns; k++) p->slab[k] = 0;
-  for (long m = 0; m < p->n; m++) p->slab[p->st[m].iz[0] / w + 1]++;
-  for (int k = 0; k < ns; k++) p->slab[k + 1] += p->slab[k];
-  for (long m = 0; m < p->n; m++) {
-    const int k = p->st[m].iz[0] / w;
-    p->order[p->slab[k]++] = m;
-  }
-  for (int k = ns; k > 0; k--) p->slab[k] = p->slab[k - 1];
-  p->slab[0] = 0;
-  return RC_OK;
 }
 
 rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *x, long n) {
@@ -169,8 +129,7 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
     if (stencil_at(lb, p->s, x + 3 * m, m, &p->st[m]) != RC_OK && m < first) first = m;
   p->first_bad = first < n ? first : -1;
   /* the message of the lowest failing point, whatever the thread order */
-  if (first < n) return stencil_at(lb, p->s, x + 3 * first, first, &p->st[first]);
-  return slabs_sort(p, lb);
+  return first < n ? stencil_at(lb, p->s, x + 3 * first, first, &p->st[first]) : RC_OK;
 }
 
 long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p) { return p->first_bad;
@@ -197,18 +156,9 @@ static inline void spread_point(lbm_t *lb, const stencil_t *st, const double *fm
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f) {
   if (!lb->force[0])
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
-  if (!p->nslab) {
-    for (long m = 0; m < p->n; m++) spread_point(lb, &p->st[m], f + 3 * m);
-    return RC_OK;
-  }
-  for (int parity = 0; parity < 2; parity++) {
-#pragma omp parallel for schedule(dynamic, 1)
-    for (int k = parity; k < p->nslab; k += 2)
-      for (long j = p->slab[k]; j < p->slab[k + 1]; j++) {
-        const long m = p->order[j];
-        spread_point(lb, &p->st[m], f + 3 * m);
-      }
-  }
+  /* serial: a slab-parallel scatter (even z slabs, then odd) measured
+   * slower here (bench coupled: 9.9 against 8.4 ms per step) */
+  for (long m = 0; m < p->n; m++) spread_point(lb, &p->st[m], f + 3 * m);
   return RC_OK;
 }
 

@@ -12,7 +12,7 @@ set terminal pngcairo size 760,520 font ",11"
 set datafile separator ","
 set logscale x
 set xlabel "bare capillary number Ca"
-set ylabel "intrinsic viscosity eta_in (per effective phi)"
+set ylabel "intrinsic viscosity {/Symbol h}_{in} (per effective {/Symbol f})"
 set key top right
 set grid
 set output "docs/plots/eta_in.png"
@@ -27,19 +27,19 @@ grep -v '^#' $d/rbc_confined_r6.csv | tail -n +2 | awk -F, -v t="$tmp" '{print >
 plots=""
 for f in $(ls $tmp/chi_*.csv | sort -t_ -k2 -g); do
   chi=$(basename "$f" .csv | sed 's/chi_//')
-  plots="$plots \"$f\" using 1:3 with linespoints title sprintf(\"chi = %.3g\", $chi),"
+  plots="$plots \"$f\" using 1:3 with linespoints title sprintf(\"{/Symbol c} = %.3g\", $chi),"
 done
 gnuplot <<GP
 set terminal pngcairo size 760,520 font ",11"
 set datafile separator ","
 set logscale xy
 set xlabel "bare capillary number Ca"
-set ylabel "intrinsic viscosity eta_in (per effective phi)"
+set ylabel "intrinsic viscosity {/Symbol h}_{in} (per effective {/Symbol f})"
 set key outside right
 set grid
 set output "docs/plots/eta_in_confined.png"
 set title "one RBC between walls, chi = 2r/H (r = 6)"
-plot $plots 2.5*(x/1e-3)**(-0.5) with lines dt 3 lc rgb "gray" title "Ca^-0.5"
+plot $plots 2.5*(x/1e-3)**(-0.5) with lines dt 3 lc rgb "gray" title "Ca^{-0.5}"
 GP
 rm -rf "$tmp"
 echo "docs/plots/eta_in.png docs/plots/eta_in_confined.png written"

@@ -95,6 +95,9 @@ def run(point):
     print(row, end="", flush=True)
 
 
+STUCK = 0.05
+
+
 def volume_factor():
     """phi_eff/phi_bare at r = 6 (scripts/ibm_volume_factor.py), or None."""
     path = "data/eta_in/ibm_volume_factor.csv"
@@ -131,27 +134,38 @@ def write_predict_table():
                 v = line.split(",")
                 rows.append((0.25, float(v[0]), f"{float(v[0]):g},0.25,{eff(v[1])}"))
     if orient == "confined":
-        # The paper leaves out chi close to 1: the cell takes a static
-        # orientation across the gap and eta_in rises spuriously.  A chi
-        # block where the marked node stands still (motion_cell0 "static",
-        # from the point's summary) at any Ca is left out likewise.
-        static = set()
-        for chi_t in chis:
-            for ca in cas:
-                path = f"data/eta_in/summaries/confined/ca{ca:g}_chi{chi_t:g}" + (
-                    "" if radius == 6 else f"_{tag}") + ".json"
-                if os.path.exists(path) and json.load(open(path)).get("motion_cell0") == "static":
-                    static.add(round(2 * radius / round(2 * radius / chi_t), 6))
-        if static:
-            head.append("# left out (the cell stands still across the gap at some Ca, the paper's "
-                        "spurious rise near chi = 1): chi = "
-                        + ", ".join(f"{c:g}" for c in sorted(static)) + " (in the record)\n")
-            rows = [r for r in rows if round(r[0], 6) not in static]
-    if orient == "confined":  # complete chi blocks only, so the table always reads
-        count = {}
+        # Complete chi blocks only, so the table reads the same while a sweep
+        # runs.  Then, like the paper ("not included ... chi close to 1: the
+        # cell assumes a static orientation ... a spurious rise"), points
+        # where the cell is stuck across the gap are left out: the marked
+        # node turns at less than STUCK shear rates (a free cell tumbles at
+        # 0.2-0.4, tank-treads at ~0.2; the stuck ones at 0.0005-0.012).
+        # predict holds eta_in constant beyond a block's ends, as the paper
+        # extrapolates.  A block needs 3 points left.
+        count, left_out = {}, []
         for chi, _, _ in rows:
             count[chi] = count.get(chi, 0) + 1
-        rows = [r for r in rows if count[r[0]] == len(cas)]
+        rows = [r for r in rows if r[0] == 0.25 or count[r[0]] == len(cas)]
+        kept = []
+        for r in rows:
+            ca, chi = r[1], r[0]
+            if chi != 0.25:
+                target = min(chis, key=lambda t: abs(round(2 * radius / round(2 * radius / t), 6) - chi))
+                path = f"data/eta_in/summaries/confined/ca{ca:g}_chi{target:g}" + (
+                    "" if radius == 6 else f"_{tag}") + ".json"
+                rate = json.load(open(path)).get("marked_node_rate_cell0") if os.path.exists(path) else None
+                if rate is not None and abs(rate) < STUCK:
+                    left_out.append(f"({ca:g}, {chi:g})")
+                    continue
+            kept.append(r)
+        n = {}
+        for r in kept:
+            n[r[0]] = n.get(r[0], 0) + 1
+        rows = [r for r in kept if n[r[0]] >= 3]
+        if left_out:
+            head.append(f"# left out, the cell stuck across the gap (marked node slower than {STUCK:g} shear rate;\n"
+                        "#   the paper's spurious rise near chi = 1; kept in the record): (Ca, chi) = "
+                        + " ".join(left_out) + "\n")
     rows.sort()
     tmp = predict_table + ".tmp"
     with open(tmp, "w") as f:

@@ -119,9 +119,9 @@ int main(void) {
     free(xm);
     free(um);
   }
-  /* Many points: the slab-parallel spreading equals point-by-point
-   * spreading to round-off (walls, and periodic z with an even and an odd
-   * number of slabs), and the sparse clear leaves a zero field. */
+  /* Many points: spreading through a plan equals point-by-point spreading
+   * to round-off (walls, periodic z), and clearing through the plan leaves
+   * a zero field. */
   lbm_free(lb);
   const int nzs[3] = {20, 16, 12};
   const int walls[3] = {1, 0, 0};
