@@ -93,11 +93,36 @@ rc_status lbm_ibm_clear(lbm_t *lb) {
   return RC_OK;
 }
 
+/* The 2-point stencil (the paper's, and the common case) in a compact
+ * form: the four (y, z) row offsets with their weights, the two x nodes.
+ * 88 bytes against 152 for the general stencil, and no index arithmetic
+ * in the scatter and gather loops; the same products in the same order,
+ * so the results are those of the general form bit for bit. */
+typedef struct {
+  long row[4];   /* lbm_idx(0, iy[b], iz[c]), q = 2c + b */
+  double wyz[4]; /* wy[b] wz[c] */
+  double wx[2];
+  int ix[2];
+} stencil2_t;
+
+static void compact2(const lbm_t *lb, const stencil_t *st, stencil2_t *s2) {
+  for (int c = 0; c < 2; c++)
+    for (int b = 0; b < 2; b++) {
+      s2->row[2 * c + b] = lbm_idx(lb, 0, st->iy[b], st->iz[c]);
+      s2->wyz[2 * c + b] = st->wy[b] * st->wz[c];
+    }
+  for (int a = 0; a < 2; a++) {
+    s2->wx[a] = st->wx[a];
+    s2->ix[a] = st->ix[a];
+  }
+}
+
 struct lbm_ibm_plan_s {
   lbm_stencil s;
   long n, cap;
   long first_bad; /* lowest point whose stencil failed in the last update, or -1 */
-  stencil_t *st;
+  stencil_t *st;  /* general stencils (3 and 4 points) */
+  stencil2_t *s2; /* 2 points */
 };
 
 rc_status lbm_ibm_plan_create(lbm_stencil s, lbm_ibm_plan_t **out) {
@@ -112,24 +137,39 @@ rc_status lbm_ibm_plan_create(lbm_stencil s, lbm_ibm_plan_t **out) {
 void lbm_ibm_plan_free(lbm_ibm_plan_t *p) {
   if (!p) return;
   free(p->st);
+  free(p->s2);
   free(p);
 }
 
 rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *x, long n) {
+  const int two = p->s == LBM_STENCIL_2;
   if (n > p->cap) {
-    stencil_t *st = realloc(p->st, sizeof(stencil_t) * (size_t)n);
-    if (!st) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
-    p->st = st;
+    if (two) {
+      stencil2_t *s2 = realloc(p->s2, sizeof(stencil2_t) * (size_t)n);
+      if (!s2) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
+      p->s2 = s2;
+    } else {
+      stencil_t *st = realloc(p->st, sizeof(stencil_t) * (size_t)n);
+      if (!st) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
+      p->st = st;
+    }
     p->cap = n;
   }
   p->n = n;
   long first = n;
 #pragma omp parallel for schedule(static) reduction(min : first) if (n > 20000)
-  for (long m = 0; m < n; m++)
-    if (stencil_at(lb, p->s, x + 3 * m, m, &p->st[m]) != RC_OK && m < first) first = m;
+  for (long m = 0; m < n; m++) {
+    stencil_t tmp, *st = two ? &tmp : &p->st[m];
+    if (stencil_at(lb, p->s, x + 3 * m, m, st) != RC_OK) {
+      if (m < first) first = m;
+    } else if (two) {
+      compact2(lb, st, &p->s2[m]);
+    }
+  }
   p->first_bad = first < n ? first : -1;
   /* the message of the lowest failing point, whatever the thread order */
-  return first < n ? stencil_at(lb, p->s, x + 3 * first, first, &p->st[first]) : RC_OK;
+  stencil_t tmp;
+  return first < n ? stencil_at(lb, p->s, x + 3 * first, first, &tmp) : RC_OK;
 }
 
 long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p) { return p->first_bad;
@@ -158,7 +198,26 @@ rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
   /* serial: a slab-parallel scatter (even z slabs, then odd) measured
    * slower here (bench coupled: 9.9 against 8.4 ms per step) */
-  for (long m = 0; m < p->n; m++) spread_point(lb, &p->st[m], f + 3 * m);
+  if (p->s != LBM_STENCIL_2) {
+    for (long m = 0; m < p->n; m++) spread_point(lb, &p->st[m], f + 3 * m);
+    return RC_OK;
+  }
+  double *restrict F0 = lb->force[0], *restrict F1 = lb->force[1], *restrict F2 = lb->force[2];
+  for (long m = 0; m < p->n; m++) {
+    const stencil2_t *st = &p->s2[m];
+    const double F[3] = {f[3 * m], f[3 * m + 1], f[3 * m + 2]};
+    for (int q = 0; q < 4; q++) {
+      const double wyz = st->wyz[q];
+      if (wyz == 0) continue;
+      for (int a = 0; a < 2; a++) {
+        const double w = st->wx[a] * wyz;
+        const long k = st->row[q] + st->ix[a];
+        F0[k] += w * F[0];
+        F1[k] += w * F[1];
+        F2[k] += w * F[2];
+      }
+    }
+  }
   return RC_OK;
 }
 
@@ -168,6 +227,15 @@ rc_status lbm_ibm_clear_plan(lbm_t *lb, const lbm_ibm_plan_t *p) {
   const double width = (double)p->s;
   if ((double)p->n * width * width * width > 0.25 * (double)lb->n) return lbm_ibm_clear(lb);
   double *restrict F0 = lb->force[0], *restrict F1 = lb->force[1], *restrict F2 = lb->force[2];
+  if (p->s == LBM_STENCIL_2) {
+    for (long m = 0; m < p->n; m++)
+      for (int q = 0; q < 4; q++)
+        for (int a = 0; a < 2; a++) {
+          const long k = p->s2[m].row[q] + p->s2[m].ix[a];
+          F0[k] = F1[k] = F2[k] = 0;
+        }
+    return RC_OK;
+  }
   for (long m = 0; m < p->n; m++) {
     const stencil_t *st = &p->st[m];
     for (int c = 0; c < st->width; c++)
@@ -182,10 +250,11 @@ rc_status lbm_ibm_clear_plan(lbm_t *lb, const lbm_ibm_plan_t *p) {
 /* Few points: the velocity of each stencil node is computed once per call
  * (a stencil node is shared by about four membrane nodes) and kept in the
  * field arrays, marked with the call's epoch. */
-static inline void node_velocity_cached(lbm_t *lb, long k, int x, int y, int z, double un[3]) {
+static inline void node_velocity_cached(lbm_t *lb, long k, double un[3]) {
   if (lb->vel_stamp[k] != lb->vel_epoch) {
     double rho, v[3];
-    lbm_node_moments(lb, x, y, z, &rho, v);
+    const long nx = lb->p.nx, ny = lb->p.ny;
+    lbm_node_moments(lb, (int)(k % nx), (int)((k / nx) % ny), (int)(k / (nx * ny)), &rho, v);
     lb->vel[0][k] = v[0];
     lb->vel[1][k] = v[1];
     lb->vel[2][k] = v[2];
@@ -211,7 +280,7 @@ static void interpolate_point(lbm_t *lb, const stencil_t *st, int whole_field, d
           un[1] = lb->vel[1][k];
           un[2] = lb->vel[2][k];
         } else {
-          node_velocity_cached(lb, k, st->ix[a], st->iy[b], st->iz[c], un);
+          node_velocity_cached(lb, k, un);
         }
         const double w = st->wx[a] * wyz;
         v[0] += w * un[0];
@@ -224,6 +293,42 @@ static void interpolate_point(lbm_t *lb, const stencil_t *st, int whole_field, d
   u[2] = v[2];
 }
 
+static void interpolate_point2(lbm_t *lb, const stencil2_t *st, int whole_field, double *u) {
+  double v[3] = {0, 0, 0};
+  for (int q = 0; q < 4; q++) {
+    const double wyz = st->wyz[q];
+    if (wyz == 0) continue;
+    for (int a = 0; a < 2; a++) {
+      const long k = st->row[q] + st->ix[a];
+      double un[3];
+      if (whole_field) {
+        un[0] = lb->vel[0][k];
+        un[1] = lb->vel[1][k];
+        un[2] = lb->vel[2][k];
+      } else {
+        node_velocity_cached(lb, k, un);
+      }
+      const double w = st->wx[a] * wyz;
+      v[0] += w * un[0];
+      v[1] += w * un[1];
+      v[2] += w * un[2];
+    }
+  }
+  u[0] = v[0];
+  u[1] = v[1];
+  u[2] = v[2];
+}
+
+static void interpolate_points(lbm_t *lb, const lbm_ibm_plan_t *p, int whole_field, double *u) {
+  if (p->s == LBM_STENCIL_2) {
+#pragma omp parallel for schedule(static) if (whole_field && p->n > 20000)
+    for (long m = 0; m < p->n; m++) interpolate_point2(lb, &p->s2[m], whole_field, u + 3 * m);
+  } else {
+#pragma omp parallel for schedule(static) if (whole_field && p->n > 20000)
+    for (long m = 0; m < p->n; m++) interpolate_point(lb, &p->st[m], whole_field, u + 3 * m);
+  }
+}
+
 rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u) {
   for (int a = 0; a < 3; a++) {
     if (!lb->vel[a]) lb->vel[a] = malloc(sizeof(double) * (size_t)lb->n);
@@ -234,8 +339,7 @@ rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u
   const double width = (double)p->s;
   if ((double)p->n * width * width * width > 0.25 * (double)lb->n) {
     lbm_velocity_field(lb, lb->vel[0], lb->vel[1], lb->vel[2]);
-#pragma omp parallel for schedule(static) if (p->n > 20000)
-    for (long m = 0; m < p->n; m++) interpolate_point(lb, &p->st[m], 1, u + 3 * m);
+    interpolate_points(lb, p, 1, u);
     return RC_OK;
   }
   if (!lb->vel_stamp) {
@@ -247,7 +351,7 @@ rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u
     memset(lb->vel_stamp, 0, sizeof(unsigned) * (size_t)lb->n);
     lb->vel_epoch = 1;
   }
-  for (long m = 0; m < p->n; m++) interpolate_point(lb, &p->st[m], 0, u + 3 * m);
+  interpolate_points(lb, p, 0, u); /* serial: the cache is shared */
   return RC_OK;
 }
 
