@@ -265,6 +265,21 @@ static inline void node_velocity_cached(lbm_t *lb, long k, double un[3]) {
   un[2] = lb->vel[2][k];
 }
 
+/* v += w u(node k), from the field or the per-call cache. */
+static inline void gather_node(lbm_t *lb, long k, int whole_field, double w, double v[3]) {
+  double un[3];
+  if (whole_field) {
+    un[0] = lb->vel[0][k];
+    un[1] = lb->vel[1][k];
+    un[2] = lb->vel[2][k];
+  } else {
+    node_velocity_cached(lb, k, un);
+  }
+  v[0] += w * un[0];
+  v[1] += w * un[1];
+  v[2] += w * un[2];
+}
+
 static void interpolate_point(lbm_t *lb, const stencil_t *st, int whole_field, double *u) {
   double v[3] = {0, 0, 0};
   for (int c = 0; c < st->width; c++)
@@ -272,21 +287,8 @@ static void interpolate_point(lbm_t *lb, const stencil_t *st, int whole_field, d
       const double wyz = st->wy[b] * st->wz[c];
       if (wyz == 0) continue;
       const long row = lbm_idx(lb, 0, st->iy[b], st->iz[c]);
-      for (int a = 0; a < st->width; a++) {
-        const long k = row + st->ix[a];
-        double un[3];
-        if (whole_field) {
-          un[0] = lb->vel[0][k];
-          un[1] = lb->vel[1][k];
-          un[2] = lb->vel[2][k];
-        } else {
-          node_velocity_cached(lb, k, un);
-        }
-        const double w = st->wx[a] * wyz;
-        v[0] += w * un[0];
-        v[1] += w * un[1];
-        v[2] += w * un[2];
-      }
+      for (int a = 0; a < st->width; a++)
+        gather_node(lb, row + st->ix[a], whole_field, st->wx[a] * wyz, v);
     }
   u[0] = v[0];
   u[1] = v[1];
@@ -298,21 +300,7 @@ static void interpolate_point2(lbm_t *lb, const stencil2_t *st, int whole_field,
   for (int q = 0; q < 4; q++) {
     const double wyz = st->wyz[q];
     if (wyz == 0) continue;
-    for (int a = 0; a < 2; a++) {
-      const long k = st->row[q] + st->ix[a];
-      double un[3];
-      if (whole_field) {
-        un[0] = lb->vel[0][k];
-        un[1] = lb->vel[1][k];
-        un[2] = lb->vel[2][k];
-      } else {
-        node_velocity_cached(lb, k, un);
-      }
-      const double w = st->wx[a] * wyz;
-      v[0] += w * un[0];
-      v[1] += w * un[1];
-      v[2] += w * un[2];
-    }
+    for (int a = 0; a < 2; a++) gather_node(lb, st->row[q] + st->ix[a], whole_field, st->wx[a] * wyz, v);
   }
   u[0] = v[0];
   u[1] = v[1];

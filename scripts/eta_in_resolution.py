@@ -17,18 +17,14 @@ already in the file are skipped.
 import json, os, subprocess, sys, time
 from concurrent.futures import ThreadPoolExecutor
 
+import rc_record
+
 ca = float(sys.argv[1]) if len(sys.argv) > 1 else 0.01
 radii = [4.5, 6.0, 9.0]
 exe = os.environ.get("RHEOCAP", "build/rheocap")
 path = f"data/eta_in/resolution_ca{ca:g}.csv"
-commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True,
-                        text=True).stdout.strip()
-rows = {}
-if os.path.exists(path):
-    for line in open(path):
-        if line[0].isdigit():
-            v = line.strip().split(",")
-            rows[float(v[0])] = v
+commit = rc_record.commit()
+rows = rc_record.rows_by_first_column(path)
 
 
 def run(r):

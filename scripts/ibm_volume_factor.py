@@ -14,15 +14,12 @@ the single-cell tables it corrects.  Resumes: radii in the file are kept.
 """
 import json, os, subprocess, time
 
+import rc_record
+
 exe = os.environ.get("RHEOCAP", "build/rheocap")
 path = "data/eta_in/ibm_volume_factor.csv"
-commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True,
-                        text=True).stdout.strip()
-rows = {}
-if os.path.exists(path):
-    for line in open(path):
-        if line[0].isdigit():
-            rows[float(line.split(",")[0])] = line.strip()
+commit = rc_record.commit()
+rows = {r: ",".join(v) for r, v in rc_record.rows_by_first_column(path).items()}
 for r in [4.5, 6.0, 9.0]:
     if r in rows:
         continue
