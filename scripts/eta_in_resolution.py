@@ -50,20 +50,9 @@ def run(r):
     print(",".join(rows[r]), flush=True)
 
 
-def factors():
-    """phi_eff/phi_bare per radius (scripts/ibm_volume_factor.py)."""
-    out, path = {}, "data/eta_in/ibm_volume_factor.csv"
-    if os.path.exists(path):
-        for line in open(path):
-            if line[0].isdigit():
-                v = line.split(",")
-                out[float(v[0])] = float(v[8])
-    return out
-
-
 def write():
     ref = rows.get(max(radii))
-    fac = factors()
+    fac = rc_record.volume_factors()
     ref_eff = float(ref[4]) / fac[max(radii)] if ref and max(radii) in fac else None
     tmp = path + ".tmp"
     with open(tmp, "w") as f:

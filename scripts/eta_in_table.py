@@ -28,6 +28,8 @@ averages) under data/eta_in/summaries/ORIENT/.
                    the predict default tables are the r = 6 ones
 """
 import json, os, shutil, subprocess, sys, time
+
+import rc_record
 from concurrent.futures import ThreadPoolExecutor
 
 orient = sys.argv[1] if len(sys.argv) > 1 else "perpendicular"
@@ -46,8 +48,7 @@ points = [(ca, chi) for chi in chis for ca in cas]
 table = f"data/eta_in/rbc_{orient}_{tag}_runs.csv"
 predict_table = f"data/eta_in/rbc_{orient}_{tag}.csv"
 work = f"out/eta_in_{orient}"
-commit = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True,
-                        text=True).stdout.strip()
+commit = rc_record.commit()
 done = set()
 if os.path.exists(table):
     for line in open(table):
@@ -98,23 +99,13 @@ def run(point):
 STUCK = 0.05
 
 
-def volume_factor():
-    """phi_eff/phi_bare at r = 6 (scripts/ibm_volume_factor.py), or None."""
-    path = "data/eta_in/ibm_volume_factor.csv"
-    if os.path.exists(path):
-        for line in open(path):
-            if line[0].isdigit() and float(line.split(",")[0]) == radius:
-                return float(line.split(",")[8])
-    return None
-
-
 def write_predict_table():
     """The table for `rheocap predict`, sorted, from the record.
 
     Like the paper, the table is per EFFECTIVE volume fraction: the bare
     eta_in of the record divided by phi_eff/phi_bare of the quasi-rigid
     sphere at the same resolution (data/eta_in/ibm_volume_factor.csv)."""
-    fac = volume_factor()
+    fac = rc_record.volume_factors().get(radius)
     eff = lambda text: f"{float(text) / fac:.6f}" if fac else text
     head, rows = [], []
     for line in open(table):

@@ -17,7 +17,7 @@ import json, os, subprocess, time
 import rc_record
 
 exe = os.environ.get("RHEOCAP", "build/rheocap")
-path = "data/eta_in/ibm_volume_factor.csv"
+path = rc_record.VOLUME_FACTORS
 commit = rc_record.commit()
 rows = {r: ",".join(v) for r, v in rc_record.rows_by_first_column(path).items()}
 for r in [4.5, 6.0, 9.0]:

@@ -1,5 +1,6 @@
-"""Shared pieces of the data-producing scripts: the commit a record cites
-and the rows already in a resumable CSV record."""
+"""Shared pieces of the data-producing scripts: the commit a record cites,
+the rows already in a resumable CSV record, and the immersed-boundary
+volume factors (scripts/ibm_volume_factor.py)."""
 import os
 import subprocess
 
@@ -20,3 +21,11 @@ def rows_by_first_column(path):
                 v = line.strip().split(",")
                 rows[float(v[0])] = v
     return rows
+
+
+VOLUME_FACTORS = "data/eta_in/ibm_volume_factor.csv"
+
+
+def volume_factors():
+    """{r: phi_eff/phi_bare} from data/eta_in/ibm_volume_factor.csv ({} if absent)."""
+    return {r: float(v[8]) for r, v in rows_by_first_column(VOLUME_FACTORS).items()}
