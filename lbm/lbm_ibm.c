@@ -172,25 +172,43 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
   return first < n ? stencil_at(lb, p->s, x + 3 * first, first, &tmp) : RC_OK;
 }
 
-long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p) { return p->first_bad;
+long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p) { return p->first_bad; }
+
+/* The stencils touch a good part of the lattice: whole-field passes (one
+ * memset, one velocity-field sweep) beat point-by-point work. */
+static int covers_lattice(const lbm_ibm_plan_t *p, const lbm_t *lb) {
+  const double width = (double)p->s;
+  return (double)p->n * width * width * width > 0.25 * (double)lb->n;
 }
 
-static inline void spread_point(lbm_t *lb, const stencil_t *st, const double *fm) {
-  double *restrict F0 = lb->force[0], *restrict F1 = lb->force[1], *restrict F2 = lb->force[2];
-  const double F[3] = {fm[0], fm[1], fm[2]};
+/* F(node k) += w f; the field pointers are loaded once per spread (a
+ * store through them could otherwise alias lb). */
+typedef struct {
+  double *restrict x, *restrict y, *restrict z;
+} field_t;
+
+static inline void scatter_node(field_t F, long k, double w, const double f[3]) {
+  F.x[k] += w * f[0];
+  F.y[k] += w * f[1];
+  F.z[k] += w * f[2];
+}
+
+static inline void spread_point(const lbm_t *lb, field_t F, const stencil_t *st, const double *f) {
   for (int c = 0; c < st->width; c++)
     for (int b = 0; b < st->width; b++) {
       const double wyz = st->wy[b] * st->wz[c];
       if (wyz == 0) continue;
       const long row = lbm_idx(lb, 0, st->iy[b], st->iz[c]);
-      for (int a = 0; a < st->width; a++) {
-        const double w = st->wx[a] * wyz;
-        const long k = row + st->ix[a];
-        F0[k] += w * F[0];
-        F1[k] += w * F[1];
-        F2[k] += w * F[2];
-      }
+      for (int a = 0; a < st->width; a++) scatter_node(F, row + st->ix[a], st->wx[a] * wyz, f);
     }
+}
+
+static inline void spread_point2(field_t F, const stencil2_t *st, const double *f) {
+  for (int q = 0; q < 4; q++) {
+    const double wyz = st->wyz[q];
+    if (wyz == 0) continue;
+    for (int a = 0; a < 2; a++) scatter_node(F, st->row[q] + st->ix[a], st->wx[a] * wyz, f);
+  }
 }
 
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f) {
@@ -198,34 +216,18 @@ rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
   /* serial: a slab-parallel scatter (even z slabs, then odd) measured
    * slower here (bench coupled: 9.9 against 8.4 ms per step) */
-  if (p->s != LBM_STENCIL_2) {
-    for (long m = 0; m < p->n; m++) spread_point(lb, &p->st[m], f + 3 * m);
-    return RC_OK;
-  }
-  double *restrict F0 = lb->force[0], *restrict F1 = lb->force[1], *restrict F2 = lb->force[2];
-  for (long m = 0; m < p->n; m++) {
-    const stencil2_t *st = &p->s2[m];
-    const double F[3] = {f[3 * m], f[3 * m + 1], f[3 * m + 2]};
-    for (int q = 0; q < 4; q++) {
-      const double wyz = st->wyz[q];
-      if (wyz == 0) continue;
-      for (int a = 0; a < 2; a++) {
-        const double w = st->wx[a] * wyz;
-        const long k = st->row[q] + st->ix[a];
-        F0[k] += w * F[0];
-        F1[k] += w * F[1];
-        F2[k] += w * F[2];
-      }
-    }
-  }
+  const field_t F = {lb->force[0], lb->force[1], lb->force[2]};
+  if (p->s == LBM_STENCIL_2)
+    for (long m = 0; m < p->n; m++) spread_point2(F, &p->s2[m], f + 3 * m);
+  else
+    for (long m = 0; m < p->n; m++) spread_point(lb, F, &p->st[m], f + 3 * m);
   return RC_OK;
 }
 
 rc_status lbm_ibm_clear_plan(lbm_t *lb, const lbm_ibm_plan_t *p) {
   if (!lb->force[0])
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
-  const double width = (double)p->s;
-  if ((double)p->n * width * width * width > 0.25 * (double)lb->n) return lbm_ibm_clear(lb);
+  if (covers_lattice(p, lb)) return lbm_ibm_clear(lb);
   double *restrict F0 = lb->force[0], *restrict F1 = lb->force[1], *restrict F2 = lb->force[2];
   if (p->s == LBM_STENCIL_2) {
     for (long m = 0; m < p->n; m++)
@@ -324,8 +326,7 @@ rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u
   }
   /* Many points: one pass computing the whole velocity field beats
    * gathering 19 populations for the stencil nodes. */
-  const double width = (double)p->s;
-  if ((double)p->n * width * width * width > 0.25 * (double)lb->n) {
+  if (covers_lattice(p, lb)) {
     lbm_velocity_field(lb, lb->vel[0], lb->vel[1], lb->vel[2]);
     interpolate_points(lb, p, 1, u);
     return RC_OK;
