@@ -5,6 +5,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "commands.h"
+#include "rc_provenance.h"
 #include "rc_status.h"
 #include "rc_version.h"
 
@@ -52,7 +53,17 @@ int main(int argc, char **argv) {
   }
   const char *cmd = argv[1];
   if (!strcmp(cmd, "--version") || !strcmp(cmd, "version")) {
-    printf("rheocap %s (commit %s)\n", RHEOCAP_VERSION, RHEOCAP_GIT_COMMIT);
+    /* The exact build identity, one "key: value" a line; --json: as JSON. */
+    if (argc >= 3 && !strcmp(argv[2], "--json")) {
+      cJSON *b = rc_build_json();
+      char *text = b ? cJSON_Print(b) : NULL;
+      cJSON_Delete(b);
+      if (!text) return 1;
+      printf("%s\n", text);
+      cJSON_free(text);
+    } else {
+      rc_build_print(stdout);
+    }
     return 0;
   }
   if (!strcmp(cmd, "help") || !strcmp(cmd, "--help") || !strcmp(cmd, "-h")) {
