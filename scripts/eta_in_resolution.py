@@ -12,6 +12,11 @@ difference to the finest radius; provenance in '#' lines.  Resumes: radii
 already in the file are skipped.
 
   scripts/eta_in_resolution.py [CA]        # default CA = 0.01
+  scripts/eta_in_resolution.py [CA] --commit SHA | --allow-dirty   (scripts/rc_record.py)
+The runs use a frozen copy of build/rheocap (RHEOCAP_BUILD=D for another
+build folder); a dirty one is refused (exit 2) unless --allow-dirty, which
+keeps its diff as data/eta_in/diffs/SHA12.diff.  A row's commit is read from
+its summary.json, its summary column names the kept summary.
   RC_WORKERS=N  processes at once (default 1: the seconds are timings)
 """
 import json, os, subprocess, sys, time
@@ -19,11 +24,10 @@ from concurrent.futures import ThreadPoolExecutor
 
 import rc_record
 
+exe, ident = rc_record.data_binary()  # frozen for the whole sweep; exit 2 if refused
 ca = float(sys.argv[1]) if len(sys.argv) > 1 else 0.01
 radii = [4.5, 6.0, 9.0]
-exe = os.environ.get("RHEOCAP", "build/rheocap")
 path = f"data/eta_in/resolution_ca{ca:g}.csv"
-commit = rc_record.commit()
 rows = rc_record.rows_by_first_column(path)
 
 
@@ -39,13 +43,16 @@ def run(r):
                     "--set", f"membrane.capillary_number={ca:g}"],
                    check=True, stdout=subprocess.DEVNULL, env=dict(os.environ, OMP_NUM_THREADS="1"))
     s = json.load(open(f"{out}/summary.json"))
+    rc_record.check_point(s, ident)  # the frozen binary made it
+    rc_record.keep_diff(ident, path)
+    keep = f"summaries/resolution/ca{ca:g}_r{r:g}.json"
     os.makedirs("data/eta_in/summaries/resolution", exist_ok=True)
-    with open(f"data/eta_in/summaries/resolution/ca{ca:g}_r{r:g}.json", "w") as f:
+    with open(f"data/eta_in/{keep}", "w") as f:
         json.dump(s, f, indent=1)
     rows[r] = [f"{r:g}", str(n), f"{rate:.6g}", str(s["steps"]), f"{s['eta_in_wall']:.6f}",
                f"{s['eta_rel_err'] / s['volume_fraction']:.6f}", f"{s['eta_in_stresslet']:.6f}",
                f"{s['taylor_D']:.6f}", f"{s['wall_seconds']:.0f}", f"{time.time() - t0:.0f}",
-               commit]
+               rc_record.cite(s), keep]
     write()
     print(",".join(rows[r]), flush=True)
 
@@ -60,13 +67,14 @@ def write():
                 "#   rate = 4.6e-4 (6/r)^2 (particle Re 0.1), tau = 1, strain 40 after 10, 2-point stencil, 1 thread\n"
                 "# scene data/scenes/rbc_single.ini --set capsule.radius=R --set box.n?=8R --set walls.shear_rate=RATE\n"
                 "# produced by scripts/eta_in_resolution.py; rel_diff = eta_in / eta_in(r = 9) - 1\n"
+                "# commit: of the binary that made the row (from its summary.json); summary: the kept summary.json\n"
                 "# seconds: the run's own wall time (summary.json wall_seconds); process_seconds: with start-up and output\n"
                 "# factor: phi_eff/phi_bare of the quasi-rigid sphere at the same r (data/eta_in/ibm_volume_factor.csv);\n"
                 "#   eta_in_eff = eta_in / factor (per effective volume fraction, the paper's); rel_diff_eff likewise\n"
-                "r,n,shear_rate,steps,eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,process_seconds,commit,rel_diff,"
+                "r,n,shear_rate,steps,eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,process_seconds,commit,summary,rel_diff,"
                 "factor,eta_in_eff,rel_diff_eff\n")
         for r in sorted(rows):
-            v = rows[r][:11]
+            v = rows[r][:12]
             rel = float(v[4]) / float(ref[4]) - 1 if ref else float("nan")
             e = float(v[4]) / fac[r] if r in fac else float("nan")
             rel_e = e / ref_eff - 1 if ref_eff else float("nan")

@@ -14,6 +14,14 @@ session stopped.
   scripts/eta_in_table.py inplane         # axis y: major plane in the shear plane
   scripts/eta_in_table.py confined        # axis z between walls at H = 2r/chi (table ca,chi,eta_in)
   scripts/eta_in_table.py ORIENT --table-only   # rewrite the predict table from the record
+  scripts/eta_in_table.py ORIENT --commit SHA   # run a clean build of SHA (out/frozen/src-SHA)
+  scripts/eta_in_table.py ORIENT --allow-dirty  # accept a dirty build/rheocap, its diff kept
+The sweep runs a frozen copy of build/rheocap (out/frozen/rheocap-COMMIT/;
+scripts/rc_record.py freeze_binary): a binary built from a tree with
+uncommitted changes is refused (exit 2) unless --allow-dirty, which keeps its
+diff as data/eta_in/diffs/SHA12.diff.  Each row's commit column is read from
+the point's summary.json (rc_record.cite), its summary column names the
+kept summary.
 The confined predict table holds only chi blocks whose Ca sweep is complete;
 its chi = 0.25 block is the perpendicular record (the same scene: 48^3 box).
 Walls closer than 2r (chi > 1) press the cell against them: the node-wall
@@ -23,6 +31,7 @@ chi = 2.0 (nz = 6) is run too and the table brackets 1.8.
 Every new point also leaves its summary.json (the resolved scene, all
 averages) under data/eta_in/summaries/ORIENT/.
   RC_WORKERS=N     processes at once (default: the number of cores)
+  RHEOCAP_BUILD=D  the build folder whose rheocap is frozen (default build)
   RC_RADIUS=R      cell radius (default 6): box 8R x 8R (x H), shear rate
                    4.6e-4 (6/R)^2 (particle Re 0.1), files rbc_ORIENT_rR*.csv;
                    the predict default tables are the r = 6 ones
@@ -42,13 +51,13 @@ scale = [] if radius == 6 else ["--set", f"capsule.radius={radius:g}", "--set", 
                                 "--set", f"box.ny={nbox}", "--set", f"walls.shear_rate={rate:.6g}"]
 # confined: walls at H = nz (halfway bounce-back), nz = round(2 r / chi)
 chis = [0.5, 0.9, 1.2, 1.5, 1.8, 2.0] if orient == "confined" else [None]
-exe = os.environ.get("RHEOCAP", "build/rheocap")
 cas = [1e-3, 2.5e-3, 5e-3, 1e-2, 2.5e-2, 5e-2, 1e-1, 3e-1]
 points = [(ca, chi) for chi in chis for ca in cas]
 table = f"data/eta_in/rbc_{orient}_{tag}_runs.csv"
 predict_table = f"data/eta_in/rbc_{orient}_{tag}.csv"
 work = f"out/eta_in_{orient}"
-commit = rc_record.commit()
+# The binary of the whole sweep, frozen before anything is written; exit 2 if refused.
+exe, ident = (None, None) if "--table-only" in sys.argv else rc_record.data_binary()
 done = set()
 if os.path.exists(table):
     for line in open(table):
@@ -65,11 +74,12 @@ else:
                 "#   kappa_b = 2.47e-3 r^2 kappa_s (tab_param; 0.0889 kappa_s at r = 6), kappa_alpha = kappa_A = kappa_V = 1,\n"
                 "#   node-wall repulsion kappa_wall = 1e-3 (acts only within 1 l.u. of a wall)\n"
                 "# eta_in = (eta_rel - 1)/phi_bare from the wall stress; eta_in_err from 10-block averaging\n"
-                "# produced by scripts/eta_in_table.py; one row per point with its commit and wall seconds\n"
+                "# produced by scripts/eta_in_table.py; one row per point with its wall seconds, the commit of the binary\n"
+                "#   that made it (from its summary.json; +diff.SHA: with the kept diff diffs/SHA.diff) and its kept summary\n"
                 + ("# confined: walls at H = nz = round(2 r / chi_target); chi = 2 r / nz is the one simulated\n"
                    if orient == "confined" else "")
                 + ("ca,chi,chi_target," if orient == "confined" else "ca,")
-                + "eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,commit\n")
+                + "eta_in,eta_in_err,eta_in_stresslet,taylor_D,seconds,commit,summary\n")
 
 def run(point):
     ca, chi = point
@@ -85,11 +95,14 @@ def run(point):
                    + extra, check=True, stdout=subprocess.DEVNULL,
                    env=dict(os.environ, OMP_NUM_THREADS="1"))
     s = json.load(open(f"{out}/summary.json"))
-    keep = f"data/eta_in/summaries/{orient}"
-    os.makedirs(keep, exist_ok=True)
-    shutil.copyfile(f"{out}/summary.json", f"{keep}/{os.path.basename(out)}.json")
+    rc_record.check_point(s, ident)  # the frozen binary made it
+    rc_record.keep_diff(ident, table)
+    keep = f"summaries/{orient}/{os.path.basename(out)}.json"
+    os.makedirs(f"data/eta_in/summaries/{orient}", exist_ok=True)
+    shutil.copyfile(f"{out}/summary.json", f"data/eta_in/{keep}")
     row = (lead + f"{s['eta_in_wall']:.6f},{s['eta_rel_err'] / s['volume_fraction']:.6f},"
-           f"{s['eta_in_stresslet']:.6f},{s['taylor_D']:.6f},{time.time() - t0:.0f},{commit}\n")
+           f"{s['eta_in_stresslet']:.6f},{s['taylor_D']:.6f},{time.time() - t0:.0f},"
+           f"{rc_record.cite(s)},{keep}\n")
     with open(table, "a") as f:
         f.write(row)
     write_predict_table()

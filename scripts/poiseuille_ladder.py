@@ -6,11 +6,18 @@ TRT (magic 3/16), tau = 1, each to steady state (the slowest mode decayed
 by 1e-12), and writes
   docs/data/poiseuille_ladder.csv   nz, collision, L2 error, steps, seconds, MLUPS
   docs/plots/poiseuille_ladder.png  L2 error against wall seconds (gnuplot)
-Usage: scripts/poiseuille_ladder.py [path/to/rheocap]   (from the repo root)
+Usage: scripts/poiseuille_ladder.py [--commit SHA | --allow-dirty]   (from the repo root)
+The runs use a frozen copy of build/rheocap (RHEOCAP_BUILD=D or RHEOCAP=EXE
+for another; scripts/rc_record.py: a dirty one is refused, exit 2, unless
+--allow-dirty keeps its diff as docs/data/diffs/SHA12.diff); the commit in
+the header is the one every run's summary.json names.
 """
 import json, math, os, subprocess, sys, tempfile
 
-exe = sys.argv[1] if len(sys.argv) > 1 else "build/rheocap"
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rc_record
+
+exe, ident = rc_record.data_binary()  # frozen for the whole run; exit 2 if refused
 tau, umax = 1.0, 0.01
 nu = (tau - 0.5) / 3
 rows = []
@@ -28,14 +35,15 @@ with tempfile.TemporaryDirectory() as tmp:
                 cmd += ["--set", "fluid.magic=0.1875"]
             subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
             s = json.load(open(os.path.join(out, "summary.json")))
+            rc_record.check_point(s, ident)  # the frozen binary made it
             rows.append((nz, coll, s["poiseuille_l2_error"], s["steps"],
                          s["wall_seconds"], s["mlups"], s["threads"]))
             print(f"{coll} nz={nz:4d} L2={rows[-1][2]:.3e} "
                   f"steps={steps} {rows[-1][4]:.2f} s {rows[-1][5]:.1f} MLUPS",
                   flush=True)
-commit = subprocess.run(["git", "describe", "--always", "--dirty"],
-                        capture_output=True, text=True).stdout.strip()
+commit = rc_record.cite({"build": ident})
 os.makedirs("docs/data", exist_ok=True)
+rc_record.keep_diff(ident, "docs/data/poiseuille_ladder.csv")
 with open("docs/data/poiseuille_ladder.csv", "w") as f:
     f.write(f"# scripts/poiseuille_ladder.py, commit {commit}, tau = {tau}, "
             f"u_max = {umax}, box 16 x 1 x nz, steady state to 1e-12\n")
