@@ -15,7 +15,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lbm_glue.h"
 #include "lbm_ibm.h"
+#include "lbm_placement.h"
 #include "mem.h"
 #include "mem_pairs.h"
 #include "mem_scene.h"
@@ -33,21 +35,6 @@ enum { PER_CELL_COLUMNS_MAX = 8 };
 enum { SCALAR_COLUMNS = 5 };
 
 static const rc_key_spec specs[] = {
-    {"cells", "count", RC_KEY_INT, NULL, 1, 1e6, 0, NULL, "",
-     "number of cells (alternative to volume_fraction; default 1)"},
-    {"cells", "volume_fraction", RC_KEY_REAL, NULL, 0, 0.74, RC_KEY_MIN_OPEN, NULL, "",
-     "bare volume fraction N V_cell / (nx ny nz): sets count"},
-    {"cells", "placement", RC_KEY_CHOICE, "lattice", 0, 0, 0, "lattice|center", "",
-     "center: one cell at center_x/y/z; lattice: a regular grid without overlap"},
-    {"cells", "center_x", RC_KEY_REAL, NULL, -1e6, 1e6, 0, NULL, "l.u.",
-     "centre of a single cell (default: box centre)"},
-    {"cells", "center_y", RC_KEY_REAL, NULL, -1e6, 1e6, 0, NULL, "l.u.", "see center_x"},
-    {"cells", "center_z", RC_KEY_REAL, NULL, -1e6, 1e6, 0, NULL, "l.u.", "see center_x"},
-    {"cells", "axis", RC_KEY_CHOICE, "z", 0, 0, 0, "x|y|z", "",
-     "direction of the shape's symmetry axis: x or z puts an RBC's major plane "
-     "perpendicular to the shear plane (x-z), y puts it in the shear plane"},
-    {"cells", "tilt", RC_KEY_REAL, "0", -360, 360, 0, NULL, "degrees",
-     "rotation about y (in the shear plane) after aligning the axis"},
     {"cells", "kappa_int", RC_KEY_REAL, "0.001", 0, 1e3, 0, NULL, "l.u.",
      "node-node repulsion between cells (eq_mem_force_int); 0: none"},
     {"cells", "kappa_wall", RC_KEY_REAL, "0.001", 0, 1e3, 0, NULL, "l.u.",
@@ -65,9 +52,11 @@ static const rc_key_spec specs[] = {
      "immersed-boundary stencil: 2 (the paper's), 3 or 4 points per direction"},
 };
 
-const rc_key_spec *lbm_cells_specs(int *n) {
-  *n = (int)(sizeof specs / sizeof specs[0]);
-  return specs;
+rc_status lbm_cells_add_specs(rc_scene_t *s) {
+  int n;
+  const rc_key_spec *k = lbm_placement_specs(&n);
+  RC_TRY(rc_scene_add_specs(s, k, n));
+  return rc_scene_add_specs(s, specs, (int)(sizeof specs / sizeof specs[0]));
 }
 
 struct lbm_cells_s {
@@ -100,7 +89,9 @@ struct lbm_cells_s {
   double radius, cell_volume, box_volume, phi, ca;
   int ncol, ncell_cols;
   double timing[LBM_CELLS_NPHASES]; /* wall seconds per phase, summed */
+  lbm_placement_t placed;            /* how the cells were placed, the packer's report */
   char (*colnames)[32];
+  lbm_glue_t *glue; /* not owned: glued wall layers (lbm_glue.c), or NULL */
 };
 
 static rc_status alloc_arrays(lbm_cells_t *c) {
@@ -153,84 +144,33 @@ void lbm_cells_free(lbm_cells_t *c) {
   free(c);
 }
 
-/* Rotation taking the shape's symmetry axis (z) to `axis`, then a tilt
- * about y; row-major. */
-static void orientation(const char *axis, double tilt_deg, double R[9]) {
-  double A[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  if (!strcmp(axis, "x")) { /* about y by +90 deg: z -> x */
-    const double B[9] = {0, 0, 1, 0, 1, 0, -1, 0, 0};
-    memcpy(A, B, sizeof A);
-  } else if (!strcmp(axis, "y")) { /* about x by -90 deg: z -> y */
-    const double B[9] = {1, 0, 0, 0, 0, 1, 0, -1, 0};
-    memcpy(A, B, sizeof A);
-  }
-  const double t = tilt_deg * M_PI / 180, ct = cos(t), st = sin(t);
-  const double T[9] = {ct, 0, st, 0, 1, 0, -st, 0, ct};
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 3; j++) {
-      R[3 * i + j] = 0;
-      for (int k = 0; k < 3; k++) R[3 * i + j] += T[3 * i + k] * A[3 * k + j];
-    }
-}
-
-/* Cell centres: one cell at the given centre, or a regular grid. */
-static rc_status place(lbm_cells_t *c, const rc_scene_t *s, const lbm_params_t *lp,
-                       const double half[3], double *centres) {
-  const char *placement;
-  RC_TRY(rc_scene_get_string(s, "cells", "placement", &placement));
-  /* the node-wall repulsion's range: a cell placed closer would start
-   * with a kick (the stencil itself may reach the wall: its weights
-   * beyond it are dropped) */
-  const double wallgap = 1.0;
-  const double zlo = lp->walls ? -0.5 + wallgap : -0.5,
-               zhi = lp->walls ? lp->nz - 0.5 - wallgap : lp->nz - 0.5;
-  const double L[3] = {lp->nx, lp->ny, zhi - zlo};
-  if (!strcmp(placement, "center")) {
-    if (c->ncell != 1)
-      return rc_scene_key_error(s, "cells", "placement",
-                                "center places one cell, the scene asks for %d; use lattice",
-                                c->ncell);
-    const char *keys[3] = {"center_x", "center_y", "center_z"};
-    const double def[3] = {0.5 * (lp->nx - 1), 0.5 * (lp->ny - 1), 0.5 * (lp->nz - 1)};
-    for (int a = 0; a < 3; a++) {
-      centres[a] = def[a];
-      if (rc_scene_has(s, "cells", keys[a])) RC_TRY(rc_scene_get_real(s, "cells", keys[a], &centres[a]));
-    }
-    if (lp->walls && (centres[2] - half[2] < zlo || centres[2] + half[2] > zhi))
-      return rc_scene_key_error(s, "cells", "center_z",
-                                "the cell (half height %.3g) would come within %.3g l.u. of a "
-                                "wall; allowed: %.3g .. %.3g",
-                                half[2], wallgap, zlo + half[2], zhi - half[2]);
-    for (int a = 0; a < 2; a++)
-      if (2 * half[a] + 1 > L[a])
-        return rc_error(RC_EINPUT, "%s: the cell (extent %.3g) does not fit the box along %c (%g)",
-                        rc_scene_source(s), 2 * half[a], "xy"[a], L[a]);
-    return RC_OK;
-  }
-  /* Lattice: slots at least the cell's extent plus the repulsion cutoff. */
-  int nc[3];
-  for (int a = 0; a < 3; a++) nc[a] = (int)floor(L[a] / (2 * half[a] + 1.0));
-  const long slots = (long)nc[0] * nc[1] * nc[2];
-  if (slots < c->ncell)
-    return rc_error(RC_EINPUT,
-                    "%s: [cells] asks for %d cells but a lattice of %dx%dx%d slots fits the box "
-                    "(cell extent %.3g x %.3g x %.3g); allowed: count <= %ld, or a larger box",
-                    rc_scene_source(s), c->ncell, nc[0], nc[1], nc[2], 2 * half[0], 2 * half[1],
-                    2 * half[2], slots);
-  /* spread the cells over the slots: every (slots/ncell)-th slot */
-  for (int k = 0; k < c->ncell; k++) {
-    const long slot = (long)((double)k * slots / c->ncell);
-    const int i = (int)(slot % nc[0]), j = (int)((slot / nc[0]) % nc[1]),
-              l = (int)(slot / ((long)nc[0] * nc[1]));
-    centres[3 * k] = (i + 0.5) * L[0] / nc[0] - 0.5;
-    centres[3 * k + 1] = (j + 0.5) * L[1] / nc[1] - 0.5;
-    centres[3 * k + 2] = zlo + (l + 0.5) * L[2] / nc[2];
-  }
-  return RC_OK;
-}
-
 static void add_column(lbm_cells_t *c, const char *name) {
   snprintf(c->colnames[c->ncol++], 32, "%s", name);
+}
+
+rc_status lbm_cells_moduli(const rc_scene_t *s, double shear_rate, double eta0, mem_moduli_t *k,
+                           double *radius, double *ca, int *stencil) {
+  RC_TRY(mem_scene_moduli(s, k));
+  long v = 2;
+  if (rc_scene_has_section(s, "ibm")) RC_TRY(rc_scene_get_int(s, "ibm", "stencil", &v));
+  *stencil = (int)v;
+  *radius = 9;
+  if (rc_scene_has(s, "capsule", "radius")) RC_TRY(rc_scene_get_real(s, "capsule", "radius", radius));
+  RC_TRY(rc_scene_exclusive(s, "membrane", "kappa_s", "capillary_number"));
+  if (rc_scene_has(s, "membrane", "capillary_number")) {
+    RC_TRY(rc_scene_get_real(s, "membrane", "capillary_number", ca));
+    if (shear_rate == 0)
+      return rc_scene_key_error(s, "membrane", "capillary_number",
+                                "needs a sheared scene ([walls] with a shear rate); give kappa_s");
+    k->kappa_s = eta0 * fabs(shear_rate) * *radius / *ca;
+    /* the paper keeps kappa_b / (kappa_s r^2) fixed (tab_param), so a
+     * resolution change keeps the same cell */
+    if (!rc_scene_is_given(s, "membrane", "kappa_b"))
+      k->kappa_b = LBM_CELLS_KB_RATIO * *radius * *radius * k->kappa_s;
+  } else {
+    *ca = k->kappa_s > 0 ? eta0 * fabs(shear_rate) * *radius / k->kappa_s : INFINITY;
+  }
+  return RC_OK;
 }
 
 rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
@@ -240,35 +180,11 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   lbm_cells_t *c = calloc(1, sizeof *c);
   if (!c) return rc_error(RC_ENOMEM, "out of memory");
   rc_status st = mem_scene_mesh(s, 0, &c->mesh);
-  if (st == RC_OK) st = mem_scene_moduli(s, &c->k);
-  long v;
-  if (st == RC_OK) st = rc_scene_get_int(s, "ibm", "stencil", &v);
-  if (!rc_scene_has_section(s, "ibm")) {
-    st = RC_OK;
-    v = 2;
-  }
-  c->stencil = v == 3 ? LBM_STENCIL_3 : (v == 4 ? LBM_STENCIL_4 : LBM_STENCIL_2);
+  int stencil = 2;
+  if (st == RC_OK) st = lbm_cells_moduli(s, shear_rate, eta0, &c->k, &c->radius, &c->ca, &stencil);
+  c->stencil = stencil == 3 ? LBM_STENCIL_3 : (stencil == 4 ? LBM_STENCIL_4 : LBM_STENCIL_2);
   if (st == RC_OK) st = rc_scene_get_int(s, "cells", "check_every", &c->check_every);
   if (st == RC_OK) st = rc_scene_get_int(s, "cells", "force_every", &c->force_every);
-  c->radius = 9;
-  if (st == RC_OK && rc_scene_has(s, "capsule", "radius"))
-    st = rc_scene_get_real(s, "capsule", "radius", &c->radius);
-  if (st == RC_OK) st = rc_scene_exclusive(s, "membrane", "kappa_s", "capillary_number");
-  if (st == RC_OK && rc_scene_has(s, "membrane", "capillary_number")) {
-    st = rc_scene_get_real(s, "membrane", "capillary_number", &c->ca);
-    if (st == RC_OK && shear_rate == 0)
-      st = rc_scene_key_error(s, "membrane", "capillary_number",
-                              "needs a sheared scene ([walls] with a shear rate); give kappa_s");
-    if (st == RC_OK) {
-      c->k.kappa_s = eta0 * fabs(shear_rate) * c->radius / c->ca;
-      /* the paper keeps kappa_b / (kappa_s r^2) fixed (tab_param), so a
-       * resolution change keeps the same cell */
-      if (!rc_scene_is_given(s, "membrane", "kappa_b"))
-        c->k.kappa_b = LBM_CELLS_KB_RATIO * c->radius * c->radius * c->k.kappa_s;
-    }
-  } else if (st == RC_OK) {
-    c->ca = c->k.kappa_s > 0 ? eta0 * fabs(shear_rate) * c->radius / c->k.kappa_s : INFINITY;
-  }
   if (st != RC_OK) {
     lbm_cells_free(c);
     return st;
@@ -277,20 +193,10 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   c->nface = mem_mesh_nfaces(c->mesh);
   c->cell_volume = mem_mesh_volume0(c->mesh);
   c->box_volume = (double)lp->nx * lp->ny * lp->nz;
-  c->ncell = 1;
-  st = rc_scene_exclusive(s, "cells", "count", "volume_fraction");
-  if (st == RC_OK && rc_scene_has(s, "cells", "count")) {
-    st = rc_scene_get_int(s, "cells", "count", &v);
-    c->ncell = (int)v;
-  } else if (st == RC_OK && rc_scene_has(s, "cells", "volume_fraction")) {
-    double phi;
-    st = rc_scene_get_real(s, "cells", "volume_fraction", &phi);
-    c->ncell = (int)lround(phi * c->box_volume / c->cell_volume);
-    if (st == RC_OK && c->ncell < 1)
-      st = rc_scene_key_error(s, "cells", "volume_fraction",
-                              "gives no cell in this box (one cell is phi = %.3g)",
-                              c->cell_volume / c->box_volume);
-  }
+  double *xp = NULL;
+  if (st == RC_OK)
+    st = lbm_placement_run(s, lp, c->mesh, &c->k, c->radius, (int)c->stencil, &xp, &c->placed);
+  c->ncell = c->placed.ncell;
   c->phi = c->ncell * c->cell_volume / c->box_volume;
   c->nnode = c->ncell * c->nper;
   c->use_term[MEM_TERM_SHEAR] = c->k.kappa_s > 0 || c->k.kappa_alpha > 0;
@@ -299,53 +205,29 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   c->use_term[MEM_TERM_VOLUME] = c->k.kappa_v > 0;
   if (st == RC_OK) st = alloc_arrays(c);
   if (st == RC_OK) st = lbm_ibm_plan_create(c->stencil, &c->plan);
-  /* orientation and placement of the reference shape */
-  const char *axis = "z";
-  double tilt = 0, R[9];
-  if (st == RC_OK) st = rc_scene_get_string(s, "cells", "axis", &axis);
-  if (st == RC_OK) st = rc_scene_get_real(s, "cells", "tilt", &tilt);
-  orientation(axis, tilt, R);
-  const double *ref = mem_mesh_reference_positions(c->mesh);
-  double *shape = malloc(sizeof(double) * 3 * (size_t)c->nper);
-  double *centres = malloc(sizeof(double) * 3 * (size_t)c->ncell);
-  double half[3] = {0, 0, 0}, mean[3] = {0, 0, 0};
-  if (st == RC_OK && (!shape || !centres)) st = rc_error(RC_ENOMEM, "out of memory");
   if (st == RC_OK) {
-    for (int i = 0; i < c->nper; i++)
-      for (int a = 0; a < 3; a++) mean[a] += ref[3 * i + a] / c->nper;
-    for (int i = 0; i < c->nper; i++)
-      for (int a = 0; a < 3; a++) {
-        double y = 0;
-        for (int b = 0; b < 3; b++) y += R[3 * a + b] * (ref[3 * i + b] - mean[b]);
-        shape[3 * i + a] = y;
-        half[a] = fmax(half[a], fabs(y));
-      }
+    memcpy(c->x, xp, sizeof(double) * 3 * (size_t)c->nnode);
     /* a node near the y axis through the centre has no well-defined angle
-     * about it (an RBC's pole when its axis is y): mark the node farthest
-     * from that axis */
-    double far = -1;
+     * about it (an RBC's pole when its axis is y): mark the node of cell 0
+     * farthest from that axis */
+    double mean[3] = {0, 0, 0}, far = -1;
+    for (int i = 0; i < c->nper; i++)
+      for (int a = 0; a < 3; a++) mean[a] += xp[3 * i + a] / c->nper;
     for (int i = 0; i < c->nper; i++) {
-      const double d2 = shape[3 * i] * shape[3 * i] + shape[3 * i + 2] * shape[3 * i + 2];
-      if (d2 > far) {
-        far = d2;
+      const double dx = xp[3 * i] - mean[0], dz = xp[3 * i + 2] - mean[2];
+      if (dx * dx + dz * dz > far) {
+        far = dx * dx + dz * dz;
         c->marked = i;
       }
     }
-    st = place(c, s, lp, half, centres);
-  }
-  if (st == RC_OK) {
     const int *tri = mem_mesh_triangles(c->mesh);
     for (int k = 0; k <= c->ncell; k++) c->off[k] = k * c->nper;
     for (int k = 0; k < c->ncell; k++) {
-      for (int i = 0; i < c->nper; i++)
-        for (int a = 0; a < 3; a++)
-          c->x[3 * (c->off[k] + i) + a] = centres[3 * k + a] + shape[3 * i + a];
       for (int j = 0; j < 3 * c->nface; j++) c->tri_all[3 * c->nface * k + j] = tri[j] + c->off[k];
       mem_phase_reset(&c->phase[k]);
     }
   }
-  free(shape);
-  free(centres);
+  free(xp);
   c->box[0] = lp->nx;
   c->box[1] = lp->ny;
   c->box[2] = lp->nz;
@@ -520,6 +402,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     }
     c->nacc++;
   }
+  if (c->glue) RC_TRY(lbm_glue_step(c->glue, t, c->x, c->f, c->steps % c->force_every == 0));
   PHASE(LBM_CELLS_PAIRS);
   /* the field holds only the previous step's stencils: zero just those */
   RC_TRY(c->spread_before ? lbm_ibm_clear_plan(lb, c->plan) : lbm_ibm_clear(lb));
@@ -605,6 +488,21 @@ const char *lbm_cells_phase_name(int phase) {
 }
 
 int lbm_cells_count(const lbm_cells_t *c) { return c->ncell; }
+void lbm_cells_set_glue(lbm_cells_t *c, lbm_glue_t *g) { c->glue = g; }
+const double *lbm_cells_positions(const lbm_cells_t *c) { return c->x; }
+const int *lbm_cells_offsets(const lbm_cells_t *c) { return c->off; }
+
+rc_status lbm_cells_stresslet(const lbm_cells_t *c, const int *skip, double S[9]) {
+  const double norm = c->nacc > 0 ? 1.0 / (double)c->nacc : 0;
+  for (int a = 0; a < 9; a++) {
+    double sum = 0;
+    for (int k = 0; k < c->ncell; k++)
+      if (!skip || !skip[k])
+        for (int m = 0; m < MEM_NMECH; m++) sum += c->acc[k].s[m][a];
+    S[a] = sum * norm;
+  }
+  return RC_OK;
+}
 int lbm_cells_nodes(const lbm_cells_t *c) { return c->nnode; }
 double lbm_cells_volume_fraction(const lbm_cells_t *c) { return c->phi; }
 
@@ -882,6 +780,7 @@ rc_status lbm_cells_state_write(const lbm_cells_t *c, rc_h5_t *h) {
   rc_status st = rc_h5_write_double(h, "/cells/phase", 2, qd, ph, 0);
   free(ph);
   if (st == RC_OK) st = rc_h5_attr_double(h, "/cells", "coupled_steps", (double)c->steps);
+  if (st == RC_OK && c->glue) st = lbm_glue_state_write(c->glue, h);
   return st;
 }
 
@@ -904,5 +803,6 @@ rc_status lbm_cells_state_read(lbm_cells_t *c, rc_h5_t *h) {
   double steps = 0;
   if (st == RC_OK) st = rc_h5_read_attr_double(h, "/cells", "coupled_steps", &steps);
   c->steps = (long)steps;
+  if (st == RC_OK && c->glue) st = lbm_glue_state_read(c->glue, h);
   return st;
 }

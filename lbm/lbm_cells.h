@@ -8,6 +8,8 @@
 #include <cjson/cJSON.h>
 
 #include "lbm.h"
+#include "mem_forces.h"
+#include "lbm_glue.h"
 #include "rc_h5.h"
 #include "rc_scene.h"
 #include "rc_series.h"
@@ -29,7 +31,14 @@ enum {
   LBM_CELLS_NPHASES
 };
 
-const rc_key_spec *lbm_cells_specs(int *n);
+/* Registers the keys of [cells] (placement included), [membrane] capillary_number, [ibm]. */
+rc_status lbm_cells_add_specs(rc_scene_t *s);
+
+/* The moduli of [membrane] (capillary_number turned into kappa_s with
+ * the shear rate and eta0), the cell radius, the Ca it gives and the
+ * [ibm] stencil (2 when absent). */
+rc_status lbm_cells_moduli(const rc_scene_t *s, double shear_rate, double eta0, mem_moduli_t *k,
+                           double *radius, double *ca, int *stencil);
 
 /* Builds the cells of [cells] in a lattice of parameters lp; *out = NULL
  * when the scene has no [cells].  `shear_rate` and `eta0` turn a
@@ -51,6 +60,19 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb);
 void lbm_cells_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]);
 const char *lbm_cells_phase_name(int phase);
 int lbm_cells_count(const lbm_cells_t *c);
+/* Glued wall layers: the step adds g's spring forces to the node forces
+ * (on force steps, held with them) and the checkpoint holds its state; g
+ * stays the caller's.  NULL: none. */
+void lbm_cells_set_glue(lbm_cells_t *c, lbm_glue_t *g);
+/* Node positions (3 per node, cells one after the other) and the node
+ * offset of each cell (ncell + 1 entries). */
+const double *lbm_cells_positions(const lbm_cells_t *c);
+const int *lbm_cells_offsets(const lbm_cells_t *c);
+/* Sum over the cells k with !skip[k] (skip may be NULL) and over the
+ * mechanisms of the stresslet -sum f_a (x - x_c)_b, averaged over the
+ * force steps since the last sample (row-major; not divided by a volume).
+ * Call before lbm_cells_sample, which resets the sums. */
+rc_status lbm_cells_stresslet(const lbm_cells_t *c, const int *skip, double S[9]);
 /* [cells] force_every: the forces are recomputed on steps that are multiples of it. */
 long lbm_cells_force_every(const lbm_cells_t *c);
 int lbm_cells_nodes(const lbm_cells_t *c);

@@ -8,8 +8,10 @@
 #include <string.h>
 
 #include "lbm.h"
+#include "lbm_bulk.h"
 #include "lbm_scene.h"
 #include "lbm_cells.h"
+#include "lbm_glue.h"
 #include "lbm_snapshot.h"
 #include "rc_clock.h"
 #include "rc_h5.h"
@@ -147,12 +149,75 @@ static void add_avg(cJSON *o, const char *name, avg_t a) {
   rc_json_number_or_null(o, buf, a.err);
 }
 
+/* Block average of one time-series column from row `first`. */
+static avg_t column_avg(const rc_series_t *ts, const char *name, long first) {
+  avg_t a = {NAN, NAN};
+  const int col = rc_series_col(ts, name);
+  const long n = ts->n - first;
+  double *v = col >= 0 && n > 0 ? malloc(sizeof(double) * (size_t)n) : NULL;
+  if (!v) return a;
+  rc_series_column(ts, col, first, v);
+  a = average(v, n);
+  free(v);
+  return a;
+}
+
+static void glue_summary(const lbm_glue_t *g, const rc_series_t *ts, long first, cJSON *root) {
+  int nb, nt;
+  lbm_glue_counts(g, &nb, &nt);
+  cJSON *arr = cJSON_AddArrayToObject(root, "cells_glued");
+  cJSON_AddItemToArray(arr, cJSON_CreateNumber(nb));
+  cJSON_AddItemToArray(arr, cJSON_CreateNumber(nt));
+  cJSON_AddNumberToObject(root, "glued_layer", lbm_glue_params(g)->layer);
+  cJSON_AddNumberToObject(root, "glue_stiffness", lbm_glue_params(g)->stiffness);
+  cJSON_AddNumberToObject(root, "glue_lag_max", lbm_glue_lag_max(g));
+  add_avg(root, "sigma_xz_glue_top", column_avg(ts, "glue_xz_top", first));
+  add_avg(root, "sigma_xz_glue_bottom", column_avg(ts, "glue_xz_bottom", first));
+  cJSON *u = cJSON_GetObjectItem(root, "units");
+  if (u) {
+    cJSON_AddStringToObject(u, "cells_glued", "cells glued to the bottom and to the top wall");
+    cJSON_AddStringToObject(u, "glue_lag_max",
+                            "largest |C - (C0 + U_w t x)| of a glued cell over the run (l.u.)");
+    cJSON_AddStringToObject(u, "sigma_xz_glue_top",
+                            "the part of sigma_xz_top (and _bottom) the glue forces carry");
+  }
+}
+
+/* eq_Ca with the bulk rate when glued (else the nominal one), and eq_Caeff
+ * = eta_rel Ca with the matching viscosity. */
+static void capillary_summary(cJSON *root, double nominal, int glued, avg_t rel,
+                              const lbm_bulk_result_t *br) {
+  const cJSON *cn = cJSON_GetObjectItem(root, "capillary_number");
+  if (!cJSON_IsNumber(cn) || nominal == 0) return;
+  const double ca0 = cn->valuedouble;
+  double ca = ca0, ca_err = 0, eta = rel.mean, eta_err = rel.err;
+  if (glued) {
+    ca = ca0 * fabs(br->rate / nominal);
+    ca_err = ca0 * fabs(br->rate_err / nominal);
+    eta = br->eta_rel;
+    eta_err = br->eta_rel_err;
+  }
+  rc_json_number_or_null(root, "ca", ca);
+  rc_json_number_or_null(root, "ca_err", ca_err);
+  rc_json_number_or_null(root, "ca_eff", eta * ca);
+  rc_json_number_or_null(root, "ca_eff_err", fabs(eta * ca) * hypot(eta_err / eta, ca_err / ca));
+  cJSON *u = cJSON_GetObjectItem(root, "units");
+  if (u) {
+    cJSON_AddStringToObject(u, "ca",
+                            glued ? "eta0 shear_rate_bulk r / kappa_s (eq_Ca with the bulk rate)"
+                                  : "eta0 shear_rate r / kappa_s (eq_Ca; = capillary_number)");
+    cJSON_AddStringToObject(u, "ca_eff",
+                            glued ? "eta_rel_bulk ca (eq_Caeff)" : "eta_rel ca (eq_Caeff)");
+  }
+}
+
 static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
                                const lbm_run_opts_t *o, const lbm_t *lb,
                                const derived_t *d, const rc_series_t *ts,
                                long first, double seconds, int threads,
                                double mass_drift, double pois_err,
-                               const lbm_cells_t *cells) {
+                               const lbm_cells_t *cells, const lbm_glue_t *glue,
+                               const lbm_bulk_t *bulk) {
   const long n = ts->n - first;
   double *top_s = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
   double *bot_s = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
@@ -201,7 +266,10 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   cJSON *units = cJSON_AddObjectToObject(root, "units");
   cJSON_AddStringToObject(units, "all", "lattice units: dx = dt = rho0 = 1");
   cJSON_AddStringToObject(units, "sigma_xz_wall",
-                          "mean of top and bottom wall tractions from momentum exchange");
+                          glue ? "mean of top and bottom wall tractions: momentum exchange plus "
+                                 "the glue forces on the wall's glued cells (glue_xz_top/bottom "
+                                 "in the time series), over nx ny"
+                               : "mean of top and bottom wall tractions from momentum exchange");
   cJSON_AddStringToObject(units, "eta_rel", "sigma_xz_wall / (eta0 shear_rate)");
   cJSON_AddStringToObject(units, "_err", "standard error from 10-block averaging");
   if (isfinite(pois_err))
@@ -209,6 +277,17 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
                             "relative L2 distance of the final mean profile from the parabola");
   if (st == RC_OK && cells)
     st = lbm_cells_summary(cells, ts, first, d->eta0, d->shear_rate, rel.mean, rel.err, root);
+  if (st == RC_OK && glue) glue_summary(glue, ts, first, root);
+  lbm_bulk_result_t br = {NAN, NAN, NAN, NAN};
+  if (st == RC_OK && bulk) {
+    const cJSON *cr = cJSON_GetObjectItem(root, "cell_radius");
+    lbm_bulk_input_t in = {d->eta0, d->shear_rate, cJSON_IsNumber(cr) ? cr->valuedouble : 0,
+                           {0, 0}, wall.mean, wall.err, (double)lbm_params(lb)->nx *
+                           lbm_params(lb)->ny};
+    if (glue) lbm_glue_counts(glue, &in.glued[0], &in.glued[1]);
+    st = lbm_bulk_summary(bulk, ts, first, &in, root, &br);
+  }
+  if (st == RC_OK && cells && bulk) capillary_summary(root, d->shear_rate, glue != NULL, rel, &br);
   if (st == RC_OK) st = rc_json_write_file(out->summary, root);
   if (st == RC_OK) {
     if (isfinite(pois_err)) printf("Poiseuille profile: relative L2 error %.4e\n", pois_err);
@@ -220,6 +299,14 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
     if (cJSON_IsNumber(es) && cJSON_IsNumber(ee))
       printf("eta_rel_stresslet = %.6f +- %.2g  (1 + particle stress / eta0 shear rate)\n",
              es->valuedouble, ee->valuedouble);
+    if ((cells || glue) && isfinite(br.rate))
+      printf("bulk shear rate = %.6g +- %.2g (nominal %.6g); eta_rel_bulk = %.6f +- %.2g\n",
+             br.rate, br.rate_err, d->shear_rate, br.eta_rel, br.eta_rel_err);
+    const cJSON *sb = cJSON_GetObjectItem(root, "sigma_xz_bulk");
+    const cJSON *sbe = cJSON_GetObjectItem(root, "sigma_xz_bulk_err");
+    if (cJSON_IsNumber(sb) && cJSON_IsNumber(sbe))
+      printf("bulk stress = %.6g +- %.2g (fluid + free cells over the slab; walls + glue %.6g)\n",
+             sb->valuedouble, sbe->valuedouble, wall.mean);
     printf("%ld steps in %.2f s, %.1f MLUPS\n", d->steps_run, seconds,
            (double)d->steps_run * lbm_nodes(lb) / seconds / 1e6);
     const int cx = cells && (out->cells_final || out->cells_all);
@@ -279,6 +366,21 @@ static rc_status write_h5_series(rc_h5_t *h, const rc_series_t *ts, const lbm_t 
   return st;
 }
 
+/* rho = 1 and the linear wall-driven profile u_x = -u + 2u (z + 1/2)/nz. */
+static rc_status init_couette(lbm_t *lb) {
+  const lbm_params_t *p = lbm_params(lb);
+  const long n = lbm_nodes(lb);
+  double *u = calloc(3 * (size_t)n, sizeof(double));
+  if (!u) return rc_error(RC_ENOMEM, "out of memory");
+  for (int z = 0; z < p->nz; z++) {
+    const double ux = p->wall_velocity * (2 * (z + 0.5) / p->nz - 1);
+    for (long k = (long)z * p->nx * p->ny; k < (long)(z + 1) * p->nx * p->ny; k++) u[3 * k] = ux;
+  }
+  rc_status st = lbm_init(lb, NULL, u);
+  free(u);
+  return st;
+}
+
 static rc_status add_snapshot(long **snaps, int *n, int *cap, long t) {
   if (*n == *cap) {
     *cap = *cap ? 2 * *cap : 16;
@@ -299,6 +401,14 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   RC_TRY(derive(s, &p, rate, &d));
   lbm_cells_t *cells = NULL;
   RC_TRY(lbm_cells_create(s, &p, rate, d.eta0, &cells));
+  /* glued wall layers: selected from the placed cells, before any step */
+  lbm_glue_t *glue = NULL;
+  rc_status sg = lbm_glue_from_scene(s, &p, cells, &glue);
+  if (sg != RC_OK) {
+    lbm_cells_free(cells);
+    return sg;
+  }
+  if (glue) lbm_cells_set_glue(cells, glue);
   p.force_field = cells != NULL;
   /* Held forces: every sample, the end of the transient and of the run
    * (and so every checkpoint) fall on steps where the forces are computed,
@@ -310,6 +420,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     if (rc_scene_has_section(s, "output")) RC_TRY(rc_scene_get_int(s, "output", "every", &given));
     if (given > 0 && given % fe != 0) {
       lbm_cells_free(cells);
+      lbm_glue_free(glue);
       return rc_scene_key_error(s, "output", "every",
                                 "must be a multiple of [cells] force_every = %ld", fe);
     }
@@ -318,23 +429,35 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     d.steps = (d.steps + fe - 1) / fe * fe;
     if (d.transient >= d.steps) {
       lbm_cells_free(cells);
+      lbm_glue_free(glue);
       return rc_scene_key_error(s, "cells", "force_every",
                                 "= %ld leaves nothing to average after the transient", fe);
     }
   }
   rc_status st = outputs_setup(s, o, &out);
   lbm_t *lb = NULL;
+  lbm_bulk_t *bulk = NULL;
   if (st == RC_OK) st = lbm_create(&p, &lb);
+  if (st == RC_OK) st = lbm_bulk_create(&p, &bulk);
+  /* with glue the fluid starts with the wall-driven linear profile: from
+   * rest the glued cells would be dragged through still fluid at the wall
+   * speed, a lag of about 6 pi eta0 r u / K_g */
+  if (st == RC_OK && glue && !o->restart) st = init_couette(lb);
   if (st != RC_OK) {
+    lbm_bulk_free(bulk);
+    lbm_free(lb);
     lbm_cells_free(cells);
+    lbm_glue_free(glue);
     return st;
   }
   const int threads = lbm_threads(lb);
   print_derived(&p, &d, threads);
   if (cells) lbm_cells_print(cells);
+  lbm_glue_print(glue);
 
-  /* time-series columns: the walls', then the cells' */
-  const int nbase = 4, ncell_cols = cells ? lbm_cells_ncolumns(cells) : 0;
+  /* time-series columns: the walls', the glue's, then the cells' */
+  const int nglue = glue ? lbm_glue_ncolumns() : 0;
+  const int nbase = 4 + nglue, ncell_cols = cells ? lbm_cells_ncolumns(cells) : 0;
   const char **names = malloc(sizeof(char *) * (size_t)(nbase + ncell_cols));
   double *row = malloc(sizeof(double) * (size_t)(nbase + ncell_cols));
   rc_series_t ts = {0};
@@ -344,6 +467,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     names[1] = "strain";
     names[2] = "sigma_xz_top";
     names[3] = "sigma_xz_bottom";
+    for (int i = 0; i < nglue; i++) names[4 + i] = lbm_glue_column(i);
     for (int i = 0; i < ncell_cols; i++) names[nbase + i] = lbm_cells_column(cells, i);
     st = rc_series_init(&ts, nbase + ncell_cols, names);
   }
@@ -356,7 +480,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   if (st == RC_OK && cells) st = lbm_cells_topology(cells, h);
   long first_avg = -1;
   if (st == RC_OK && o->restart) {
-    st = lbm_checkpoint_read(lb, o->restart, &ts, cells);
+    st = lbm_checkpoint_read(lb, o->restart, &ts, cells, bulk);
     if (st == RC_OK && lbm_time(lb) >= d.steps)
       st = rc_error(RC_EINPUT, "%s: the checkpoint is at step %ld, the scene ends at step %ld; "
                     "ask for more [run] steps or strain", o->restart, lbm_time(lb), d.steps);
@@ -392,7 +516,13 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     row[1] = (double)t * fabs(rate);
     row[2] = -top[0] / (n * area);
     row[3] = bot[0] / (n * area);
-    if (cells) st = lbm_cells_sample(cells, row + nbase);
+    if (glue) { /* the glue forces are the walls' too (eq_wallstress) */
+      st = lbm_glue_sample(glue, cells, area, row + 4);
+      row[2] += row[5];
+      row[3] += row[4];
+    }
+    if (st == RC_OK && cells) st = lbm_cells_sample(cells, row + nbase);
+    if (st == RC_OK && bulk) st = lbm_bulk_sample(bulk, lb);
     if (st == RC_OK) st = rc_series_append(&ts, row);
     const int final = t == d.steps;
     const int snap_now = final || (out.snap_every > 0 && t % out.snap_every < chunk);
@@ -405,7 +535,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
       if (st == RC_OK) st = add_snapshot(&csnaps, &ncsnap, &csnapcap, t);
     }
     if (st == RC_OK && out.ckpt_every > 0 && (t % out.ckpt_every < chunk || final)) {
-      st = lbm_checkpoint_write(lb, out.ckpt, s, &ts, cells);
+      st = lbm_checkpoint_write(lb, out.ckpt, s, &ts, cells, bulk);
       if (st == RC_OK) ckpt_step = t;
     }
     const double el = rc_wtime() - t0;
@@ -424,6 +554,12 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   double *prof = st == RC_OK ? profile_ux(lb) : NULL;
   if (st == RC_OK && !prof) st = rc_error(RC_ENOMEM, "out of memory");
   if (st == RC_OK) st = write_h5_series(h, &ts, lb, prof);
+  const long first = first_avg < 0 ? ts.n : first_avg;
+  if (st == RC_OK && bulk) {
+    char csv[2100];
+    st = rc_path_join(csv, sizeof csv, out.dir, "profile.csv");
+    if (st == RC_OK) st = lbm_bulk_write(bulk, ts.n, first, h, csv);
+  }
   if (st == RC_OK) {
     st = rc_h5_commit(h);
     h = NULL;
@@ -433,8 +569,8 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   if (st == RC_OK && ncsnap > 0)
     st = lbm_cells_xdmf(cells, out.cxmf, "run.h5", csnaps, ncsnap);
   if (st == RC_OK)
-    st = write_summary(&out, s, o, lb, &d, &ts, first_avg < 0 ? ts.n : first_avg, seconds,
-                       threads, (lbm_mass(lb) - m0) / m0, poiseuille_error(lb, prof), cells);
+    st = write_summary(&out, s, o, lb, &d, &ts, first, seconds, threads,
+                       (lbm_mass(lb) - m0) / m0, poiseuille_error(lb, prof), cells, glue, bulk);
   free(prof);
   rc_h5_abort(h);
   free(snaps);
@@ -443,6 +579,8 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   free(row);
   rc_series_free(&ts);
   lbm_cells_free(cells);
+  lbm_glue_free(glue);
+  lbm_bulk_free(bulk);
   lbm_free(lb);
   return st;
 }

@@ -22,6 +22,14 @@ static const rc_key_spec specs[] = {
      "wall speed u: top wall moves at +u, bottom at -u along x"},
     {"walls", "shear_rate", RC_KEY_REAL, NULL, -0.1, 0.1, 0, NULL, "1/step",
      "shear rate 2u/nz (alternative to velocity)"},
+    /* glued wall layers: lbm_glue.c */
+    {"walls", "glued_layer", RC_KEY_REAL, NULL, 0, 1e6, 0, NULL, "l.u.",
+     "glue the cells with any node within this distance of a wall plane to that wall "
+     "(a centroid spring to a target moving with the wall, so the wall stress is "
+     "bounce-back + glue); at most half the gap; absent or 0: no glue"},
+    {"walls", "glue_stiffness", RC_KEY_REAL, NULL, 0, 1e6, RC_KEY_MIN_OPEN, NULL, "l.u.",
+     "K_g of the glue spring F = -K_g (C - C0 - U_w t x) on a glued cell's centroid "
+     "(default 0.3 when glued_layer is given; a lag above 0.5 l.u. stops the run)"},
 };
 
 const rc_key_spec *lbm_scene_specs(int *n) {

@@ -92,7 +92,7 @@ static const char *identity_names[9] = {"[box] nx", "[box] ny", "[box] nz", "[fl
 
 rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
                                const rc_scene_t *s, const rc_series_t *ts,
-                               const lbm_cells_t *cells) {
+                               const lbm_cells_t *cells, const lbm_bulk_t *bulk) {
   const long n = lbm_nodes(lb);
   double *buf = malloc(sizeof(double) * 19 * (size_t)n);
   if (!buf) return rc_error(RC_ENOMEM, "checkpoint: out of memory");
@@ -110,6 +110,7 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   free(buf);
   if (st == RC_OK && ts->n > 0) st = rc_series_write_h5(ts, h, "/timeseries");
   if (st == RC_OK && cells) st = lbm_cells_state_write(cells, h);
+  if (st == RC_OK && bulk) st = lbm_bulk_state_write(bulk, h);
   if (st != RC_OK) {
     rc_h5_abort(h);
     return st;
@@ -118,7 +119,7 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
 }
 
 rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, rc_series_t *ts,
-                              lbm_cells_t *cells) {
+                              lbm_cells_t *cells, lbm_bulk_t *bulk) {
   rc_h5_t *h;
   RC_TRY(rc_h5_open_read(path, &h));
   double id[9], want[9], step = 0;
@@ -143,6 +144,7 @@ rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, rc_series_t *ts,
   else if (st == RC_OK)
     rc_error_clear(); /* a checkpoint without samples is fine */
   if (st == RC_OK && cells) st = lbm_cells_state_read(cells, h);
+  if (st == RC_OK && bulk) st = lbm_bulk_state_read(bulk, h);
   rc_h5_close(h);
   return st;
 }

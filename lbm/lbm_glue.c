@@ -1,0 +1,277 @@
+/* Glued wall layers (see lbm_glue.h). */
+#include "lbm_glue.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lbm_cells.h"
+
+struct lbm_glue_s {
+  lbm_glue_params_t p;
+  int ncell, count[2];
+  int *off;        /* node offsets of the cells (ncell + 1) */
+  int *side;       /* per cell: LBM_GLUE_NONE/BOTTOM/TOP */
+  double *ref;     /* C_k0 per cell (3) */
+  double *F;       /* current spring force per cell (3) */
+  double box[3];
+  long t0;
+  double sum[2][3]; /* glue force into the fluid per wall, since the last sample */
+  long nsum;
+  double lag_sample, lag_run; /* largest lag since the last sample, over the run */
+};
+
+rc_status lbm_glue_params_from_scene(const rc_scene_t *s, const lbm_params_t *lp,
+                                     int has_cells, lbm_glue_params_t *gp, int *on) {
+  memset(gp, 0, sizeof *gp);
+  *on = 0;
+  if (!lp->walls) return RC_OK; /* [walls] absent: its keys cannot be given */
+  const int given = rc_scene_has(s, "walls", "glued_layer");
+  if (!given) {
+    if (rc_scene_has(s, "walls", "glue_stiffness"))
+      return rc_scene_key_error(s, "walls", "glue_stiffness",
+                                "only used with [walls] glued_layer; remove it or give glued_layer");
+    return RC_OK;
+  }
+  RC_TRY(rc_scene_get_real(s, "walls", "glued_layer", &gp->layer));
+  gp->stiffness = LBM_GLUE_STIFFNESS_DEFAULT;
+  if (rc_scene_has(s, "walls", "glue_stiffness"))
+    RC_TRY(rc_scene_get_real(s, "walls", "glue_stiffness", &gp->stiffness));
+  if (gp->layer == 0) return RC_OK;
+  if (gp->layer > 0.5 * lp->nz)
+    return rc_scene_key_error(s, "walls", "glued_layer",
+                              "is more than half the gap (nz = %d); allowed: 0 .. %g l.u.", lp->nz,
+                              0.5 * lp->nz);
+  if (!has_cells)
+    return rc_scene_key_error(s, "walls", "glued_layer", "glues cells: the scene needs [cells]");
+  gp->u[0] = -lp->wall_velocity;
+  gp->u[1] = lp->wall_velocity;
+  *on = 1;
+  return RC_OK;
+}
+
+void lbm_glue_free(lbm_glue_t *g) {
+  if (!g) return;
+  free(g->off);
+  free(g->side);
+  free(g->ref);
+  free(g->F);
+  free(g);
+}
+
+static void centroid(const lbm_glue_t *g, int k, const double *x, double c[3]) {
+  c[0] = c[1] = c[2] = 0;
+  const int n = g->off[k + 1] - g->off[k];
+  for (int i = g->off[k]; i < g->off[k + 1]; i++)
+    for (int a = 0; a < 3; a++) c[a] += x[3 * i + a];
+  for (int a = 0; a < 3; a++) c[a] /= n;
+}
+
+rc_status lbm_glue_create(const lbm_glue_params_t *gp, const lbm_params_t *lp,
+                          const lbm_cells_t *cells, long t0, lbm_glue_t **out) {
+  *out = NULL;
+  if (!(gp->stiffness > 0) || !(gp->layer > 0))
+    return rc_error(RC_EINPUT, "glue: stiffness %g and layer %g must be positive", gp->stiffness,
+                    gp->layer);
+  lbm_glue_t *g = calloc(1, sizeof *g);
+  if (!g) return rc_error(RC_ENOMEM, "out of memory");
+  g->p = *gp;
+  g->ncell = lbm_cells_count(cells);
+  g->t0 = t0;
+  g->box[0] = lp->nx;
+  g->box[1] = lp->ny;
+  g->box[2] = lp->nz;
+  g->off = malloc(sizeof(int) * (size_t)(g->ncell + 1));
+  g->side = calloc((size_t)g->ncell, sizeof(int));
+  g->ref = calloc(3 * (size_t)g->ncell, sizeof(double));
+  g->F = calloc(3 * (size_t)g->ncell, sizeof(double));
+  if (!g->off || !g->side || !g->ref || !g->F) {
+    lbm_glue_free(g);
+    return rc_error(RC_ENOMEM, "out of memory");
+  }
+  memcpy(g->off, lbm_cells_offsets(cells), sizeof(int) * (size_t)(g->ncell + 1));
+  const double *x = lbm_cells_positions(cells);
+  const double zb = -0.5, zt = lp->nz - 0.5;
+  for (int k = 0; k < g->ncell; k++) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = g->off[k]; i < g->off[k + 1]; i++) {
+      lo = fmin(lo, x[3 * i + 2]);
+      hi = fmax(hi, x[3 * i + 2]);
+    }
+    const int bot = lo - zb <= gp->layer, top = zt - hi <= gp->layer;
+    if (bot && top) {
+      lbm_glue_free(g);
+      return rc_error(RC_EINPUT,
+                      "[walls] glued_layer = %g: cell %d (z %.3g .. %.3g) is within it of both "
+                      "walls; lower glued_layer",
+                      gp->layer, k, lo, hi);
+    }
+    g->side[k] = bot ? LBM_GLUE_BOTTOM : (top ? LBM_GLUE_TOP : LBM_GLUE_NONE);
+    if (g->side[k] != LBM_GLUE_NONE) g->count[g->side[k] - 1]++;
+    centroid(g, k, x, g->ref + 3 * k);
+  }
+  if (g->count[0] + g->count[1] == 0) {
+    double best = INFINITY;
+    for (int i = 0; i < g->off[g->ncell]; i++)
+      best = fmin(best, fmin(x[3 * i + 2] - zb, zt - x[3 * i + 2]));
+    lbm_glue_free(g);
+    return rc_error(RC_EINPUT,
+                    "[walls] glued_layer = %g glues no cell: the nearest node is %.3g l.u. from a "
+                    "wall; raise glued_layer or place cells near the walls",
+                    gp->layer, best);
+  }
+  *out = g;
+  return RC_OK;
+}
+
+rc_status lbm_glue_from_scene(const rc_scene_t *s, const lbm_params_t *lp,
+                              const lbm_cells_t *cells, lbm_glue_t **out) {
+  *out = NULL;
+  lbm_glue_params_t gp;
+  int on;
+  RC_TRY(lbm_glue_params_from_scene(s, lp, cells != NULL, &gp, &on));
+  return on ? lbm_glue_create(&gp, lp, cells, 0, out) : RC_OK;
+}
+
+void lbm_glue_print(const lbm_glue_t *g) {
+  if (!g) return;
+  char buf[32];
+  snprintf(buf, sizeof buf, "%d, %d", g->count[0], g->count[1]);
+  printf("  %-28s %12s  %s\n", "cells glued (bottom, top)", buf, "");
+  printf("  %-28s %12.6g  %s\n", "glued layer", g->p.layer, "l.u. from each wall plane");
+  printf("  %-28s %12.6g  %s\n", "glue stiffness K_g", g->p.stiffness, "l.u.");
+  fflush(stdout);
+}
+
+rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int compute) {
+  if (compute) {
+    const double dt = (double)(t - g->t0);
+    int worst = -1;
+    double lagmax = 0;
+    for (int k = 0; k < g->ncell; k++) {
+      double *F = g->F + 3 * k;
+      if (g->side[k] == LBM_GLUE_NONE) continue;
+      double c[3], d[3];
+      centroid(g, k, x, c);
+      const double *r = g->ref + 3 * k;
+      d[0] = c[0] - (r[0] + g->p.u[g->side[k] - 1] * dt);
+      d[1] = c[1] - r[1];
+      d[2] = c[2] - r[2];
+      for (int a = 0; a < 2; a++) d[a] -= g->box[a] * floor(d[a] / g->box[a] + 0.5);
+      const double lag = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      if (!(lag <= lagmax)) {
+        lagmax = lag;
+        worst = k;
+      }
+      const int n = g->off[k + 1] - g->off[k];
+      for (int a = 0; a < 3; a++) F[a] = -g->p.stiffness * d[a];
+      for (int i = g->off[k]; i < g->off[k + 1]; i++)
+        for (int a = 0; a < 3; a++) f[3 * i + a] += F[a] / n;
+    }
+    if (worst >= 0 && !(lagmax <= LBM_GLUE_LAG_MAX))
+      return rc_error(RC_EUNSTABLE,
+                      "unstable: glue lag check tripped at step %ld: cell %d (glued to the %s "
+                      "wall) lags its target by %.4g l.u. (limit %g); raise [walls] "
+                      "glue_stiffness or lower the shear rate",
+                      t, worst, g->side[worst] == LBM_GLUE_BOTTOM ? "bottom" : "top", lagmax,
+                      LBM_GLUE_LAG_MAX);
+    g->lag_sample = fmax(g->lag_sample, lagmax);
+    g->lag_run = fmax(g->lag_run, lagmax);
+  }
+  for (int k = 0; k < g->ncell; k++)
+    if (g->side[k] != LBM_GLUE_NONE)
+      for (int a = 0; a < 3; a++) g->sum[g->side[k] - 1][a] += g->F[3 * k + a];
+  g->nsum++;
+  return RC_OK;
+}
+
+int lbm_glue_side(const lbm_glue_t *g, int cell) { return g->side[cell]; }
+void lbm_glue_counts(const lbm_glue_t *g, int *bottom, int *top) {
+  *bottom = g->count[0];
+  *top = g->count[1];
+}
+const lbm_glue_params_t *lbm_glue_params(const lbm_glue_t *g) { return &g->p; }
+void lbm_glue_cell_force(const lbm_glue_t *g, int k, double F[3]) {
+  for (int a = 0; a < 3; a++) F[a] = g->F[3 * k + a];
+}
+void lbm_glue_force_sums(const lbm_glue_t *g, double bottom[3], double top[3], long *steps) {
+  for (int a = 0; a < 3; a++) {
+    bottom[a] = g->sum[0][a];
+    top[a] = g->sum[1][a];
+  }
+  *steps = g->nsum;
+}
+double lbm_glue_lag_max(const lbm_glue_t *g) { return g->lag_run; }
+
+static const char *columns[] = {"glue_xz_bottom", "glue_xz_top", "glue_zlo", "glue_zhi",
+                                "glue_lag_max",   "S_bulk_xx",   "S_bulk_yy", "S_bulk_zz",
+                                "S_bulk_xz"};
+int lbm_glue_ncolumns(void) { return (int)(sizeof columns / sizeof columns[0]); }
+const char *lbm_glue_column(int i) { return columns[i]; }
+
+rc_status lbm_glue_sample(lbm_glue_t *g, const lbm_cells_t *cells, double area, double *row) {
+  const double n = g->nsum > 0 ? (double)g->nsum : 1;
+  /* sign of sigma_xz_bottom/top: the force on the fluid is -sigma A at the
+   * bottom, +sigma A at the top */
+  row[0] = -g->sum[0][0] / (n * area);
+  row[1] = g->sum[1][0] / (n * area);
+  const double *x = lbm_cells_positions(cells);
+  double zlo = -0.5, zhi = g->box[2] - 0.5;
+  if (g->count[0]) zlo = -INFINITY;
+  if (g->count[1]) zhi = INFINITY;
+  for (int k = 0; k < g->ncell; k++)
+    for (int i = g->off[k]; i < g->off[k + 1]; i++) {
+      if (g->side[k] == LBM_GLUE_BOTTOM) zlo = fmax(zlo, x[3 * i + 2]);
+      if (g->side[k] == LBM_GLUE_TOP) zhi = fmin(zhi, x[3 * i + 2]);
+    }
+  row[2] = zlo;
+  row[3] = zhi;
+  row[4] = g->lag_sample;
+  double S[9];
+  RC_TRY(lbm_cells_stresslet(cells, g->side, S));
+  row[5] = S[0];
+  row[6] = S[4];
+  row[7] = S[8];
+  row[8] = S[2];
+  memset(g->sum, 0, sizeof g->sum);
+  g->nsum = 0;
+  g->lag_sample = 0;
+  return RC_OK;
+}
+
+rc_status lbm_glue_state_write(const lbm_glue_t *g, rc_h5_t *h) {
+  const size_t d1 = (size_t)g->ncell, d2[2] = {(size_t)g->ncell, 3};
+  double *side = malloc(sizeof(double) * d1);
+  if (!side) return rc_error(RC_ENOMEM, "out of memory");
+  for (int k = 0; k < g->ncell; k++) side[k] = g->side[k];
+  rc_status st = rc_h5_write_double(h, "/cells/glue_side", 1, &d1, side, 0);
+  free(side);
+  if (st == RC_OK) st = rc_h5_write_double(h, "/cells/glue_reference", 2, d2, g->ref, 0);
+  if (st == RC_OK) st = rc_h5_attr_double(h, "/cells", "glue_lag_max", g->lag_run);
+  if (st == RC_OK) st = rc_h5_attr_double(h, "/cells", "glue_t0", (double)g->t0);
+  return st;
+}
+
+rc_status lbm_glue_state_read(lbm_glue_t *g, rc_h5_t *h) {
+  size_t n = 0;
+  if (rc_h5_size(h, "/cells/glue_side", &n) != RC_OK || n != (size_t)g->ncell)
+    return rc_error(RC_EINPUT, "the checkpoint has no glue state for %d cells; a restart needs "
+                    "the same [walls] glued_layer", g->ncell);
+  double *side = malloc(sizeof(double) * n);
+  if (!side) return rc_error(RC_ENOMEM, "out of memory");
+  rc_status st = rc_h5_read_double(h, "/cells/glue_side", side, n);
+  g->count[0] = g->count[1] = 0;
+  for (size_t k = 0; st == RC_OK && k < n; k++) {
+    g->side[k] = (int)side[k];
+    if (g->side[k] != LBM_GLUE_NONE) g->count[g->side[k] - 1]++;
+  }
+  free(side);
+  if (st == RC_OK) st = rc_h5_read_double(h, "/cells/glue_reference", g->ref, 3 * n);
+  double t0 = 0;
+  if (st == RC_OK) st = rc_h5_read_attr_double(h, "/cells", "glue_lag_max", &g->lag_run);
+  if (st == RC_OK) st = rc_h5_read_attr_double(h, "/cells", "glue_t0", &t0);
+  g->t0 = (long)t0;
+  memset(g->F, 0, sizeof(double) * 3 * n);
+  return st;
+}
