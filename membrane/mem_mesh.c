@@ -383,3 +383,38 @@ rc_status mem_mesh_set_uniform_bending_weights(mem_mesh_t *m) {
   for (int e = 0; e < m->ne; e++) m->eref[e].w = 0.86602540378443865;
   return RC_OK;
 }
+
+rc_status mem_mesh_scaled_copy(const mem_mesh_t *m, double s, mem_mesh_t **out) {
+  *out = NULL;
+  if (!(s > 0) || !isfinite(s)) return rc_error(RC_EINPUT, "mesh scale %g: must be > 0", s);
+  mem_mesh_t *c;
+  RC_TRY(mem_mesh_alloc_(m->nn, m->nf, &c));
+  c->cell_id = m->cell_id;
+  c->ne = m->ne;
+  c->clamped_weights = m->clamped_weights;
+  c->edge = malloc(sizeof(int) * 4 * (size_t)m->ne);
+  c->eref = malloc(sizeof *c->eref * (size_t)m->ne);
+  if (!c->edge || !c->eref) {
+    mem_mesh_free(c);
+    return rc_error(RC_ENOMEM, "out of memory for a mesh of %d nodes", m->nn);
+  }
+  memcpy(c->tri, m->tri, sizeof(int) * 3 * (size_t)m->nf);
+  memcpy(c->edge, m->edge, sizeof(int) * 4 * (size_t)m->ne);
+  /* angles and cotangent weights are scale-free, so the bending reference
+   * (the shape's, flat or uniform, whichever m has) is kept as it is */
+  memcpy(c->eref, m->eref, sizeof *c->eref * (size_t)m->ne);
+  for (int i = 0; i < 3 * m->nn; i++) {
+    c->x0[i] = s * m->x0[i];
+    c->x[i] = s * m->x[i];
+  }
+  for (int f = 0; f < m->nf; f++) {
+    c->fref[f].a0 = s * s * m->fref[f].a0;
+    c->fref[f].b00 = m->fref[f].b00 / s;
+    c->fref[f].b01 = m->fref[f].b01 / s;
+    c->fref[f].b11 = m->fref[f].b11 / s;
+  }
+  c->area0 = s * s * m->area0;
+  c->volume0 = s * s * s * m->volume0;
+  *out = c;
+  return RC_OK;
+}

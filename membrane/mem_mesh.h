@@ -57,6 +57,11 @@ rc_status mem_mesh_create_from_arrays(int nnodes, const double *x, int nfaces,
 
 void mem_mesh_free(mem_mesh_t *m); /* NULL-safe */
 
+/* A copy of m whose reference state (and working positions) is m's scaled
+ * by s about the origin: edge lengths x s, areas x s^2, volume x s^3, the
+ * same bending reference.  The dry packer grows cells through these. */
+rc_status mem_mesh_scaled_copy(const mem_mesh_t *m, double s, mem_mesh_t **out);
+
 /* Accessors. */
 int mem_mesh_nnodes(const mem_mesh_t *m);
 int mem_mesh_nfaces(const mem_mesh_t *m);
