@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "run.h"
+#include "scene_args.h"
 
 static void help(FILE *fp) {
   fprintf(fp,
@@ -26,82 +27,21 @@ static void help(FILE *fp) {
 }
 
 int cmd_run(int argc, char **argv) {
-  const char *scene_path = NULL, *outdir = NULL, *restart = NULL;
-  int quiet = 0, list_keys = 0;
-  const char **sets = calloc((size_t)argc + 1, sizeof *sets);
-  int nsets = 0;
-  if (!sets) return 1;
-  for (int i = 1; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      help(stdout);
-      free(sets);
-      return 0;
-    } else if (!strcmp(a, "-q") || !strcmp(a, "--quiet")) {
-      quiet = 1;
-    } else if (!strcmp(a, "--keys")) {
-      list_keys = 1;
-    } else if (!strcmp(a, "-o") || !strcmp(a, "--set") || !strcmp(a, "--restart")) {
-      if (i + 1 >= argc) {
-        fprintf(stderr, "rheocap run: %s needs a value\n", a);
-        free(sets);
-        return 2;
-      }
-      if (!strcmp(a, "-o"))
-        outdir = argv[++i];
-      else if (!strcmp(a, "--restart"))
-        restart = argv[++i];
-      else
-        sets[nsets++] = argv[++i];
-    } else if (!strncmp(a, "--set=", 6)) {
-      sets[nsets++] = a + 6;
-    } else if (a[0] == '-') {
-      fprintf(stderr, "rheocap run: unknown option '%s' (see rheocap run --help)\n", a);
-      free(sets);
-      return 2;
-    } else if (!scene_path) {
-      scene_path = a;
-    } else {
-      fprintf(stderr, "rheocap run: one scene file only ('%s' is extra)\n", a);
-      free(sets);
-      return 2;
-    }
-  }
+  scene_args_t a;
+  int rc = scene_args_parse(argc, argv, 1, help, &a);
   rc_scene_t *scene = NULL;
-  rc_status st = rc_scene_create(&scene);
-  if (st == RC_OK) st = run_register_specs(scene);
-  if (st == RC_OK && list_keys) {
-    rc_scene_print_keys(scene, stdout);
-    rc_scene_free(scene);
-    free(sets);
-    return 0;
+  rc_status st = rc < 0 ? scene_args_load(&a, help, &scene) : RC_OK;
+  if (rc >= 0 || st != RC_OK || !scene) {
+    scene_args_free(&a);
+    return rc >= 0 ? rc : (st != RC_OK ? cli_fail(st) : 0);
   }
-  if (st == RC_OK && !scene_path) {
-    free(sets);
-    rc_scene_free(scene);
-    fprintf(stderr, "rheocap run: no scene file given\n");
-    help(stderr);
-    return 2;
-  }
-  if (st == RC_OK) st = rc_scene_read_file(scene, scene_path);
-  for (int i = 0; st == RC_OK && i < nsets; i++) st = rc_scene_set(scene, sets[i]);
-  if (st == RC_OK) st = rc_scene_resolve(scene);
-  free(sets);
-  if (st != RC_OK) {
-    rc_scene_free(scene);
-    return cli_fail(st);
-  }
-  /* the command line, echoed into the outputs */
-  char cmdline[4096] = "rheocap";
-  size_t len = strlen(cmdline);
-  for (int i = 0; i < argc && len + 2 < sizeof cmdline; i++)
-    len += (size_t)snprintf(cmdline + len, sizeof cmdline - len, " %s", argv[i]);
-  run_opts_t opts = {.outdir = outdir, .quiet = quiet, .command_line = cmdline,
-                     .restart = restart};
+  run_opts_t opts = {.outdir = a.outdir, .quiet = a.quiet, .command_line = a.command_line,
+                     .restart = a.restart};
   if (rc_scene_has_section(scene, "squeeze"))
     st = run_squeeze(scene, &opts);
   else
     st = run_fluid(scene, &opts);
   rc_scene_free(scene);
+  scene_args_free(&a);
   return st == RC_OK ? 0 : cli_fail(st);
 }

@@ -10,6 +10,7 @@ int cmd_mesh(int argc, char **argv);
 int cmd_predict(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 int cmd_bench(int argc, char **argv);
+int cmd_pack(int argc, char **argv);
 
 /* Prints "rheocap: MESSAGE" for a failed status and returns its exit code. */
 int cli_fail(rc_status s);

@@ -20,7 +20,8 @@ static const command_t commands[] = {
     {"mesh", cmd_mesh, "build a capsule mesh and print its geometry as JSON"},
     {"predict", cmd_predict, "effective-medium viscosity eta(phi, Ca) with CVODE"},
     {"fit", cmd_fit, "fit Herschel-Bulkley, yield stress, contact, power law, collapse"},
-    {"bench", cmd_bench, "benchmarks: lbm | membrane | coupled | effmed"},
+    {"pack", cmd_pack, "pack cells densely without fluid (packing.h5 for placement = file)"},
+    {"bench", cmd_bench, "benchmarks: lbm | membrane | coupled | dense | effmed"},
 };
 enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
 

@@ -31,8 +31,7 @@ rc_status run_register_specs(rc_scene_t *s) {
   int n;
   const rc_key_spec *k = lbm_scene_specs(&n);
   RC_TRY(rc_scene_add_specs(s, k, n));
-  k = lbm_cells_specs(&n);
-  RC_TRY(rc_scene_add_specs(s, k, n));
+  RC_TRY(lbm_cells_add_specs(s));
   k = mem_scene_specs(&n);
   if (n > 0) RC_TRY(rc_scene_add_specs(s, k, n));
   return rc_scene_add_specs(s, run_specs,

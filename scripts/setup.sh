@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(cmake make gcc pkg-config git libsundials-dev libgsl-dev libhdf5-dev
       liblapacke-dev libopenblas-dev libinih-dev libcjson-dev)
 # Plots in docs/ are regenerated with gnuplot/matplotlib; tests do not need them.
-if [[ "${1:-}" == "--plots" ]]; then pkgs+=(gnuplot-nox python3-matplotlib python3-numpy); fi
+if [[ "${1:-}" == "--plots" ]]; then pkgs+=(gnuplot-nox python3-matplotlib python3-numpy python3-h5py); fi
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
