@@ -36,6 +36,71 @@ static void fluid_fn(void *ud) {
   if (r->st == RC_OK) r->st = lbm_step(r->lb, r->steps);
 }
 
+/* Times `steps` coupled steps of the scene `text` against the fluid-only
+ * step of the same box (text NULL: the scene file `source`; sets: --set
+ * style overrides); every line starts with `name`. */
+int bench_coupled_scene(const char *name, const char *source, const char *text,
+                        const char *const *sets, int nsets, long steps) {
+  rc_scene_t *s = NULL;
+  rc_status st = rc_scene_create(&s);
+  int nk;
+  const rc_key_spec *k = lbm_scene_specs(&nk);
+  if (st == RC_OK) st = rc_scene_add_specs(s, k, nk);
+  if (st == RC_OK) st = lbm_cells_add_specs(s);
+  k = mem_scene_specs(&nk);
+  if (st == RC_OK) st = rc_scene_add_specs(s, k, nk);
+  if (st == RC_OK) st = text ? rc_scene_read_string(s, source, text) : rc_scene_read_file(s, source);
+  for (int i = 0; st == RC_OK && i < nsets; i++) st = rc_scene_set(s, sets[i]);
+  if (st == RC_OK) st = rc_scene_resolve(s);
+  lbm_params_t p;
+  double rate = 0;
+  if (st == RC_OK) st = lbm_params_from_scene(s, &p, &rate);
+  lbm_cells_t *cells = NULL;
+  if (st == RC_OK) st = lbm_cells_create(s, &p, rate, (p.tau - 0.5) / 3, &cells);
+  fluid_run_t fr = {.steps = steps};
+  lbm_t *coupled = NULL;
+  if (st == RC_OK) st = lbm_create(&p, &fr.lb); /* fluid only: no force field */
+  p.force_field = 1;
+  if (st == RC_OK) st = lbm_create(&p, &coupled);
+  if (st != RC_OK) {
+    fprintf(stderr, "rheocap bench %s: %s\n", name, rc_last_error());
+    lbm_cells_free(cells);
+    lbm_free(fr.lb);
+    rc_scene_free(s);
+    return rc_status_exit_code(st);
+  }
+  printf("%s_box %d %d %d\n", name, p.nx, p.ny, p.nz);
+  printf("%s_threads %d\n", name, omp_get_max_threads());
+  printf("%s_force_every %ld\n", name, lbm_cells_force_every(cells));
+  printf("%s_cells %d\n", name, lbm_cells_count(cells));
+  printf("%s_membrane_nodes %d\n", name, lbm_cells_nodes(cells));
+  printf("%s_volume_fraction %.4f\n", name, lbm_cells_volume_fraction(cells));
+  fr.steps = 2;
+  fluid_fn(&fr);
+  fr.steps = steps;
+  const double tf = bench_best_time(fluid_fn, &fr, 3) / (double)steps;
+  for (int i = 0; i < 2 && st == RC_OK; i++) st = lbm_cells_step(cells, coupled); /* warm-up */
+  double before[LBM_CELLS_NPHASES], after[LBM_CELLS_NPHASES];
+  lbm_cells_timings(cells, before);
+  const double t0 = rc_wtime();
+  for (long i = 0; i < steps && st == RC_OK; i++) st = lbm_cells_step(cells, coupled);
+  const double tc = (rc_wtime() - t0) / (double)steps;
+  lbm_cells_timings(cells, after);
+  if (st != RC_OK) fprintf(stderr, "rheocap bench %s: %s\n", name, rc_last_error());
+  printf("fluid_only_ms_per_step %.3f\n", 1e3 * tf);
+  printf("fluid_only_mlups %.1f\n", (double)lbm_nodes(fr.lb) / tf / 1e6);
+  for (int ph = 0; ph < LBM_CELLS_NPHASES; ph++)
+    printf("%s_%s_ms_per_step %.3f\n", name, lbm_cells_phase_name(ph),
+           1e3 * (after[ph] - before[ph]) / (double)steps);
+  printf("%s_ms_per_step %.3f\n", name, 1e3 * tc);
+  printf("%s_ratio %.3f\n", name, tc / tf);
+  lbm_cells_free(cells);
+  lbm_free(coupled);
+  lbm_free(fr.lb);
+  rc_scene_free(s);
+  return st == RC_OK ? 0 : rc_status_exit_code(st);
+}
+
 int bench_coupled(int argc, char **argv) {
   int n = 96;
   double phi = 0.3, radius = 9;
@@ -58,62 +123,5 @@ int bench_coupled(int argc, char **argv) {
   }
   char text[2048];
   snprintf(text, sizeof text, scene_fmt, n, n, n, radius, phi, force_every);
-  rc_scene_t *s = NULL;
-  rc_status st = rc_scene_create(&s);
-  int nk;
-  const rc_key_spec *k = lbm_scene_specs(&nk);
-  if (st == RC_OK) st = rc_scene_add_specs(s, k, nk);
-  k = lbm_cells_specs(&nk);
-  if (st == RC_OK) st = rc_scene_add_specs(s, k, nk);
-  k = mem_scene_specs(&nk);
-  if (st == RC_OK) st = rc_scene_add_specs(s, k, nk);
-  if (st == RC_OK) st = rc_scene_read_string(s, "bench coupled", text);
-  if (st == RC_OK) st = rc_scene_resolve(s);
-  lbm_params_t p;
-  double rate = 0;
-  if (st == RC_OK) st = lbm_params_from_scene(s, &p, &rate);
-  lbm_cells_t *cells = NULL;
-  if (st == RC_OK) st = lbm_cells_create(s, &p, rate, (p.tau - 0.5) / 3, &cells);
-  fluid_run_t fr = {.steps = steps};
-  lbm_t *coupled = NULL;
-  if (st == RC_OK) st = lbm_create(&p, &fr.lb); /* fluid only: no force field */
-  p.force_field = 1;
-  if (st == RC_OK) st = lbm_create(&p, &coupled);
-  if (st != RC_OK) {
-    fprintf(stderr, "rheocap bench coupled: %s\n", rc_last_error());
-    lbm_cells_free(cells);
-    lbm_free(fr.lb);
-    rc_scene_free(s);
-    return rc_status_exit_code(st);
-  }
-  printf("coupled_box %d\n", n);
-  printf("coupled_threads %d\n", omp_get_max_threads());
-  printf("coupled_force_every %ld\n", force_every);
-  printf("coupled_cells %d\n", lbm_cells_count(cells));
-  printf("coupled_membrane_nodes %d\n", lbm_cells_nodes(cells));
-  printf("coupled_volume_fraction %.4f\n", lbm_cells_volume_fraction(cells));
-  fr.steps = 2;
-  fluid_fn(&fr);
-  fr.steps = steps;
-  const double tf = bench_best_time(fluid_fn, &fr, 3) / (double)steps;
-  for (int i = 0; i < 2 && st == RC_OK; i++) st = lbm_cells_step(cells, coupled); /* warm-up */
-  double before[LBM_CELLS_NPHASES], after[LBM_CELLS_NPHASES];
-  lbm_cells_timings(cells, before);
-  const double t0 = rc_wtime();
-  for (long i = 0; i < steps && st == RC_OK; i++) st = lbm_cells_step(cells, coupled);
-  const double tc = (rc_wtime() - t0) / (double)steps;
-  lbm_cells_timings(cells, after);
-  if (st != RC_OK) fprintf(stderr, "rheocap bench coupled: %s\n", rc_last_error());
-  printf("fluid_only_ms_per_step %.3f\n", 1e3 * tf);
-  printf("fluid_only_mlups %.1f\n", (double)lbm_nodes(fr.lb) / tf / 1e6);
-  for (int ph = 0; ph < LBM_CELLS_NPHASES; ph++)
-    printf("coupled_%s_ms_per_step %.3f\n", lbm_cells_phase_name(ph),
-           1e3 * (after[ph] - before[ph]) / (double)steps);
-  printf("coupled_ms_per_step %.3f\n", 1e3 * tc);
-  printf("coupled_ratio %.3f\n", tc / tf);
-  lbm_cells_free(cells);
-  lbm_free(coupled);
-  lbm_free(fr.lb);
-  rc_scene_free(s);
-  return st == RC_OK ? 0 : rc_status_exit_code(st);
+  return bench_coupled_scene("coupled", "bench coupled", text, NULL, 0, steps);
 }

@@ -1,4 +1,4 @@
-/* rheocap bench lbm|membrane|coupled|effmed */
+/* rheocap bench lbm|membrane|coupled|dense|effmed */
 #include <stdio.h>
 #include <string.h>
 
@@ -15,6 +15,7 @@ static const bench_t benches[] = {
     {"lbm", bench_lbm, "fluid kernel MLUPS against the memory-bandwidth roof"},
     {"membrane", bench_membrane, "membrane forces per node, in fluid-update equivalents"},
     {"coupled", bench_coupled, "coupled LB-IBM step against the fluid-only step"},
+    {"dense", bench_dense, "packed dense box (phi_eff 0.9, glued walls) against its fluid-only step"},
     {"effmed", bench_effmed, "confined effective-medium model on a 200x91 grid"},
 };
 
