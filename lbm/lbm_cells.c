@@ -596,6 +596,21 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
                             double eta0, double shear_rate, double eta_rel_wall,
                             double eta_rel_wall_err, cJSON *root) {
   const double ref = eta0 * shear_rate;
+  /* how the cells started: the packer's acceptance figures, or the file */
+  if (c->placed.packed || c->placed.file[0]) {
+    cJSON *pk = cJSON_AddObjectToObject(root, "placement");
+    const mem_pack_report_t *r = &c->placed.pack;
+    if (!pk) return rc_error(RC_ENOMEM, "out of memory");
+    if (c->placed.file[0]) cJSON_AddStringToObject(pk, "file", c->placed.file);
+    if (c->placed.packed) {
+      cJSON_AddNumberToObject(pk, "phi_bare", r->phi_bare);
+      cJSON_AddNumberToObject(pk, "intersections", (double)r->isect.intersections);
+      cJSON_AddNumberToObject(pk, "min_gap", r->isect.min_gap);
+      cJSON_AddNumberToObject(pk, "iterations", (double)r->iterations);
+      cJSON_AddNumberToObject(pk, "wall_seconds", r->seconds);
+    }
+  }
+  rc_json_number_or_null(root, "phi_eff", c->phi * c->placed.ibm_factor);
   char nb[3 * MEM_NMECH][32];
   const char *p[3 * MEM_NMECH];
   double w[3 * MEM_NMECH];
