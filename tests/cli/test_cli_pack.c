@@ -87,7 +87,8 @@ int main(void) {
       {"--set cells.volume_fraction_effective=1.1 --set cells.volume_fraction=0", "phi_eff 1.1"},
       {"--set box.nx=5", "box too small for one cell"},
       {"--set cells.volume_fraction_effective=0.3", "radius 3 missing from the phi_eff table"},
-      {"--set cells.volume_fraction=0.85 --set cells.pack_stages=10 --set cells.pack_polish=2000",
+      {"--set cells.volume_fraction=0.85 --set cells.pack_stages=10 --set cells.pack_iterations=100 "
+       "--set cells.pack_polish=200",
        "phi_bare 0.85, out of reach"},
       {"--set cells.placement=file --set cells.file=/nonexistent.h5", "missing packing file"},
   };

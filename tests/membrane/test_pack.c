@@ -129,6 +129,12 @@ int main(void) {
     mem_mesh_free(m);
   }
 
+#ifdef __SANITIZE_ADDRESS__
+  /* under the sanitizers (-O0, ~20x slower) the dense case is left to the
+   * Release run of the same test: the cases above cover the same code */
+  puts("dense spheres: skipped under AddressSanitizer (run in the Release build)");
+  RC_TEST_END();
+#endif
   /* dense: 16 spheres (r = 5, 252 nodes, edges ~1 l.u. like the RBC's)
    * to phi_bare 0.5 between walls; with the repulsion's range the cells
    * fill ~0.7 of the box, past random close packing of hard spheres */
