@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mem_pack_faces.h"
 #include "mem_pairs.h"
 #include "mem_wall.h"
 #include "rc_clock.h"
@@ -41,6 +42,8 @@ mem_pack_params_t mem_pack_params_default(void) {
       .pack_cutoff = 2.0,
       .pack_kappa = 0.002,
       .force_cap = 2.0,
+      .face_range = 0.5,
+      .face_from = 0.9,
       .cutoff = 1.0,
       .kappa_wall = 1e-2,
       .wall_gap = 0.5,
@@ -66,6 +69,8 @@ typedef struct {
   size_t bstride;
   double *bwork; /* per thread: packed positions and forces of one batch */
   mem_pairs_t *pairs;
+  mem_pack_faces_t *faces; /* node-triangle repulsion, or NULL */
+  int faces_on;            /* it acts from scale face_from on */
   mem_wall_params_t wall;
   int use_wall;
   double box_volume;
@@ -78,6 +83,7 @@ static void packer_free(packer_t *P) {
   free(P->v);
   free(P->bwork);
   mem_pairs_free(P->pairs);
+  mem_pack_faces_free(P->faces);
 }
 
 static rc_status check_params(const mem_pack_params_t *p) {
@@ -132,6 +138,13 @@ static rc_status packer_init(packer_t *P, const mem_pack_params_t *p, const mem_
   for (int c = 0; c <= P->ncell; c++) P->off[c] = c * P->nper;
   P->box_volume = p->box[0] * p->box[1] * p->box[2];
   RC_TRY(make_pairs(P, p->pack_cutoff, p->pack_kappa, &P->pairs));
+  if (P->ncell > 1 && p->face_range > 0 && p->pack_kappa > 0) {
+    const double box[3] = {p->box[0], p->box[1], p->walls ? p->z_hi - p->z_lo : p->box[2]};
+    const double origin[3] = {0, 0, p->walls ? p->z_lo : 0};
+    const int per[3] = {1, 1, !p->walls};
+    RC_TRY(mem_pack_faces_create(P->ncell, P->nper, P->nface, P->tri, box, origin, per,
+                                 p->face_range, p->pack_kappa, &P->faces));
+  }
   if (p->walls && p->kappa_wall > 0) {
     /* the wall force acts from planes wall_gap/2 inside the walls, so a
      * node pressed against a wall stays at least ~wall_gap from it */
@@ -194,6 +207,7 @@ static rc_status pack_forces(packer_t *P, const mem_mesh_t *m, double cap, doubl
     }
   }
   if (pairs) RC_TRY(mem_pairs_compute(pairs, P->ncell, P->off, P->x, P->f, NULL, NULL));
+  if (P->faces && P->faces_on) RC_TRY(mem_pack_faces_compute(P->faces, P->x, P->f, NULL));
   if (P->use_wall) RC_TRY(mem_wall_compute(&P->wall, P->ncell, P->off, P->x, P->f, NULL, NULL));
   double f2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : f2)
@@ -447,6 +461,7 @@ static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r)
     s3 = fmin(1.0, s3 + ds3);
     if (1 - s3 < 1e-12) s3 = 1;
     const double s = cbrt(s3);
+    P->faces_on = s >= p->face_from;
     mem_mesh_t *m = NULL;
     st = mem_mesh_scaled_copy(tmpl, s, &m);
     double fmax = 0;
@@ -532,6 +547,7 @@ rc_status mem_pack_run(const mem_pack_params_t *p, const mem_mesh_t *tmpl,
   r->seconds_grow = rc_wtime() - t0;
   t0 = rc_wtime();
   if (st == RC_OK) {
+    P.faces_on = 1;
     st = fire(&P, tmpl, 0, p->polish_iter, p->ftol, &r->iterations, &r->max_force);
     if (!p->quiet && !rc_progress_quiet()) fprintf(stderr, "pack: polish done, %ld iterations in all, max|F| %.2e\n",
                            r->iterations, r->max_force);
