@@ -56,6 +56,9 @@ static const rc_key_spec specs[] = {
      "no node passes through a neighbour's triangle)"},
     {"cells", "pack_cutoff", RC_KEY_REAL, "2", 0.5, 5, 0, NULL, "l.u.",
      "random placement: repulsion range while growing"},
+    {"cells", "pack_face_range", RC_KEY_REAL, "0", 0, 2, 0, NULL, "l.u.",
+     "random placement: range of a node-triangle repulsion from scale 0.9 on (0: off; 0.5 "
+     "stops nodes being pushed through triangles, at ~10x the cost per iteration)"},
 };
 
 const rc_key_spec *lbm_placement_specs(int *n) {
@@ -290,6 +293,7 @@ static rc_status place_random(const rc_scene_t *s, const lbm_params_t *lp, const
   p.polish_iter = (int)v;
   RC_TRY(rc_scene_get_real(s, "cells", "pack_kappa", &p.pack_kappa));
   RC_TRY(rc_scene_get_real(s, "cells", "pack_cutoff", &p.pack_cutoff));
+  RC_TRY(rc_scene_get_real(s, "cells", "pack_face_range", &p.face_range));
   double kw;
   RC_TRY(rc_scene_get_real(s, "cells", "kappa_wall", &kw));
   p.kappa_wall = fmax(kw, p.pack_kappa);

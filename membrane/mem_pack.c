@@ -42,7 +42,7 @@ mem_pack_params_t mem_pack_params_default(void) {
       .pack_cutoff = 2.0,
       .pack_kappa = 0.002,
       .force_cap = 2.0,
-      .face_range = 0.5,
+      .face_range = 0,
       .face_from = 0.9,
       .cutoff = 1.0,
       .kappa_wall = 1e-2,

@@ -57,9 +57,11 @@ typedef struct {
                           and the range 2, the
                           three nodes of a foreign triangle hold ~2.5 pack_kappa
                           across its middle, so no node is pushed through */
-  double face_range;   /* node-triangle repulsion range, strength pack_kappa (0.5 l.u.;
-                          0: none): diverges on the face, so no node passes a
-                          triangle (mem_pack_faces.c) */
+  double face_range;   /* node-triangle repulsion range, strength pack_kappa (0: none,
+                          the default; 0.5 l.u. is a sensible value): diverges on
+                          the face, so no node passes a triangle
+                          (mem_pack_faces.c); serial, ~10x the cost of an
+                          iteration of a dense box (docs/dense.md) */
   double face_from;    /* ... from this scale on, and in the polish (0.9: before,
                           the cells are far apart and it would only cost) */
   double cutoff;       /* production repulsion range: a cell must not meet its

@@ -146,6 +146,7 @@ int main(void) {
     const double vcell = mem_mesh_volume0(m), L = cbrt(16 * vcell / 0.5);
     const int n = 16;
     mem_pack_params_t p = params(L, L, n);
+    p.face_range = 0.5; /* the node-triangle repulsion from scale 0.9 on */
     double *x = malloc(sizeof(double) * 3 * (size_t)n * (size_t)mem_mesh_nnodes(m));
     mem_pack_report_t r;
     rc_status st = mem_pack_run(&p, m, &ks, x, &r);
