@@ -34,8 +34,6 @@ typedef struct {
   char file[1024];       /* placement = file: the packing read */
 } lbm_placement_t;
 
-/* The box of the cells, without building a lattice: lp's nx, ny, nz and walls. */
-
 /* Count and nodes of the cells: *x (malloc'd, 3 ncell nnodes doubles,
  * caller frees) gets every cell's nodes; `stencil` is the IBM stencil
  * (2, 3, 4) that selects the phi_eff table. */
