@@ -271,8 +271,9 @@ static rc_status place_regular(const rc_scene_t *s, const lbm_params_t *lp,
   return st;
 }
 
-static rc_status place_random(const rc_scene_t *s, const lbm_params_t *lp, const mem_mesh_t *mesh,
-                              const mem_moduli_t *k, double *x, lbm_placement_t *info) {
+/* The packer's parameters for the lattice's box: x, y periodic, walls at
+ * z = -1/2 and nz - 1/2 (or z periodic). */
+static mem_pack_params_t pack_box(const lbm_params_t *lp) {
   mem_pack_params_t p = mem_pack_params_default();
   p.box[0] = lp->nx;
   p.box[1] = lp->ny;
@@ -280,6 +281,12 @@ static rc_status place_random(const rc_scene_t *s, const lbm_params_t *lp, const
   p.walls = lp->walls;
   p.z_lo = -0.5;
   p.z_hi = lp->nz - 0.5;
+  return p;
+}
+
+static rc_status place_random(const rc_scene_t *s, const lbm_params_t *lp, const mem_mesh_t *mesh,
+                              const mem_moduli_t *k, double *x, lbm_placement_t *info) {
+  mem_pack_params_t p = pack_box(lp);
   p.ncell = info->ncell;
   long v;
   RC_TRY(rc_scene_get_int(s, "cells", "seed", &v));
@@ -373,14 +380,9 @@ static rc_status place_file(const rc_scene_t *s, const lbm_params_t *lp, const m
   info->ncell = (int)ncell;
   info->phi_bare = ncell * mem_mesh_volume0(mesh) / ((double)lp->nx * lp->ny * lp->nz);
   /* a packing from elsewhere is trusted no more than a fresh one */
-  mem_intersect_params_t ip = mem_intersect_params_default();
-  ip.box[0] = lp->nx;
-  ip.box[1] = lp->ny;
-  ip.box[2] = lp->nz;
-  ip.origin[2] = -0.5;
-  ip.periodic[2] = !lp->walls;
-  ip.walls = lp->walls;
-  ip.wall_gap = 1e-9;
+  mem_pack_params_t pb = pack_box(lp);
+  pb.wall_gap = 1e-9; /* only nodes past a wall: the run's own guards judge the rest */
+  const mem_intersect_params_t ip = mem_pack_intersect_params(&pb);
   int *off = malloc(sizeof(int) * ((size_t)ncell + 1));
   if (!off) return rc_error(RC_ENOMEM, "out of memory");
   for (int c = 0; c <= info->ncell; c++) off[c] = c * (int)nper;

@@ -139,10 +139,8 @@ static rc_status packer_init(packer_t *P, const mem_pack_params_t *p, const mem_
   P->box_volume = p->box[0] * p->box[1] * p->box[2];
   RC_TRY(make_pairs(P, p->pack_cutoff, p->pack_kappa, &P->pairs));
   if (P->ncell > 1 && p->face_range > 0 && p->pack_kappa > 0) {
-    const double box[3] = {p->box[0], p->box[1], p->walls ? p->z_hi - p->z_lo : p->box[2]};
-    const double origin[3] = {0, 0, p->walls ? p->z_lo : 0};
-    const int per[3] = {1, 1, !p->walls};
-    RC_TRY(mem_pack_faces_create(P->ncell, P->nper, P->nface, P->tri, box, origin, per,
+    const mem_intersect_params_t g = mem_pack_intersect_params(p); /* the same box */
+    RC_TRY(mem_pack_faces_create(P->ncell, P->nper, P->nface, P->tri, g.box, g.origin, g.periodic,
                                  p->face_range, p->pack_kappa, &P->faces));
   }
   if (p->walls && p->kappa_wall > 0) {
@@ -374,14 +372,19 @@ static rc_status seed_cells(packer_t *P, const double *shape, double rmax) {
   return st;
 }
 
-static rc_status intersect(const packer_t *P, mem_intersect_report_t *rep) {
+mem_intersect_params_t mem_pack_intersect_params(const mem_pack_params_t *p) {
   mem_intersect_params_t ip = mem_intersect_params_default();
-  for (int a = 0; a < 3; a++) ip.box[a] = P->p->box[a];
-  if (P->p->walls) ip.box[2] = P->p->z_hi - P->p->z_lo;
-  ip.origin[2] = P->p->walls ? P->p->z_lo : 0;
-  ip.periodic[2] = !P->p->walls;
-  ip.walls = P->p->walls;
-  ip.wall_gap = P->p->wall_gap;
+  for (int a = 0; a < 3; a++) ip.box[a] = p->box[a];
+  if (p->walls) ip.box[2] = p->z_hi - p->z_lo;
+  ip.origin[2] = p->walls ? p->z_lo : 0;
+  ip.periodic[2] = !p->walls;
+  ip.walls = p->walls;
+  ip.wall_gap = p->wall_gap;
+  return ip;
+}
+
+static rc_status intersect(const packer_t *P, mem_intersect_report_t *rep) {
+  const mem_intersect_params_t ip = mem_pack_intersect_params(P->p);
   return mem_intersect_cells(&ip, P->ncell, P->off, P->x, P->nface, P->tri, rep);
 }
 

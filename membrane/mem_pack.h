@@ -101,6 +101,11 @@ mem_pack_params_t mem_pack_params_default(void);
 rc_status mem_pack_run(const mem_pack_params_t *p, const mem_mesh_t *tmpl,
                        const mem_moduli_t *k, double *x, mem_pack_report_t *r);
 
+/* The exact intersection test's geometry for the box and walls of p
+ * (wall_gap p->wall_gap): the packer's acceptance test, and the check of
+ * a packing read from a file. */
+mem_intersect_params_t mem_pack_intersect_params(const mem_pack_params_t *p);
+
 /* Packing statistics (mem_pack_stats.c).
  * phi(z): the cells' volume in slabs [z_lo + i dz, z_lo + (i+1) dz) over
  * the slab volume, exact for the triangulated surfaces (divergence
