@@ -11,6 +11,7 @@
 #include "lbm_bulk.h"
 #include "lbm_scene.h"
 #include "lbm_cells.h"
+#include "lbm_derive.h"
 #include "lbm_glue.h"
 #include "lbm_snapshot.h"
 #include "rc_clock.h"
@@ -21,62 +22,7 @@
 #include "rc_series.h"
 #include "rc_stats.h"
 
-typedef struct {
-  double eta0, shear_rate, wall_u, u_pois, u_max, re, mach;
-  long steps, transient, every;
-  long steps_run; /* in this invocation (less than steps after a restart) */
-} derived_t;
-
-static rc_status derive(const rc_scene_t *s, const lbm_params_t *p,
-                        double rate, derived_t *d) {
-  memset(d, 0, sizeof *d);
-  d->eta0 = (p->tau - 0.5) / 3.0;
-  d->shear_rate = rate;
-  d->wall_u = p->walls ? p->wall_velocity : 0;
-  /* centre speed of the Poiseuille profile the body force would drive */
-  d->u_pois = p->walls ? p->force[0] * (double)p->nz * p->nz / (8 * d->eta0) : 0;
-  d->u_max = fmax(fabs(d->wall_u), fabs(d->u_pois));
-  d->re = d->u_max * p->nz / d->eta0;
-  d->mach = d->u_max * sqrt(3.0);
-  if (d->u_max > p->max_velocity)
-    return rc_error(RC_EINPUT,
-                    "%s: the driving gives a speed %.3g above the limit %g "
-                    "(Mach %.3g); lower [walls] velocity/shear_rate or "
-                    "[fluid] body_force_x",
-                    rc_scene_source(s), d->u_max, p->max_velocity, d->mach);
-  if (!rc_scene_has_section(s, "run"))
-    return rc_error(RC_EINPUT, "%s: no [run] section; give [run] steps or strain",
-                    rc_scene_source(s));
-  RC_TRY(rc_scene_exclusive(s, "run", "steps", "strain"));
-  if (rc_scene_has(s, "run", "steps")) {
-    RC_TRY(rc_scene_get_int(s, "run", "steps", &d->steps));
-  } else if (rc_scene_has(s, "run", "strain")) {
-    double strain;
-    RC_TRY(rc_scene_get_real(s, "run", "strain", &strain));
-    if (rate == 0)
-      return rc_scene_key_error(s, "run", "strain",
-                                "needs a sheared scene ([walls] with a non-zero "
-                                "velocity or shear_rate); give steps instead");
-    d->steps = (long)ceil(strain / fabs(rate));
-  } else {
-    return rc_error(RC_EINPUT, "%s: [run] needs steps or strain", rc_scene_source(s));
-  }
-  double ts;
-  RC_TRY(rc_scene_get_real(s, "run", "transient_strain", &ts));
-  if (ts > 0 && rate == 0)
-    return rc_scene_key_error(s, "run", "transient_strain",
-                              "needs a sheared scene; without shear the second "
-                              "half of the run is averaged");
-  d->transient = rate != 0 ? (long)ceil(ts / fabs(rate)) : d->steps / 2;
-  if (d->transient >= d->steps)
-    return rc_scene_key_error(s, "run", "transient_strain",
-                              "leaves nothing to average (%ld of %ld steps)",
-                              d->transient, d->steps);
-  d->every = 0;
-  if (rc_scene_has_section(s, "output")) RC_TRY(rc_scene_get_int(s, "output", "every", &d->every));
-  if (d->every <= 0) d->every = d->steps / 200 > 1 ? d->steps / 200 : 1;
-  return RC_OK;
-}
+typedef lbm_derived_t derived_t;
 
 static void print_derived(const lbm_params_t *p, const derived_t *d, int threads) {
   printf("rheocap run: D3Q19 %s, lattice %d x %d x %d (%s), %d thread%s\n",
@@ -398,7 +344,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   derived_t d;
   outputs_t out;
   RC_TRY(lbm_params_from_scene(s, &p, &rate));
-  RC_TRY(derive(s, &p, rate, &d));
+  RC_TRY(lbm_derive(s, &p, rate, &d));
   lbm_cells_t *cells = NULL;
   RC_TRY(lbm_cells_create(s, &p, rate, d.eta0, &cells));
   /* glued wall layers: selected from the placed cells, before any step */
