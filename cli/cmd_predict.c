@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "effmed.h"
+#include "effmed_args.h"
 #include "rc_clock.h"
 #include "rc_output.h"
 #include "rc_range.h"
@@ -39,14 +40,9 @@ static void help(FILE *fp) {
 "                   krieger: phi < phi_m).  With the default tables phi is\n"
 "                   the EFFECTIVE volume fraction (the paper's: phi_bare\n"
 "                   times phi_eff/phi_bare of the immersed boundary,\n"
-"                   data/eta_in/ibm_volume_factor.csv)\n"
-"  --rtol R         relative error wanted in eta (default 1e-6; 1e-14..0.1)\n"
-"  --method M       bdf (default: CVODE BDF, Newton, dense) | adams (CVODE\n"
-"                   Adams-Moulton) | rk8pd (GSL explicit Runge-Kutta 8(9))\n"
-"  --phim X         krieger: packing fraction where eta diverges (default 1)\n"
-"  --c X            confined: prefactor of eq_conf_mapping (default 1.15)\n"
-"  --vc X           confined: cell volume v_c in units of r^3 (default 1.6)\n"
-"  --max-steps N    steps allowed between two output points (default 200000)\n"
+"                   data/eta_in/ibm_volume_factor.csv)\n");
+  cli_effmed_option_help(fp);
+  fprintf(fp,
 "  --out FILE       write the CSV (or the work-precision table) to FILE,\n"
 "                   atomically; default standard output\n"
 "  --check          integrate the closed-form suite (eq_lim_visceff1,\n"
@@ -76,25 +72,13 @@ static void help(FILE *fp) {
 }
 
 typedef struct {
-  const char *model, *table, *ca, *phi, *method, *out;
-  double rtol, phim, c, vc;
-  long max_steps;
+  const char *model, *table, *ca, *phi, *out;
+  effmed_params_t p; /* the model options; .model is set from `model` */
   int check, wp, method_given;
 } opts_t;
 
-static rc_status parse_double(const char *opt, const char *v, double *out) {
-  char *end;
-  *out = v ? strtod(v, &end) : NAN;
-  if (!v || !*v || *end || !isfinite(*out))
-    return rc_error(RC_EINPUT, "%s '%s': expected a finite number", opt,
-                    v ? v : "");
-  return RC_OK;
-}
-
 static rc_status parse_args(int argc, char **argv, opts_t *o, int *want_help) {
-  effmed_params_t d = effmed_params_default();
-  *o = (opts_t){.rtol = d.rtol, .phim = d.phi_m, .c = d.c, .vc = d.v_c,
-                .max_steps = d.max_steps, .method = "bdf"};
+  *o = (opts_t){.p = effmed_params_default()};
   *want_help = 0;
   for (int i = 1; i < argc; i++) {
     const char *a = argv[i];
@@ -112,74 +96,45 @@ static rc_status parse_args(int argc, char **argv, opts_t *o, int *want_help) {
     }
     /* Options with a value: "--opt value" or "--opt=value". */
     char name[32];
-    const char *eq = strchr(a, '='), *v;
-    size_t len = eq ? (size_t)(eq - a) : strlen(a);
-    if (strncmp(a, "--", 2) || len >= sizeof name)
-      return rc_error(RC_EINPUT, "predict: unexpected argument '%s' (see "
-                      "rheocap predict --help)", a);
-    memcpy(name, a, len);
-    name[len] = '\0';
-    if (eq) {
-      v = eq + 1;
-    } else {
-      if (i + 1 >= argc)
-        return rc_error(RC_EINPUT, "%s needs a value (see rheocap predict "
-                        "--help)", name);
-      v = argv[++i];
-    }
-    double x;
+    const char *v;
+    int used;
+    RC_TRY(cli_opt_split(argc, argv, &i, "predict", name, sizeof name, &v));
+    RC_TRY(cli_effmed_option(name, v, &o->p, &o->method_given, &used));
+    if (used) continue;
     if (!strcmp(name, "--model")) o->model = v;
     else if (!strcmp(name, "--table")) o->table = v;
     else if (!strcmp(name, "--ca")) o->ca = v;
     else if (!strcmp(name, "--phi")) o->phi = v;
     else if (!strcmp(name, "--out")) o->out = v;
-    else if (!strcmp(name, "--method")) {
-      o->method = v;
-      o->method_given = 1;
-    } else if (!strcmp(name, "--rtol")) RC_TRY(parse_double(name, v, &o->rtol));
-    else if (!strcmp(name, "--phim")) RC_TRY(parse_double(name, v, &o->phim));
-    else if (!strcmp(name, "--c")) RC_TRY(parse_double(name, v, &o->c));
-    else if (!strcmp(name, "--vc")) RC_TRY(parse_double(name, v, &o->vc));
-    else if (!strcmp(name, "--max-steps")) {
-      RC_TRY(parse_double(name, v, &x));
-      if (x != floor(x) || x < 10 || x > 1e9)
-        return rc_error(RC_EINPUT, "--max-steps '%s': allowed: an integer in "
-                        "10..1e9", v);
-      o->max_steps = (long)x;
-    } else {
+    else
       return rc_error(RC_EINPUT, "predict: unknown option '%s' (see rheocap "
                       "predict --help)", name);
-    }
   }
   return RC_OK;
 }
 
 static int run_check(const opts_t *o) {
   effmed_method m0 = EFFMED_BDF, m1 = EFFMED_RK8PD;
-  if (o->method_given) {
-    rc_status st = effmed_method_parse(o->method, &m0);
-    if (st) return cli_fail(st);
-    m1 = m0;
-  }
+  if (o->method_given) m0 = m1 = o->p.method;
   effmed_params_t p = effmed_params_default();
-  p.rtol = o->rtol;
+  p.rtol = o->p.rtol;
   rc_status st = effmed_params_check(&p);
   if (st) return cli_fail(st);
   int failed = 0;
   printf("# rheocap predict --check: maximum relative error against the closed "
-         "forms, limit 10 rtol = %g\n", 10 * o->rtol);
+         "forms, limit 10 rtol = %g\n", 10 * o->p.rtol);
   printf("method,case,rtol,max_rel_err,at_ca,at_phi,rhs_evals,steps,result\n");
   for (int m = (int)m0; m <= (int)m1; m++) {
     effmed_err_report_t pc[EFFMED_SUITE_NCASES], tot;
-    st = effmed_suite_run((effmed_method)m, o->rtol, pc, &tot);
+    st = effmed_suite_run((effmed_method)m, o->p.rtol, pc, &tot);
     if (st) return cli_fail(st);
     for (int c = 0; c < EFFMED_SUITE_NCASES; c++) {
       effmed_suite_case_t sc;
       effmed_suite_case(c, &sc);
-      int ok = pc[c].max_rel_err <= 10 * o->rtol;
+      int ok = pc[c].max_rel_err <= 10 * o->p.rtol;
       failed += !ok;
       printf("%s,%s,%g,%.3e,%g,%g,%ld,%ld,%s\n", effmed_method_name(m), sc.name,
-             o->rtol, pc[c].max_rel_err, pc[c].at_ca, pc[c].at_phi,
+             o->p.rtol, pc[c].max_rel_err, pc[c].at_ca, pc[c].at_phi,
              pc[c].stats.rhs_evals, pc[c].stats.steps, ok ? "pass" : "FAIL");
     }
   }
@@ -237,37 +192,8 @@ static void header(FILE *fp, const opts_t *o, const effmed_params_t *p,
                    double chi_end, const effmed_stats_t *sst, double wall) {
   fprintf(fp, "# rheocap %s (commit %s) predict\n", RHEOCAP_VERSION,
           RHEOCAP_GIT_COMMIT);
-  switch (p->model) {
-    case EFFMED_DILUTE:
-      fprintf(fp, "# model: dilute (eq_effmed_visc_unconf)\n");
-      break;
-    case EFFMED_KRIEGER:
-      fprintf(fp, "# model: krieger (eq_effmed2_visc_unconf), phi_m = %.10g\n",
-              p->phi_m);
-      break;
-    case EFFMED_CONFINED:
-      fprintf(fp, "# model: confined (eq_effmed_visc), chi = 2 c r (phi/v_c)^(1/3)"
-              " (eq_conf_mapping), c = %.10g, v_c = %.10g r^3\n", p->c, p->v_c);
-      break;
-  }
-  fprintf(fp, "# table: %s (%s; %d points", ti->path,
-          ti->has_chi ? "ca,chi,eta_in" : "ca,eta_in", ti->npoints);
-  if (ti->has_chi)
-    fprintf(fp, " in %d chi blocks, chi in [%g, %g]", ti->nblocks, ti->chi_min,
-            ti->chi_max);
-  fprintf(fp, "; Ca in [%g, %g]%s)\n", ti->ca_min, ti->ca_max,
-          ti->nblocks > 1 ? " in every block" : "");
-  for (int i = 0; i < ti->ncomments; i++)
-    fprintf(fp, "# table provenance: %s\n", ti->comments[i]);
-  fprintf(fp, "# interpolation: linear in (ln Ca, ln eta_in)%s; constant "
-          "continuation beyond each end of the table\n",
-          ti->has_chi ? ", linear in chi" : "");
+  cli_effmed_header(fp, p, ti);
   fprintf(fp, "# ca: %s\n# phi: %s\n", o->ca, o->phi);
-  fprintf(fp, "# solver: %s, rtol = %g (relative error of eta), max_steps = %ld\n",
-          p->method == EFFMED_BDF     ? "bdf (CVODE BDF, Newton, dense)"
-          : p->method == EFFMED_ADAMS ? "adams (CVODE Adams-Moulton, Newton, dense)"
-                                      : "rk8pd (GSL odeiv2 explicit Runge-Kutta 8(9))",
-          p->rtol, p->max_steps);
   fprintf(fp, "# continuation used: Ca_eff below the table (Ca < %g) for %d of "
           "%d Ca values, above it (Ca_eff > %g) for %d",
           ti->ca_min, ncont[0], nca, ti->ca_max, ncont[1]);
@@ -288,34 +214,21 @@ static int run_predict(const opts_t *o) {
   if (!o->model)
     return cli_fail(rc_error(RC_EINPUT, "predict: --model is required "
                              "(dilute, krieger or confined; see --help)"));
+  effmed_params_t p = o->p;
+  rc_status st = effmed_model_parse(o->model, &p.model);
+  if (st) return cli_fail(st);
+  /* the tables the direct simulator produced (data/eta_in, with
+   * provenance) are the default */
   char deftable[1024];
   const char *table = o->table;
   if (!table) {
-    /* the tables the direct simulator produced (data/eta_in, with
-     * provenance) are the default */
-    const int confined = !strcmp(o->model, "confined");
-    snprintf(deftable, sizeof deftable, "%s/eta_in/rbc_%s_r6.csv", RHEOCAP_DATA_DIR,
-             confined ? "confined" : "perpendicular");
-    FILE *fp = fopen(deftable, "r");
-    if (!fp)
-      return cli_fail(rc_error(RC_EINPUT, "predict: no --table FILE given and the default "
-                               "table %s is not there (formats: see rheocap predict --help)",
-                               deftable));
-    fclose(fp);
+    st = cli_effmed_default_table(p.model, "predict", deftable, sizeof deftable);
+    if (st) return cli_fail(st);
     table = deftable;
   }
   if (!o->ca || !o->phi)
     return cli_fail(rc_error(RC_EINPUT, "predict: --%s is required (a comma "
                              "list or a:b:n)", o->ca ? "phi" : "ca"));
-  effmed_params_t p = effmed_params_default();
-  rc_status st = effmed_model_parse(o->model, &p.model);
-  if (!st) st = effmed_method_parse(o->method, &p.method);
-  if (st) return cli_fail(st);
-  p.rtol = o->rtol;
-  p.phi_m = o->phim;
-  p.c = o->c;
-  p.v_c = o->vc;
-  p.max_steps = o->max_steps;
   st = effmed_params_check(&p);
   if (st) return cli_fail(st);
   double *ca = NULL, *phi = NULL, *eta = NULL, *cae = NULL;

@@ -19,6 +19,7 @@ static const command_t commands[] = {
     {"run", cmd_run, "run a scene (lattice Boltzmann shear flow, capsules, squeeze)"},
     {"mesh", cmd_mesh, "build a capsule mesh and print its geometry as JSON"},
     {"predict", cmd_predict, "effective-medium viscosity eta(phi, Ca) with CVODE"},
+    {"compare", cmd_compare, "effective-medium models against simulated eta_rel, per point and phi range"},
     {"fit", cmd_fit, "fit Herschel-Bulkley, yield stress, contact, power law, collapse"},
     {"pack", cmd_pack, "pack cells densely without fluid (packing.h5 for placement = file)"},
     {"bench", cmd_bench, "benchmarks: lbm | membrane | coupled | dense | effmed"},

@@ -12,6 +12,9 @@ void rc_csv_free(rc_csv_t *t) {
   for (int i = 0; i < t->ncomments; i++) free(t->comments[i]);
   free(t->names);
   free(t->comments);
+  if (t->text)
+    for (long i = 0; i < (long)t->text_rows * t->ncols; i++) free(t->text[i]);
+  free(t->text);
   free(t->data);
   free(t->lines);
   free(t);
@@ -33,7 +36,9 @@ static rc_status fail(rc_csv_t *t, FILE *fp, char *line, rc_status st) {
   return st;
 }
 
-rc_status rc_csv_read(const char *path, rc_csv_t **out) {
+/* mixed: a field that is not a finite number is kept as text (value NaN)
+ * instead of failing the read. */
+static rc_status csv_read(const char *path, int mixed, rc_csv_t **out) {
   FILE *fp = fopen(path, "r");
   if (!fp)
     return rc_error(RC_EINPUT, "%s: cannot open table: %s", path,
@@ -93,6 +98,15 @@ rc_status rc_csv_read(const char *path, rc_csv_t **out) {
       double *d = realloc(t->data, (size_t)rowcap * (size_t)t->ncols * sizeof *d);
       if (!d) return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
       t->data = d;
+      if (mixed) {
+        const size_t old = (size_t)t->nrows * (size_t)t->ncols;
+        const size_t cells = (size_t)rowcap * (size_t)t->ncols;
+        char **x = realloc(t->text, cells * sizeof *x);
+        if (!x) return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
+        memset(x + old, 0, (cells - old) * sizeof *x);
+        t->text = x;
+        t->text_rows = rowcap;
+      }
       int *l = realloc(t->lines, (size_t)rowcap * sizeof *l);
       if (!l) return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
       t->lines = l;
@@ -111,6 +125,16 @@ rc_status rc_csv_read(const char *path, rc_csv_t **out) {
       char *endp;
       errno = 0;
       double v = strtod(field, &endp);
+      const int number = *field && *endp == '\0' && errno != ERANGE && isfinite(v);
+      if (mixed && !number) {
+        char **x = &t->text[(long)t->nrows * t->ncols + col];
+        if (!(*x = strdup(field)))
+          return fail(t, fp, line, rc_error(RC_ENOMEM, "out of memory"));
+        row[col++] = NAN;
+        if (!comma) break;
+        p = comma + 1;
+        continue;
+      }
       if (!*field || *endp != '\0' || errno == ERANGE)
         return fail(t, fp, line,
                     rc_error(RC_EINPUT, "%s:%d: column '%s': '%s' is not a "
@@ -137,6 +161,32 @@ rc_status rc_csv_read(const char *path, rc_csv_t **out) {
                     path);
   }
   *out = t;
+  return RC_OK;
+}
+
+rc_status rc_csv_read(const char *path, rc_csv_t **out) {
+  return csv_read(path, 0, out);
+}
+
+rc_status rc_csv_read_mixed(const char *path, rc_csv_t **out) {
+  return csv_read(path, 1, out);
+}
+
+const char *rc_csv_text(const rc_csv_t *t, int row, int col) {
+  return t->text ? t->text[(long)row * t->ncols + col] : NULL;
+}
+
+rc_status rc_csv_finite(const rc_csv_t *t, int row, int col, double *v) {
+  *v = rc_csv_get(t, row, col);
+  if (isfinite(*v)) return RC_OK;
+  const char *x = rc_csv_text(t, row, col);
+  return rc_error(RC_EINPUT, "%s:%d: column '%s': '%s' is not a finite number", t->path,
+                  t->lines[row], t->names[col], x ? x : "nan");
+}
+
+rc_status rc_csv_check_finite(const rc_csv_t *t, int col) {
+  double v;
+  for (int i = 0; i < t->nrows; i++) RC_TRY(rc_csv_finite(t, i, col, &v));
   return RC_OK;
 }
 

@@ -234,4 +234,58 @@ rc_status effmed_table_error_1d(const effmed_table_t *t,
                                 const double *ca, int nphi, const double *phi,
                                 effmed_err_report_t *rep);
 
+/* ------------------------------------------------------------------ */
+/* Model versus simulation (effmed_compare.c)                          */
+
+/* One simulated point: the suspension's eta_rel at (phi, Ca) with its
+ * one-sigma error.  phi is the EFFECTIVE volume fraction when the table is
+ * per effective phi (the shipped ones are), Ca the bare capillary number
+ * eq_Ca at the shear rate that eta_rel refers to. */
+typedef struct {
+  double phi, ca;
+  double eta, eta_err; /* eta_rel = eta/eta0 and its error, > 0 */
+} effmed_sim_point_t;
+
+/* The model at one simulated point.  sigma = hypot(eta_err, table_err *
+ * eta_model): the simulated error and, in quadrature, the relative error
+ * the caller assigns to the model (e.g. the table's resolution error). */
+typedef struct {
+  double eta_model;    /* eta/eta0 of the model at the point's phi and Ca */
+  double ca_eff_model; /* Ca eta_model (eq_Caeff) */
+  double chi;          /* eq_conf_mapping at phi (confined), else NaN */
+  double dev_pct;      /* 100 (eta_model - eta)/eta */
+  double dev_sigma;    /* (eta_model - eta)/sigma */
+  double sigma;
+  int continuation;    /* EFFMED_CONT_* bits of this point's integration */
+} effmed_cmp_t;
+
+/* Integrates the solver's model once per point (phi from 0 to the point's
+ * phi at its Ca) and fills res[0..n-1].  Points are checked first: every
+ * value finite, Ca > 0, eta > 0, eta_err > 0, 0 <= phi < 1 (and < phi_m for
+ * krieger); a violation is RC_EINPUT naming the point ("LABEL:LINE" with
+ * the caller's file name and line numbers when both are given, else
+ * "point INDEX+1") and the allowed range, before anything is integrated.
+ * table_err >= 0 is relative. */
+rc_status effmed_compare_points(effmed_solver_t *s, const effmed_params_t *p,
+                                int n, const effmed_sim_point_t *pts,
+                                const char *label, const int *line, double table_err,
+                                effmed_cmp_t *res);
+
+/* Statistics over the points with lo <= phi < hi. */
+typedef struct {
+  double lo, hi;
+  int n;
+  double mean_abs_pct;      /* mean |dev_pct| */
+  double max_abs_pct;       /* largest |dev_pct| ... */
+  double max_at_phi, max_at_ca; /* ... and where */
+  double mean_pct;          /* signed mean: the model's bias */
+  double rms_sigma;         /* sqrt(mean dev_sigma^2): ~1 if the model holds */
+  int n_within_2sigma;
+  double frac_within_2sigma;
+} effmed_cmp_range_t;
+
+rc_status effmed_compare_range(int n, const effmed_sim_point_t *pts,
+                               const effmed_cmp_t *res, double lo, double hi,
+                               effmed_cmp_range_t *out);
+
 #endif
