@@ -14,7 +14,24 @@ rc_status rc_error(rc_status code, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(buf, sizeof buf, fmt, ap);
   va_end(ap);
-  memcpy(last_msg, buf, sizeof last_msg);
+  /* One line, whatever the message echoes: a --set argument or an option
+   * value may hold line breaks (found by tests/fuzz), and a user or a
+   * script reads the first line as the whole error.  Control characters
+   * are written as \n, \r or \xHH; a tab stays. */
+  size_t o = 0;
+  for (const unsigned char *c = (const unsigned char *)buf; *c && o + 5 < sizeof last_msg; c++) {
+    if (*c >= 0x20 && *c != 0x7f) {
+      last_msg[o++] = (char)*c;
+    } else if (*c == '\t') {
+      last_msg[o++] = '\t';
+    } else if (*c == '\n' || *c == '\r') {
+      last_msg[o++] = '\\';
+      last_msg[o++] = *c == '\n' ? 'n' : 'r';
+    } else {
+      o += (size_t)snprintf(last_msg + o, sizeof last_msg - o, "\\x%02x", *c);
+    }
+  }
+  last_msg[o] = '\0';
   return code;
 }
 
