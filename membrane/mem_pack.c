@@ -71,6 +71,7 @@ typedef struct {
   mem_pairs_t *pairs;
   mem_pack_faces_t *faces; /* node-triangle repulsion, or NULL */
   int faces_on;            /* it acts from scale face_from on */
+  double seconds_faces;    /* spent in it */
   mem_wall_params_t wall;
   int use_wall;
   double box_volume;
@@ -205,7 +206,11 @@ static rc_status pack_forces(packer_t *P, const mem_mesh_t *m, double cap, doubl
     }
   }
   if (pairs) RC_TRY(mem_pairs_compute(pairs, P->ncell, P->off, P->x, P->f, NULL, NULL));
-  if (P->faces && P->faces_on) RC_TRY(mem_pack_faces_compute(P->faces, P->x, P->f, NULL));
+  if (P->faces && P->faces_on) {
+    const double t0 = rc_wtime();
+    RC_TRY(mem_pack_faces_compute(P->faces, P->x, P->f, NULL));
+    P->seconds_faces += rc_wtime() - t0;
+  }
   if (P->use_wall) RC_TRY(mem_wall_compute(&P->wall, P->ncell, P->off, P->x, P->f, NULL, NULL));
   double f2 = 0;
 #pragma omp parallel for schedule(static) reduction(max : f2)
@@ -556,6 +561,8 @@ rc_status mem_pack_run(const mem_pack_params_t *p, const mem_mesh_t *tmpl,
                            r->iterations, r->max_force);
   }
   r->seconds_polish = rc_wtime() - t0;
+  r->seconds_faces = P.seconds_faces;
+  r->face_rebuilds = mem_pack_faces_rebuilds(P.faces);
   if (st == RC_OK) {
     t0 = rc_wtime();
     st = intersect(&P, &r->isect);

@@ -60,8 +60,7 @@ typedef struct {
   double face_range;   /* node-triangle repulsion range, strength pack_kappa (0: none,
                           the default; 0.5 l.u. is a sensible value): diverges on
                           the face, so no node passes a triangle
-                          (mem_pack_faces.c); serial, ~10x the cost of an
-                          iteration of a dense box (docs/dense.md) */
+                          (mem_pack_faces.c, a Verlet list of candidates) */
   double face_from;    /* ... from this scale on, and in the polish (0.9: before,
                           the cells are far apart and it would only cost) */
   double cutoff;       /* production repulsion range: a cell must not meet its
@@ -86,6 +85,8 @@ typedef struct {
   int vol_err_cell, area_err_cell;
   mem_intersect_report_t isect;  /* the final acceptance test */
   double seconds, seconds_seed, seconds_grow, seconds_polish, seconds_check;
+  double seconds_faces; /* of grow and polish: the node-triangle repulsion */
+  long face_rebuilds;   /* its candidate lists built */
   int accepted;                  /* 1: every acceptance test passed */
 } mem_pack_report_t;
 

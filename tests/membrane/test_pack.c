@@ -151,9 +151,11 @@ int main(void) {
     mem_pack_report_t r;
     rc_status st = mem_pack_run(&p, m, &ks, x, &r);
     printf("dense spheres: %d cells in %.2f^3, phi_bare %.3f, intersections %ld, min gap %.3f, "
-           "wall gap %.3f, |dV/V| %.2e, |dA/A| %.2e, %ld iterations, %.1f s (check %.2f s)\n",
+           "wall gap %.3f, |dV/V| %.2e, |dA/A| %.2e, %ld iterations, %.1f s (check %.2f s, node-triangle %.2f s, "
+           "%ld lists)\n",
            n, L, r.phi_bare, r.isect.intersections, r.isect.min_gap, r.isect.min_wall_gap,
-           r.vol_err_max, r.area_err_max, r.iterations, r.seconds, r.seconds_check);
+           r.vol_err_max, r.area_err_max, r.iterations, r.seconds, r.seconds_check,
+           r.seconds_faces, r.face_rebuilds);
     CHECK(st == RC_OK && r.accepted, "dense packing accepted: %s", rc_last_error());
     CHECK(r.isect.intersections == 0, "no intersections");
     CHECK(fabs(r.phi_bare - 0.5) < 0.005, "phi_bare %.4f", r.phi_bare);
