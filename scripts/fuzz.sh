@@ -2,6 +2,7 @@
 # Long fuzzing of one harness of tests/fuzz (docs/reliability.md, "Fuzzing"):
 #   scripts/fuzz.sh TARGET [SECONDS] [libFuzzer options...]
 #   scripts/fuzz.sh all [SECONDS]        each target in turn (the CI smoke)
+#   scripts/fuzz.sh check                exit 0 if clang can build a fuzzer
 # TARGET: scene | eta_in | fit | off.  SECONDS defaults to 600; 0 means
 # until -runs=N (give it) or a finding.  Builds the clang + libFuzzer +
 # ASan + UBSan harnesses in BUILD_DIR (default build-fuzz; needs
@@ -13,15 +14,17 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 targets=(scene eta_in fit off)
-target="${1:?usage: scripts/fuzz.sh scene|eta_in|fit|off|all [SECONDS] [libFuzzer options]}"
+target="${1:?usage: scripts/fuzz.sh scene|eta_in|fit|off|all|check [SECONDS] [libFuzzer options]}"
 seconds="${2:-600}"
 shift $(($# >= 2 ? 2 : 1))
 build="${BUILD_DIR:-build-fuzz}"
-cc="${CC:-$(command -v clang-14 || command -v clang || true)}"
-if [[ -z "$cc" ]]; then
-  echo "fuzz: clang not found; run scripts/setup.sh --fuzz" >&2
+cc="${FUZZ_CC:-$(command -v clang-14 || command -v clang || true)}"
+if [[ -z "$cc" ]] || ! printf 'int LLVMFuzzerTestOneInput(const char *d, unsigned long n) { return 0; }\n' |
+    "$cc" -x c -fsanitize=fuzzer,address,undefined - -o /dev/null 2>/dev/null; then
+  echo "fuzz: no clang with libFuzzer (${cc:-clang not found}); run scripts/setup.sh --fuzz" >&2
   exit 2
 fi
+if [[ "$target" == check ]]; then exit 0; fi
 CC="$cc" cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRHEOCAP_FUZZ=ON \
   -DRHEOCAP_NATIVE=OFF >/dev/null
 if [[ "$target" == all ]]; then list=("${targets[@]}"); else list=("$target"); fi

@@ -1,11 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages rheocap needs, and only those missing.
-# Idempotent: a second run installs nothing.  Usage: scripts/setup.sh [--plots]
+# Idempotent: a second run installs nothing.  Usage: scripts/setup.sh [--plots] [--fuzz]
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config git libsundials-dev libgsl-dev libhdf5-dev
       liblapacke-dev libopenblas-dev libinih-dev libcjson-dev)
 # Plots in docs/ are regenerated with gnuplot/matplotlib; tests do not need them.
-if [[ "${1:-}" == "--plots" ]]; then pkgs+=(gnuplot-nox python3-matplotlib python3-numpy python3-h5py); fi
+# The fuzz harnesses (scripts/fuzz.sh) need clang with libFuzzer's runtime
+# (libclang_rt.fuzzer) and clang's OpenMP; the default build does not.
+for opt in "$@"; do
+  case "$opt" in
+    --plots) pkgs+=(gnuplot-nox python3-matplotlib python3-numpy python3-h5py) ;;
+    --fuzz) pkgs+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;
+    *) echo "setup: unknown option '$opt' (--plots, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -17,4 +17,10 @@ if [[ "${CI:-}" == "true" ]]; then
   BUILD_DIR=build-asan BUILD_TYPE=Debug scripts/build.sh -DRHEOCAP_WERROR=ON -DRHEOCAP_SANITIZE=ON
   (cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
      ctest --output-on-failure -j"$(nproc)" -L quick)
+  # Fuzz smoke (docs/reliability.md, "Fuzzing"): each libFuzzer harness for
+  # a few seconds from its seeds, ASan + UBSan on; a finding fails CI.  The
+  # long runs are scripts/fuzz.sh TARGET SECONDS.
+  echo "== fuzz smoke: 5 s per harness =="
+  scripts/setup.sh --fuzz
+  BUILD_DIR=build-fuzz-smoke scripts/fuzz.sh all 5
 fi
