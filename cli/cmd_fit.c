@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "commands.h"
+#include "fit_rows.h"
 #include "jam.h"
 #include "rc_csv.h"
 #include "rc_output.h"
@@ -96,9 +97,13 @@ static void usage(FILE *fp) {
   for (int i = 0; i < NKINDS; i++)
     fprintf(fp, "  %-9s %s\n", kinds[i].name, kinds[i].summary);
   fprintf(fp,
-          "\nDATA.csv: '#' comment lines, a header of column names, then rows of\n"
-          "finite numbers (see each kind's --help for its columns).  An error\n"
-          "column, when present, weights the residuals.\n\n"
+          "\nDATA.csv: '#' comment lines, a header of column names, then rows (see\n"
+          "each kind's --help for its columns).  The columns a fit reads must hold\n"
+          "finite numbers in the rows it uses; other columns may hold text (the\n"
+          "campaign table data/dense/rheology.csv, docs/dense.md, is read as it\n"
+          "is: e.g. fit hb rheology.csv --columns ca,ca_eff,ca_eff_err --where\n"
+          "'phi_eff_nominal>=0.66' --group phi_eff_nominal).  An error column,\n"
+          "when present, weights the residuals.\n\n"
           "Every fit: GSL multifit_nlinear (trust region, Levenberg-Marquardt)\n"
           "from several starting points; standard errors are\n"
           "sqrt(diag((J^T W J)^-1) * chi2/dof).  The JSON holds params.NAME.value,\n"
@@ -116,6 +121,14 @@ static void usage(FILE *fp) {
           "                      err/sigma, the others a unit weight\n"
           "  --columns X,Y[,E]   column names instead of the defaults (collapse:\n"
           "                      PHI,CA,SIGMA[,E])\n"
+          "  --where COND        fit only the rows where COND holds: COLUMN OP VALUE,\n"
+          "                      OP one of = != < <= > >= (quote it for the shell);\n"
+          "                      repeat for more conditions (all must hold)\n"
+          "  --group COLUMN      one fit per distinct value of COLUMN (after --where);\n"
+          "                      the JSON holds \"groups\": [{..., \"group_value\"}]\n"
+          "  --group-table FILE  with --group: also a CSV, one row per group\n"
+          "                      (COLUMN,n,P,P_err,...,chi2_dof), written atomically,\n"
+          "                      that the next fit reads (e.g. yield on hb's sigma_y)\n"
           "  -h, --help          this text, or the kind's with KIND\n"
           "options (yield, contact, collapse):\n"
           "  --phic V            hold phi_c fixed at V (default: fitted)\n"
@@ -141,7 +154,11 @@ static void kind_usage(FILE *fp, const kind_t *k) {
           "                      empty)\n"
           "  --weights W         auto | sigma | relative | none (default auto:\n"
           "                      sigma if column %s exists, else relative)\n"
-          "  --columns LIST      column names (default %s)\n",
+          "  --columns LIST      column names (default %s)\n"
+          "  --where COND        only rows with COLUMN OP VALUE (= != < <= > >=);\n"
+          "                      repeatable, all must hold\n"
+          "  --group COLUMN      one fit per distinct value of COLUMN\n"
+          "  --group-table FILE  with --group: CSV of the parameters per group\n",
           k->cols[0], k->cols[2], k->expect);
   int ko = kind_opts(k);
   if (ko & OPT_PHIC)
@@ -210,7 +227,9 @@ static rc_status parse_columns(const char *s, char *buf, size_t n,
 typedef struct {
   const kind_t *kind;
   const char *data, *output, *table, *weights_s, *units_s, *columns_s;
-  const char *window_s;
+  const char *window_s, *group, *group_table;
+  fit_where_t where[FIT_MAX_WHERE];
+  int nwhere;
   jam_fit_opts o;
 } args_t;
 
@@ -243,7 +262,7 @@ static rc_status parse_args(int argc, char **argv, args_t *a, int *help) {
     static const char *const known[] = {
         "-o", "--output", "--window", "--weights", "--columns", "--phic",
         "--table", "--units", "--radius", "--kappa-s", "--dphi-exp",
-        "--degree"};
+        "--degree", "--where", "--group", "--group-table"};
     int found = 0;
     for (size_t k = 0; k < sizeof known / sizeof known[0]; k++)
       found |= !strcmp(name, known[k]);
@@ -289,6 +308,14 @@ static rc_status parse_args(int argc, char **argv, args_t *a, int *help) {
                         val);
     } else if (!strcmp(name, "--columns")) {
       a->columns_s = val;
+    } else if (!strcmp(name, "--where")) {
+      if (a->nwhere == FIT_MAX_WHERE)
+        return rc_error(RC_EINPUT, "option --where: at most %d conditions", FIT_MAX_WHERE);
+      RC_TRY(fit_where_parse(val, &a->where[a->nwhere++]));
+    } else if (!strcmp(name, "--group")) {
+      a->group = val;
+    } else if (!strcmp(name, "--group-table")) {
+      a->group_table = val;
     } else if (!strcmp(name, "--phic")) {
       RC_TRY(parse_num(name, val, &a->o.phic));
       a->o.fix_phic = 1;
@@ -318,6 +345,8 @@ static rc_status parse_args(int argc, char **argv, args_t *a, int *help) {
   if (!a->data)
     return rc_error(RC_EINPUT, "fit %s: no data file (rheocap fit %s "
                     "DATA.csv, see --help)", a->kind->name, a->kind->name);
+  if (a->group_table && !a->group)
+    return rc_error(RC_EINPUT, "fit %s: --group-table needs --group COLUMN", a->kind->name);
   if ((ko & OPT_CONTACT) && !a->table)
     return rc_error(RC_EINPUT,
                     "fit contact: --table FILE (the dE(delta/r) table of the "
@@ -361,7 +390,118 @@ static rc_status add_echo(cJSON *root, const args_t *a, const char *const *cn,
                             "steffen in (ln delta_r, ln dE)");
   }
   if (ko & OPT_DEGREE) cJSON_AddNumberToObject(o, "degree", a->o.degree);
+  cJSON *wh = cJSON_AddArrayToObject(o, "where");
+  for (int i = 0; wh && i < a->nwhere; i++)
+    cJSON_AddItemToArray(wh, cJSON_CreateString(a->where[i].text));
+  if (a->group) cJSON_AddStringToObject(o, "group", a->group);
   return RC_OK;
+}
+
+/* The columns one fit reads, by name and index. */
+typedef struct {
+  const char *xn, *yn, *an, *en; /* x, y, aux (collapse: phi), err */
+  int cx, cy, ca, ce;
+} cols_t;
+
+/* One fit on rows[0..n-1] of the table; the columns used must hold finite
+ * numbers there (other columns and other rows may hold anything). */
+static rc_status fit_subset(const args_t *a, const rc_csv_t *csv, const cols_t *c,
+                            const jam_etable *t, const int *rows, int n, jam_fit *f,
+                            cJSON **json) {
+  const kind_t *k = a->kind;
+  size_t m = (size_t)(n > 0 ? n : 1);
+  double *x = malloc(m * sizeof *x), *y = malloc(m * sizeof *y);
+  double *e = c->ce >= 0 ? malloc(m * sizeof *e) : NULL;
+  double *aux = c->ca >= 0 ? malloc(m * sizeof *aux) : NULL;
+  int *line = malloc(m * sizeof *line);
+  rc_status st = RC_OK;
+  if (!x || !y || !line || (c->ce >= 0 && !e) || (c->ca >= 0 && !aux))
+    st = rc_error(RC_ENOMEM, "out of memory");
+  for (int i = 0; i < n && !st; i++) {
+    const int r = rows[i];
+    line[i] = csv->lines[r];
+    st = rc_csv_finite(csv, r, c->cx, &x[i]);
+    if (!st) st = rc_csv_finite(csv, r, c->cy, &y[i]);
+    if (!st && e) st = rc_csv_finite(csv, r, c->ce, &e[i]);
+    if (!st && aux) st = rc_csv_finite(csv, r, c->ca, &aux[i]);
+  }
+  jam_data d = {.n = n, .x = x, .y = y, .err = e, .aux = aux, .line = line,
+                .source = a->data, .xname = c->xn, .yname = c->yn,
+                .errname = c->ce >= 0 ? c->en : NULL, .auxname = c->an};
+  if (!st) {
+    if (!strcmp(k->name, "hb")) st = jam_fit_hb(&d, &a->o, f);
+    else if (!strcmp(k->name, "yield")) st = jam_fit_yield(&d, &a->o, f);
+    else if (!strcmp(k->name, "powerlaw")) st = jam_fit_powerlaw(&d, &a->o, f);
+    else if (!strcmp(k->name, "collapse")) st = jam_fit_collapse(&d, &a->o, f);
+    else st = jam_fit_contact(&d, t, &a->o, f);
+  }
+  if (!st) st = jam_fit_json(f, json);
+  free(x);
+  free(y);
+  free(e);
+  free(aux);
+  free(line);
+  return st;
+}
+
+/* --group-table: a row per group, the parameters with their errors, so a
+ * fit of the groups' results (yield on hb's sigma_y) reads it directly. */
+static void group_table_row(FILE *fp, const args_t *a, const jam_fit *f, double g, int first) {
+  if (first) {
+    fprintf(fp, "# rheocap %s fit %s %s --group %s: one row per group\n", RHEOCAP_VERSION,
+            a->kind->name, a->data, a->group);
+    fprintf(fp, "%s,n", a->group);
+    for (int p = 0; p < f->nparams; p++) fprintf(fp, ",%s,%s_err", f->name[p], f->name[p]);
+    fprintf(fp, ",chi2_dof\n");
+  }
+  fprintf(fp, "%.10g,%d", g, f->n);
+  for (int p = 0; p < f->nparams; p++) fprintf(fp, ",%.10g,%.10g", f->value[p], f->err[p]);
+  fprintf(fp, ",%.10g\n", f->chi2_dof);
+}
+
+/* One fit per distinct value of --group among the selected rows. */
+static rc_status fit_groups(const args_t *a, const rc_csv_t *csv, const cols_t *c,
+                            const jam_etable *t, const int *sel, int nsel, cJSON **out) {
+  int cg = rc_csv_col(csv, a->group), ng = 0;
+  if (cg < 0)
+    return rc_error(RC_EINPUT, "%s: missing column '%s' (named by --group)", a->data, a->group);
+  double *g = NULL;
+  RC_TRY(fit_rows_groups(csv, cg, sel, nsel, &g, &ng));
+  int *rows = malloc((size_t)nsel * sizeof *rows);
+  cJSON *root = cJSON_CreateObject();
+  char *text = NULL;
+  size_t len = 0;
+  FILE *fp = a->group_table ? open_memstream(&text, &len) : NULL;
+  cJSON *arr = root ? cJSON_AddArrayToObject(root, "groups") : NULL;
+  rc_status st = rows && arr && (fp || !a->group_table) ? RC_OK
+                                                         : rc_error(RC_ENOMEM, "out of memory");
+  if (!st) {
+    cJSON_AddStringToObject(root, "kind", a->kind->name);
+    cJSON_AddStringToObject(root, "group_by", a->group);
+  }
+  for (int j = 0; j < ng && !st; j++) {
+    int n = 0;
+    for (int i = 0; i < nsel; i++)
+      if (rc_csv_get(csv, sel[i], cg) == g[j]) rows[n++] = sel[i];
+    jam_fit f;
+    cJSON *one = NULL;
+    st = fit_subset(a, csv, c, t, rows, n, &f, &one);
+    if (st) {
+      st = rc_error(st, "group %s = %g: %s", a->group, g[j], rc_last_error());
+      break;
+    }
+    cJSON_AddNumberToObject(one, "group_value", g[j]);
+    cJSON_AddItemToArray(arr, one);
+    if (fp) group_table_row(fp, a, &f, g[j], j == 0);
+  }
+  if (fp) fclose(fp);
+  if (!st && a->group_table) st = rc_file_write_atomic(a->group_table, text);
+  free(text);
+  free(rows);
+  free(g);
+  if (st) cJSON_Delete(root);
+  else *out = root;
+  return st;
 }
 
 static rc_status run_fit(const args_t *a) {
@@ -385,20 +525,24 @@ static rc_status run_fit(const args_t *a) {
   } else {
     for (ncn = 0; ncn < 3; ncn++) cn[ncn] = k->cols[ncn];
   }
-  const char *xn = is_coll ? cn[1] : cn[0], *yn = is_coll ? cn[2] : cn[1];
-  const char *an = is_coll ? cn[0] : NULL;
-  const char *en = ncn == (is_coll ? 4 : 3) ? cn[ncn - 1] : NULL;
+  cols_t c = {.xn = is_coll ? cn[1] : cn[0], .yn = is_coll ? cn[2] : cn[1],
+              .an = is_coll ? cn[0] : NULL,
+              .en = ncn == (is_coll ? 4 : 3) ? cn[ncn - 1] : NULL};
 
+  /* Text columns (a commit, a summary path) are allowed: only the columns
+   * a fit uses must be numbers, in the rows it uses. */
   rc_csv_t *csv = NULL;
-  RC_TRY(rc_csv_read(a->data, &csv));
-  int cx = rc_csv_col(csv, xn), cy = rc_csv_col(csv, yn);
-  int ca = an ? rc_csv_col(csv, an) : -1, ce = en ? rc_csv_col(csv, en) : -1;
+  RC_TRY(rc_csv_read_mixed(a->data, &csv));
+  c.cx = rc_csv_col(csv, c.xn);
+  c.cy = rc_csv_col(csv, c.yn);
+  c.ca = c.an ? rc_csv_col(csv, c.an) : -1;
+  c.ce = c.en ? rc_csv_col(csv, c.en) : -1;
   /* The default error column is optional; one named by --columns is not. */
-  const char *missing = cx < 0                    ? xn
-                        : cy < 0                  ? yn
-                        : (an && ca < 0)          ? an
-                        : (a->columns_s && en && ce < 0) ? en
-                                                  : NULL;
+  const char *missing = c.cx < 0                            ? c.xn
+                        : c.cy < 0                          ? c.yn
+                        : (c.an && c.ca < 0)                ? c.an
+                        : (a->columns_s && c.en && c.ce < 0) ? c.en
+                                                            : NULL;
   if (missing) {
     rc_status st = rc_error(RC_EINPUT,
                             "%s: missing column '%s' (fit %s reads %s; "
@@ -407,37 +551,16 @@ static rc_status run_fit(const args_t *a) {
     rc_csv_free(csv);
     return st;
   }
-  size_t n = (size_t)(csv->nrows > 0 ? csv->nrows : 1);
-  double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
-  double *e = ce >= 0 ? malloc(n * sizeof *e) : NULL;
-  double *aux = ca >= 0 ? malloc(n * sizeof *aux) : NULL;
-  rc_status st = RC_OK;
-  if (!x || !y || (ce >= 0 && !e) || (ca >= 0 && !aux))
-    st = rc_error(RC_ENOMEM, "out of memory");
-  for (int i = 0; i < csv->nrows && !st; i++) {
-    x[i] = rc_csv_get(csv, i, cx);
-    y[i] = rc_csv_get(csv, i, cy);
-    if (e) e[i] = rc_csv_get(csv, i, ce);
-    if (aux) aux[i] = rc_csv_get(csv, i, ca);
-  }
-  if (ce < 0 && en) ncn--; /* echo only the columns actually read */
-  jam_data d = {.n = csv->nrows, .x = x, .y = y, .err = e, .aux = aux,
-                .line = csv->lines, .source = a->data, .xname = xn,
-                .yname = yn, .errname = en, .auxname = an};
+  if (c.ce < 0 && c.en) ncn--; /* echo only the columns actually read */
+  int *sel = malloc((size_t)(csv->nrows > 0 ? csv->nrows : 1) * sizeof *sel), nsel = 0;
+  rc_status st = sel ? fit_rows_select(csv, a->where, a->nwhere, sel, &nsel)
+                     : rc_error(RC_ENOMEM, "out of memory");
   jam_fit f;
   jam_etable *t = NULL;
-  if (!st) {
-    if (!strcmp(k->name, "hb")) st = jam_fit_hb(&d, &a->o, &f);
-    else if (!strcmp(k->name, "yield")) st = jam_fit_yield(&d, &a->o, &f);
-    else if (!strcmp(k->name, "powerlaw")) st = jam_fit_powerlaw(&d, &a->o, &f);
-    else if (!strcmp(k->name, "collapse")) st = jam_fit_collapse(&d, &a->o, &f);
-    else {
-      st = jam_etable_read(a->table, &t);
-      if (!st) st = jam_fit_contact(&d, t, &a->o, &f);
-    }
-  }
   cJSON *root = NULL;
-  if (!st) st = jam_fit_json(&f, &root);
+  if (!st && !strcmp(k->name, "contact")) st = jam_etable_read(a->table, &t);
+  if (!st && a->group) st = fit_groups(a, csv, &c, t, sel, nsel, &root);
+  else if (!st) st = fit_subset(a, csv, &c, t, sel, nsel, &f, &root);
   if (!st) st = add_echo(root, a, cn, ncn);
   if (!st && a->output) st = rc_json_write_file(a->output, root);
   if (!st && !a->output) {
@@ -450,10 +573,7 @@ static rc_status run_fit(const args_t *a) {
   }
   cJSON_Delete(root);
   jam_etable_free(t);
-  free(x);
-  free(y);
-  free(e);
-  free(aux);
+  free(sel);
   rc_csv_free(csv);
   return st;
 }

@@ -63,4 +63,15 @@ static inline double *rc_cli_dataset(const char *path, const char *name, size_t 
   return buf;
 }
 
+/* The checks of a refused request (with rc_test.h's CHECK): exit status
+ * 2 and one line of output containing `fragment`. */
+#define RC_CLI_CHECK_REFUSED(rc, out, args, fragment)                                        \
+  do {                                                                                       \
+    CHECK((rc) == 2, "'%s': exit %d, expected 2: %s", (args), (rc), (out));                  \
+    CHECK(strstr((out), (fragment)) != NULL, "'%s': '%s' lacks '%s'", (args), (out),         \
+          (fragment));                                                                       \
+    CHECK(strchr((out), '\n') == (out) + strlen(out) - 1, "'%s': one line expected: %s",    \
+          (args), (out));                                                                    \
+  } while (0)
+
 #endif

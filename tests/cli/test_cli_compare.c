@@ -62,9 +62,7 @@ static void expect_fail(const char *args, const char *fragment) {
   char a[2048];
   snprintf(a, sizeof a, "%s -o %s", args, json);
   int rc = run(a);
-  CHECK(rc == 2, "'%s': exit %d, expected 2: %s", args, rc, out);
-  CHECK(strstr(out, fragment) != NULL, "'%s': '%s' lacks '%s'", args, out, fragment);
-  CHECK(strchr(out, '\n') == out + strlen(out) - 1, "'%s': one line expected: %s", args, out);
+  RC_CLI_CHECK_REFUSED(rc, out, args, fragment);
   CHECK(access(json, F_OK) != 0, "'%s': nothing written on failure", args);
 }
 
