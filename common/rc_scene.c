@@ -1,5 +1,6 @@
 #include "rc_scene.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <ini.h>
 #include <stdarg.h>
@@ -159,6 +160,13 @@ static int check_value(const rc_key_spec *k, const char *v, char *msg,
   const char *hint = strchr(v, '#') ? " (inline comments start with ';')" : "";
   if (!*v) {
     snprintf(msg, n, "empty value; allowed: %s", allowed);
+    return 0;
+  }
+  /* the resolved scene writes "key = VALUE", where a leading ';' would
+   * read back as a comment (found by tests/fuzz) */
+  if (*v == ';') {
+    snprintf(msg, n, "starts with ';', which reads as a comment after 'key = '; allowed: %s",
+             allowed);
     return 0;
   }
   if (k->type == RC_KEY_STRING) return 1;
@@ -388,6 +396,13 @@ rc_status rc_scene_read_file(rc_scene_t *s, const char *path) {
   return st;
 }
 
+/* Trims whitespace (isspace, as libinih does) from both ends of
+ * [*a, *b). */
+static void trim_range(const char **a, const char **b) {
+  while (*a < *b && isspace((unsigned char)**a)) (*a)++;
+  while (*b > *a && isspace((unsigned char)(*b)[-1])) (*b)--;
+}
+
 rc_status rc_scene_set(rc_scene_t *s, const char *assignment) {
   const char *dot = strchr(assignment, '.');
   const char *eq = strchr(assignment, '=');
@@ -396,19 +411,40 @@ rc_status rc_scene_set(rc_scene_t *s, const char *assignment) {
                     "--set '%s': expected section.key=value (e.g. "
                     "fluid.tau=0.8)",
                     assignment);
+  /* A line break cannot be in a scene file's value, and the resolved scene
+   * (run.h5, summary.json) holds one key per line. */
+  if (strchr(eq + 1, '\n'))
+    return rc_error(RC_EINPUT, "--set '%s': the value holds a line break; allowed: one line",
+                    assignment);
+  /* --set sec.key=value means what the line "key=value" in [sec] means:
+   * names and value trimmed, an inline comment (';' after whitespace)
+   * dropped, as libinih reads a file.  Without it "--set fluid.tau=0.8 "
+   * was malformed, and "output.dir= a" made the directory " a". */
+  const char *sa = assignment, *sb = dot, *ka = dot + 1, *kb = eq;
+  trim_range(&sa, &sb);
+  trim_range(&ka, &kb);
+  const char *va = eq + 1, *vb = va;
+  for (int was_space = 0; *vb && !(was_space && *vb == ';'); vb++)
+    was_space = isspace((unsigned char)*vb);
+  trim_range(&va, &vb);
   char sec[128], key[128];
-  size_t ls = (size_t)(dot - assignment), lk = (size_t)(eq - dot - 1);
+  size_t ls = (size_t)(sb - sa), lk = (size_t)(kb - ka);
   if (ls >= sizeof sec || lk >= sizeof key)
     return rc_error(RC_EINPUT, "--set '%s': name too long", assignment);
-  memcpy(sec, assignment, ls);
+  memcpy(sec, sa, ls);
   sec[ls] = '\0';
-  memcpy(key, dot + 1, lk);
+  memcpy(key, ka, lk);
   key[lk] = '\0';
+  char *value = malloc((size_t)(vb - va) + 1);
+  if (!value) return rc_error(RC_ENOMEM, "scene: out of memory");
+  memcpy(value, va, (size_t)(vb - va));
+  value[vb - va] = '\0';
   char saved[512];
   snprintf(saved, sizeof saved, "%s", s->source);
   snprintf(s->source, sizeof s->source, "--set %s", assignment);
-  int ok = store(s, sec, key, eq + 1, 0);
+  int ok = store(s, sec, key, value, 0);
   snprintf(s->source, sizeof s->source, "%s", saved);
+  free(value);
   if (!ok) return rc_error(RC_EINPUT, "%s", s->errmsg);
   return RC_OK;
 }

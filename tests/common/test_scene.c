@@ -44,6 +44,16 @@ int main(void) {
   CHECK(rc_scene_get_real(s, "a", "x", &x) == RC_OK && x == 2.5, "--set x");
   CHECK(rc_scene_set(s, "a.x=0") == RC_EINPUT, "--set out of range");
   CHECK(rc_scene_set(s, "ax=1") == RC_EINPUT, "--set malformed");
+  /* --set means what the file line means: trimmed, inline comment dropped
+   * (tests/fuzz found "a.x=2.5 " refused while "x = 2.5 " in a file is fine) */
+  CHECK(rc_scene_set(s, " a . x = 3.5 ; why") == RC_OK, "%s", rc_last_error());
+  CHECK(rc_scene_get_real(s, "a", "x", &x) == RC_OK && x == 3.5, "--set trimmed: %g", x);
+  CHECK(rc_scene_set(s, "a.x=2\n[b]") == RC_EINPUT && strstr(rc_last_error(), "line break") &&
+            !strchr(rc_last_error(), '\n'),
+        "--set with a line break: %s", rc_last_error());
+  CHECK(rc_scene_set(s, "b.c=;p") == RC_EINPUT && strstr(rc_last_error(), "starts with ';'"),
+        "a value starting with ';': %s", rc_last_error());
+  CHECK(rc_scene_set(s, "a.x=2.5") == RC_OK, "%s", rc_last_error());
   char *ini = rc_scene_resolved_ini(s);
   CHECK(ini && strstr(ini, "[a]\nx = 2.5\nn = 7\n"), "resolved: %s", ini);
   free(ini);

@@ -14,10 +14,13 @@
  *
  * Properties: every failure is RC_EINPUT with one line; an accepted scene's
  * resolved INI (what run.h5 and summary.json record) reads back to the
- * same resolved INI. */
+ * same resolved INI (unless a --set value made a line longer than a scene
+ * file allows); an accepted run has steps >= 1 and something to average. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <ini.h>
 
 #include "fuzz_util.h"
 #include "lbm_cells.h"
@@ -81,10 +84,27 @@ static rc_status validate(const rc_scene_t *s) {
   return small_mesh(s);
 }
 
-/* The resolved INI, read back, resolves to itself. */
+/* The longest line a scene file may have (libinih's buffer, less the
+ * line break and the NUL: rc_scene.c refuses longer ones). */
+static int has_long_line(const char *text) {
+  for (const char *p = text; *p;) {
+    size_t len = strcspn(p, "\n");
+    if (len > INI_MAX_LINE - 2) return 1;
+    p += len + (p[len] == '\n');
+  }
+  return 0;
+}
+
+/* The resolved INI, read back, resolves to itself.  Except where a --set
+ * value made a line longer than a file may hold: a long path is fine on
+ * the command line, and the record is still whole. */
 static void round_trip(const rc_scene_t *s) {
   char *ini = rc_scene_resolved_ini(s);
   if (!ini) fuzz_fail("resolved INI: out of memory");
+  if (has_long_line(ini)) {
+    free(ini);
+    return;
+  }
   rc_scene_t *again = NULL;
   rc_status st = rc_scene_create(&again);
   if (st == RC_OK) st = run_register_specs(again);
