@@ -177,7 +177,16 @@ static rc_status count_cells(const rc_scene_t *s, const lbm_params_t *lp, double
         RC_TRY(table_factor(s, radius, stencil, &info->ibm_factor));
       phi /= info->ibm_factor;
     }
-    info->ncell = (int)lround(phi * vbox / vcell);
+    /* checked before the conversion: a small cell in a big box asks for
+     * more cells than an int holds (radius 0.001 in 64^3 at phi 0.5 gave
+     * "cannot allocate 129772991 cells", exit 1, for a typo) */
+    const double want = phi * vbox / vcell;
+    if (!(want <= 1e6))
+      return rc_scene_key_error(s, "cells", key,
+                                "asks for %.3g cells of volume %.3g; allowed: at most 1e6 cells "
+                                "(the range of count)",
+                                want, vcell);
+    info->ncell = (int)lround(want);
     if (info->ncell < 1)
       return rc_scene_key_error(s, "cells", key, "gives no cell in this box (one cell is phi = %.3g)",
                                 vcell / vbox * (eff ? info->ibm_factor : 1));

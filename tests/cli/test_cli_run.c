@@ -49,6 +49,9 @@ static const struct {
     {"force_too_large", "[fluid] body_force_x = '1': out of range"},
     {"nothing_to_run", "nothing to run"},
     {"inline_hash", "(inline comments start with ';')"},
+    /* found by tests/fuzz (strain) and while writing its scene harness (cells) */
+    {"strain_too_long", "strain_too_long.ini:13: [run] strain = '1e9': at the shear rate 1e-300 gives inf steps"},
+    {"too_many_cells", "[cells] volume_fraction = '0.5': asks for"},
 };
 
 int main(void) {
@@ -79,6 +82,10 @@ int main(void) {
   CHECK(run("run scenes/good.ini -q --set fluid.nu=1") == 2 &&
             strstr(out, "unknown key 'nu' in [fluid]"),
         "--set unknown key: %s", out);
+  /* a line break in an argument stays on the message's one line (tests/fuzz) */
+  CHECK(run("run scenes/good.ini -q --set 'output.dir=a\nb'") == 2 && strstr(out, "line break") &&
+            strchr(out, '\n') == out + strlen(out) - 1,
+        "--set with a line break: %s", out);
   CHECK(run("run scenes/good.ini -q --set tau=1") == 2 && strstr(out, "expected section.key=value"),
         "--set malformed: %s", out);
   CHECK(run("run --bogus") == 2, "unknown option");
