@@ -6,9 +6,10 @@
  * Input: byte 0 picks the kind (hb, yield, contact, powerlaw, collapse);
  * then the data file up to the first NUL, the dE table (--table, read by
  * every contact fit) up to the second NUL, then up to 8 NUL-separated
- * extra arguments (--window A:B, --columns ..., --phic V, ...).  Arguments
- * that name an output or a table file are dropped: the harness must not
- * write wherever the fuzzer says.  stdout (the JSON) goes to /dev/null.
+ * extra arguments (--window A:B, --columns ..., --where, --group, ...).
+ * Arguments that name an output or a table file (-o, --output, --table,
+ * --group-table) are dropped: the harness must not write wherever the
+ * fuzzer says.  stdout (the JSON) goes to /dev/null.
  *
  * Properties: the exit status is 0, 2 (bad input, RC_EINPUT) or 1 only for
  * a fit that failed (RC_ESOLVER), and a failure leaves one line in
@@ -22,7 +23,9 @@
 enum { MAX_OPTS = 8 };
 
 static int writes_a_file(const char *arg) {
-  static const char *const named[] = {"-o", "--output", "--table"};
+  /* every option of cmd_fit that names a file to write (or, --table, one
+   * the harness gives itself): a new one must be added here */
+  static const char *const named[] = {"-o", "--output", "--table", "--group-table"};
   size_t len = strcspn(arg, "=");
   for (size_t i = 0; i < sizeof named / sizeof named[0]; i++)
     if (len == strlen(named[i]) && !strncmp(arg, named[i], len)) return 1;

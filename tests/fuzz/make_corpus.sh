@@ -51,6 +51,10 @@ fit contact_lattice 2 $j/contact.csv $j/squeeze_dE.csv --units lattice --dphi-ex
 fit powerlaw 3 $j/eta.csv "" --window 1e-2:10
 fit collapse 4 $j/flow.csv "" --degree 2
 fit columns 0 $j/hb.csv "" --columns ca,sigma
+# a campaign-like table: a text column, --where and --group
+campaign='phi,ca,sigma,commit\n0.7,0.001,0.06,abc\n0.7,0.01,0.08,abc\n0.7,0.1,0.2,abc\n0.7,1,1.1,abc\n0.8,0.001,0.1,def\n0.8,0.01,0.13,def\n0.8,0.1,0.3,def\n0.8,1,1.5,def\n'
+printf "\x00$campaign\0\0--where\0phi>=0.7\0--group\0phi" >"$c/fit/hb_where_group.bin"
+printf "\x03$campaign\0\0--columns\0ca,sigma\0--where=commit!=abc\0--where\0ca<=1" >"$c/fit/powerlaw_where_text.bin"
 printf '\x00ca,sigma\n1,2\n' >"$c/fit/hb_one_row.bin"
 printf '\x04phi,ca,sigma\n0.5,1,1\n0.6,1,2\n0.7,1,3\n0.8,1,4\n' >"$c/fit/collapse_tiny.bin"
 printf '\x02phi,sigma_y\n0.7,1\n0.8,2\n0.9,3\n\0# radius = 9\n# kappa_s = x\ndelta_r,dE\n0,0\n0.1,1\n0.2,2\n0.3,3\n' >"$c/fit/contact_bad_kappa.bin"
