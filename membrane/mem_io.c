@@ -1,5 +1,6 @@
 /* Mesh file input (OFF) and visualisation output (HDF5 + XDMF). */
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -21,6 +22,22 @@ static char *next_line(FILE *fp, char *buf, int n, int *lineno) {
   return NULL;
 }
 
+/* Up to n integers separated by blanks, with strtol: sscanf's %d is
+ * undefined behaviour for a number out of int's range ("3 0 1
+ * 99999999999"), and strtol says so.  Returns how many were read; a number
+ * out of range counts as not read. */
+static int read_ints(const char *p, long *v, int n) {
+  int k = 0;
+  for (; k < n; k++) {
+    char *end;
+    errno = 0;
+    v[k] = strtol(p, &end, 10);
+    if (end == p || errno == ERANGE || v[k] < INT_MIN || v[k] > INT_MAX) break;
+    p = end;
+  }
+  return k;
+}
+
 rc_status mem_mesh_read_off(const char *path, int cell_id, mem_mesh_t **out) {
   *out = NULL;
   FILE *fp = fopen(path, "r");
@@ -28,7 +45,7 @@ rc_status mem_mesh_read_off(const char *path, int cell_id, mem_mesh_t **out) {
     return rc_error(RC_EINPUT, "cannot open mesh file %s: %s", path,
                     strerror(errno));
   char buf[1024];
-  int ln = 0, nv = 0, nf = 0, ne = 0;
+  int ln = 0, nv = 0, nf = 0;
   double *x = NULL;
   int *tri = NULL;
   rc_status st = RC_OK;
@@ -41,8 +58,13 @@ rc_status mem_mesh_read_off(const char *path, int cell_id, mem_mesh_t **out) {
   p += 3;
   while (*p == ' ' || *p == '\t') p++;
   if (!*p || *p == '\n' || *p == '\r') p = next_line(fp, buf, sizeof buf, &ln);
-  if (!p || sscanf(p, "%d %d %d", &nv, &nf, &ne) < 2 || nv < 3 || nf < 2 ||
-      nv > 10000000 || nf > 20000000) {
+  long cnt[3];
+  const int ncnt = p ? read_ints(p, cnt, 3) : 0;
+  if (ncnt >= 2) {
+    nv = cnt[0] > 10000000 ? -1 : (int)cnt[0];
+    nf = cnt[1] > 20000000 ? -1 : (int)cnt[1];
+  }
+  if (ncnt < 2 || nv < 3 || nf < 2) {
     st = rc_error(RC_EINPUT, "%s:%d: expected 'NV NF NE' counts (NV >= 3, "
                   "NF >= 2)", path, ln);
     goto done;
@@ -70,15 +92,15 @@ rc_status mem_mesh_read_off(const char *path, int cell_id, mem_mesh_t **out) {
   }
   for (int f = 0; f < nf; f++) {
     p = next_line(fp, buf, sizeof buf, &ln);
-    int k = 0, a, b, c;
-    if (!p || sscanf(p, "%d %d %d %d", &k, &a, &b, &c) != 4 || k != 3) {
+    long v[4];
+    if (!p || read_ints(p, v, 4) != 4 || v[0] != 3) {
       st = rc_error(RC_EINPUT, "%s:%d: face %d: expected a triangle '3 a b c'",
                     path, ln, f);
       goto done;
     }
-    tri[3 * f] = a;
-    tri[3 * f + 1] = b;
-    tri[3 * f + 2] = c;
+    tri[3 * f] = (int)v[1];
+    tri[3 * f + 1] = (int)v[2];
+    tri[3 * f + 2] = (int)v[3];
   }
   st = mem_mesh_create_from_arrays(nv, x, nf, tri, cell_id, path, out);
 done:
