@@ -12,13 +12,15 @@
 #include "lbm_placement.h"
 #include "lbm_scene.h"
 #include "mem_scene.h"
+#include "out_guard.h"
 #include "rc_output.h"
 #include "rc_provenance.h"
 #include "scene_args.h"
 
 static void help(FILE *fp) {
   fprintf(fp,
-          "usage: rheocap pack SCENE.ini [-o DIR] [--set section.key=value]... [-q]\n\n"
+          "usage: rheocap pack SCENE.ini [-o DIR] [--set section.key=value]... [-q]\n"
+          "                    [--overwrite]\n\n"
           "Packs the scene's cells without fluid (no lattice is built): random\n"
           "seeding at a reduced scale, growth to full size under the membrane\n"
           "forces plus repulsion (FIRE), a polish, and the acceptance test (no\n"
@@ -33,7 +35,10 @@ static void help(FILE *fp) {
           "or volume_fraction_effective; `rheocap run --keys` lists the pack_* keys.\n\n"
           "  -o DIR            output directory (default: [output] dir, else out)\n"
           "  --set SEC.KEY=V   override one scene key (repeatable)\n"
-          "  -q                no progress line on stderr\n\n"
+          "  -q                no progress line on stderr\n"
+          "  --overwrite       replace an earlier packing or run in DIR (without it a\n"
+          "                    DIR holding packing.h5, summary.json, run.h5 or a\n"
+          "                    checkpoint.h5 is refused with exit 2)\n\n"
           "exit status: 0 packed and accepted, 2 bad input or a volume fraction that\n"
           "cannot be reached (one line says which test failed), 1 anything else\n");
 }
@@ -56,15 +61,14 @@ static rc_status pack(const rc_scene_t *s, const scene_args_t *a) {
   RC_TRY(lbm_cells_moduli(s, rate, eta0, &k, &radius, &ca, &stencil));
   mem_mesh_t *mesh = NULL;
   RC_TRY(mem_scene_mesh(s, 0, &mesh));
-  const char *dir = a->outdir;
-  if (!dir && rc_scene_has(s, "output", "dir")) {
-    rc_status sd = rc_scene_get_string(s, "output", "dir", &dir);
-    if (sd != RC_OK) {
-      mem_mesh_free(mesh);
-      return sd;
-    }
+  const char *dir = NULL;
+  /* before minutes of packing, not after */
+  rc_status sd = out_guard_dir(s, a->outdir, &dir);
+  if (sd == RC_OK) sd = out_guard_check(dir, NULL, a->overwrite, "run");
+  if (sd != RC_OK) {
+    mem_mesh_free(mesh);
+    return sd;
   }
-  if (!dir) dir = "out";
   double *x = NULL;
   lbm_placement_t info;
   if (!a->quiet)

@@ -5,6 +5,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "commands.h"
+#include "rc_h5.h"
 #include "rc_provenance.h"
 #include "rc_status.h"
 #include "rc_version.h"
@@ -49,6 +50,7 @@ static void usage(FILE *fp) {
 int main(int argc, char **argv) {
   /* GSL's default handler aborts; library code reports through statuses. */
   gsl_set_error_handler_off();
+  rc_h5_init();
   if (argc < 2) {
     usage(stderr);
     return 2;

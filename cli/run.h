@@ -5,12 +5,14 @@
 #define CLI_RUN_H
 
 #include "rc_scene.h"
+#include "rc_stop.h"
 
 typedef struct {
   const char *outdir; /* -o DIR, or [output] dir, or "out" */
   int quiet;          /* -q: no progress line */
   const char *command_line;
   const char *restart; /* --restart CHECKPOINT.h5 */
+  rc_stop_t *stop;     /* the signal handlers' request, or NULL */
 } run_opts_t;
 
 /* Registers every key any scene may use. */

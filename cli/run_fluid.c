@@ -9,6 +9,7 @@ rc_status run_fluid(rc_scene_t *s, const run_opts_t *o) {
                     "Boltzmann) nor [squeeze] (capsule between plates)",
                     rc_scene_source(s));
   lbm_run_opts_t lo = {.outdir = o->outdir, .quiet = o->quiet,
-                       .command_line = o->command_line, .restart = o->restart};
+                       .command_line = o->command_line, .restart = o->restart,
+                       .stop = o->stop};
   return lbm_run_scene(s, &lo);
 }

@@ -9,6 +9,8 @@
 int scene_args_parse(int argc, char **argv, int allow_restart, void (*help)(FILE *),
                      scene_args_t *a) {
   memset(a, 0, sizeof *a);
+  a->argc = argc;
+  a->argv = argv;
   const char *cmd = argv[0];
   a->sets = calloc((size_t)argc + 1, sizeof *a->sets);
   if (!a->sets) return 1;
@@ -21,6 +23,8 @@ int scene_args_parse(int argc, char **argv, int allow_restart, void (*help)(FILE
       a->quiet = 1;
     } else if (!strcmp(s, "--keys")) {
       a->list_keys = 1;
+    } else if (!strcmp(s, "--overwrite")) {
+      a->overwrite = 1;
     } else if (!strcmp(s, "-o") || !strcmp(s, "--set") ||
                (allow_restart && !strcmp(s, "--restart"))) {
       if (i + 1 >= argc) {

@@ -1,5 +1,5 @@
 /* The command line shared by the commands that take a scene (run, pack):
- *   SCENE.ini [-o DIR] [--set section.key=value]... [-q] [--keys]
+ *   SCENE.ini [-o DIR] [--set section.key=value]... [-q] [--keys] [--overwrite]
  * plus --restart FILE where the command allows it. */
 #ifndef CLI_SCENE_ARGS_H
 #define CLI_SCENE_ARGS_H
@@ -8,7 +8,9 @@
 
 typedef struct {
   const char *scene_path, *outdir, *restart;
-  int quiet, list_keys;
+  int quiet, list_keys, overwrite;
+  int argc;
+  char **argv; /* as given (argv[0] the command), to say how to restart */
   const char **sets;
   int nsets;
   char command_line[4096]; /* echoed into the outputs */

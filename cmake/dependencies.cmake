@@ -28,6 +28,10 @@ if(HDF5_IS_PARALLEL)
   message(STATUS "HDF5 found is the parallel flavour; serial I/O is used")
 endif()
 
+# zlib: the CRC-32 that seals every HDF5 file rheocap writes (rc_h5.c)
+find_package(ZLIB QUIET)
+rc_require(ZLIB_FOUND zlib1g-dev "zlib")
+
 pkg_check_modules(LAPACKE QUIET IMPORTED_TARGET lapacke)
 rc_require(LAPACKE_FOUND liblapacke-dev "LAPACKE")
 find_package(LAPACK QUIET)

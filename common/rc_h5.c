@@ -1,10 +1,15 @@
 #include "rc_h5.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zlib.h>
 
 #include "rc_output.h"
 
@@ -14,7 +19,96 @@ struct rc_h5_s {
   int writing;
 };
 
+/* HDF5 prints its error stack by default; rheocap reports one line. */
 static void quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
+
+void rc_h5_init(void) {
+  /* HDF5's exit handler flushes and closes every file still open, and a
+   * file whose close failed (disk full) makes it crash; rheocap closes what
+   * it commits and removes what failed, so there is nothing left to do */
+  H5dont_atexit();
+  quiet();
+}
+
+/* The seal: the first SEAL bytes (an HDF5 user block, which the library
+ * leaves alone) hold a text header with the file's size and the CRC-32 of
+ * everything after the user block.  Any truncation or flipped bit of the
+ * HDF5 part, data or metadata, changes one of them. */
+enum { SEAL = 512 };
+static const char seal_magic[] = "rheocap sealed HDF5 1\n";
+
+/* The reason HDF5 gives for its last failure: the system's message when a
+ * read or write failed (no space, file too large), else the innermost
+ * description.  Must be called right after the failing call: the next
+ * HDF5 call clears the stack. */
+typedef struct {
+  char text[256];
+} reason_t;
+
+static herr_t reason_walk(unsigned n, const H5E_error2_t *e, void *ud) {
+  (void)n;
+  reason_t *r = ud;
+  const char *m = e->desc ? strstr(e->desc, "error message = '") : NULL;
+  if (m) {
+    m += strlen("error message = '");
+    snprintf(r->text, sizeof r->text, "%.*s", (int)strcspn(m, "'"), m);
+    return 1; /* the system's word is the one a user can act on */
+  }
+  if (e->desc) snprintf(r->text, sizeof r->text, "%s", e->desc);
+  return 0;
+}
+
+static const char *h5_reason(reason_t *r) {
+  snprintf(r->text, sizeof r->text, "HDF5 error");
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, reason_walk, r);
+  return r->text;
+}
+
+/* CRC-32 of bytes [from, end) of an open file. */
+static int crc_range(int fd, off_t from, off_t end, unsigned long *crc) {
+  enum { BLOCK = 1 << 20 };
+  unsigned char *buf = malloc(BLOCK);
+  if (!buf) return ENOMEM;
+  uLong c = crc32(0L, Z_NULL, 0);
+  int e = 0;
+  for (off_t at = from; at < end && !e;) {
+    size_t want = (size_t)(end - at < BLOCK ? end - at : BLOCK);
+    ssize_t got = pread(fd, buf, want, at);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) {
+      e = got < 0 ? errno : EIO;
+      break;
+    }
+    c = crc32(c, buf, (uInt)got);
+    at += got;
+  }
+  free(buf);
+  *crc = c;
+  return e;
+}
+
+/* The seal's SEAL bytes: text, then zeros. */
+static void seal_header(char *hdr, long long bytes, unsigned long crc) {
+  memset(hdr, 0, SEAL);
+  snprintf(hdr, SEAL, "%sbytes %lld\ncrc32 %08lx\n", seal_magic, bytes, crc);
+}
+
+/* Writes the seal into the closed temporary file and syncs it. */
+static rc_status seal(const char *tmp, const char *path) {
+  int fd = open(tmp, O_RDWR);
+  if (fd < 0) return rc_error(RC_EIO, "cannot write %s: %s", path, strerror(errno));
+  struct stat sb;
+  unsigned long crc = 0;
+  int e = fstat(fd, &sb) ? errno : 0;
+  if (!e) e = crc_range(fd, SEAL, sb.st_size, &crc);
+  char hdr[SEAL];
+  seal_header(hdr, (long long)sb.st_size, crc);
+  if (!e && pwrite(fd, hdr, SEAL, 0) != SEAL) e = errno ? errno : EIO;
+  if (!e && fsync(fd)) e = errno;
+  if (close(fd) && !e) e = errno;
+  if (e) return rc_error(RC_EIO, "cannot write %s: %s", path, strerror(e));
+  return RC_OK;
+}
 
 rc_status rc_h5_create(const char *path, rc_h5_t **out) {
   quiet();
@@ -23,10 +117,15 @@ rc_status rc_h5_create(const char *path, rc_h5_t **out) {
   snprintf(h->path, sizeof h->path, "%s", path);
   char tmp[4200];
   rc_tmp_path(tmp, sizeof tmp, path);
-  h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  H5Pset_userblock(fcpl, SEAL);
+  h->file = H5Fcreate(tmp, H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+  reason_t r;
+  if (h->file < 0) h5_reason(&r);
+  H5Pclose(fcpl);
   if (h->file < 0) {
     free(h);
-    return rc_error(RC_EIO, "cannot create HDF5 file %s", tmp);
+    return rc_error(RC_EIO, "cannot create %s: %s", tmp, r.text);
   }
   h->writing = 1;
   *out = h;
@@ -35,10 +134,17 @@ rc_status rc_h5_create(const char *path, rc_h5_t **out) {
 
 rc_status rc_h5_commit(rc_h5_t *h) {
   herr_t e = H5Fclose(h->file);
-  char path[4096];
+  reason_t r;
+  if (e < 0) h5_reason(&r);
+  char path[4096], tmp[4200];
   snprintf(path, sizeof path, "%s", h->path);
+  rc_tmp_path(tmp, sizeof tmp, path);
   free(h);
-  if (e < 0) return rc_error(RC_EIO, "cannot close HDF5 file %s", path);
+  rc_status st = e < 0 ? rc_error(RC_EIO, "cannot write %s: %s", path, r.text) : seal(tmp, path);
+  if (st != RC_OK) {
+    remove(tmp); /* a failed file never reaches the final name */
+    return st;
+  }
   return rc_commit_tmp(path);
 }
 
@@ -61,7 +167,10 @@ rc_status rc_h5_group(rc_h5_t *h, const char *path) {
       if (H5Lexists(h->file, buf, H5P_DEFAULT) <= 0) {
         hid_t g = H5Gcreate2(h->file, buf, H5P_DEFAULT, H5P_DEFAULT,
                              H5P_DEFAULT);
-        if (g < 0) return rc_error(RC_EIO, "HDF5: cannot create group %s", buf);
+        if (g < 0) {
+          reason_t r;
+          return rc_error(RC_EIO, "cannot write %s (group %s): %s", h->path, buf, h5_reason(&r));
+        }
         H5Gclose(g);
       }
       if (end) break;
@@ -71,24 +180,30 @@ rc_status rc_h5_group(rc_h5_t *h, const char *path) {
   return RC_OK;
 }
 
+static rc_status attr_fail(const rc_h5_t *h, const char *obj, const char *name) {
+  reason_t r;
+  return rc_error(RC_EIO, "cannot write %s (attribute %s:%s): %s", h->path, obj, name,
+                  h5_reason(&r));
+}
+
 rc_status rc_h5_attr_string(rc_h5_t *h, const char *obj, const char *name,
                             const char *value) {
   if (H5LTset_attribute_string(h->file, obj, name, value) < 0)
-    return rc_error(RC_EIO, "HDF5: cannot write attribute %s:%s", obj, name);
+    return attr_fail(h, obj, name);
   return RC_OK;
 }
 
 rc_status rc_h5_attr_double(rc_h5_t *h, const char *obj, const char *name,
                             double value) {
   if (H5LTset_attribute_double(h->file, obj, name, &value, 1) < 0)
-    return rc_error(RC_EIO, "HDF5: cannot write attribute %s:%s", obj, name);
+    return attr_fail(h, obj, name);
   return RC_OK;
 }
 
 rc_status rc_h5_attr_long(rc_h5_t *h, const char *obj, const char *name,
                           long value) {
   if (H5LTset_attribute_long(h->file, obj, name, &value, 1) < 0)
-    return rc_error(RC_EIO, "HDF5: cannot write attribute %s:%s", obj, name);
+    return attr_fail(h, obj, name);
   return RC_OK;
 }
 
@@ -131,10 +246,12 @@ static rc_status write_any(rc_h5_t *h, const char *path, int rank,
   hid_t ds = H5Dcreate2(h->file, path, type, space, H5P_DEFAULT, dcpl,
                         H5P_DEFAULT);
   herr_t e = ds < 0 ? -1 : H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  reason_t r;
+  if (e < 0) h5_reason(&r);
   if (ds >= 0) H5Dclose(ds);
   H5Pclose(dcpl);
   H5Sclose(space);
-  if (e < 0) return rc_error(RC_EIO, "HDF5: cannot write dataset %s", path);
+  if (e < 0) return rc_error(RC_EIO, "cannot write %s (dataset %s): %s", h->path, path, r.text);
   return RC_OK;
 }
 
@@ -155,18 +272,80 @@ rc_status rc_h5_write_int(rc_h5_t *h, const char *path, int rank,
   return write_any(h, path, rank, dims, H5T_NATIVE_INT, data, 0);
 }
 
+/* An HDF5 signature at 0, 512, 1024, ... (where the library looks). */
+static int has_h5_signature(int fd, off_t size) {
+  static const unsigned char sig[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  for (off_t at = 0; at + 8 <= size; at = at ? 2 * at : 512) {
+    unsigned char b[8];
+    if (pread(fd, b, 8, at) == 8 && !memcmp(b, sig, 8)) return 1;
+  }
+  return 0;
+}
+
+/* Checks the seal of `path`: RC_EINPUT with one line saying what is wrong
+ * (missing, empty, not HDF5, not sealed, truncated, damaged). */
+static rc_status check_seal(const char *path) {
+  int fd = open(path, O_RDONLY);
+  if (fd < 0)
+    return rc_error(RC_EINPUT, "cannot open %s: %s", path, strerror(errno));
+  struct stat sb;
+  char hdr[SEAL + 1];
+  memset(hdr, 0, sizeof hdr);
+  rc_status st = RC_OK;
+  if (fstat(fd, &sb) || !S_ISREG(sb.st_mode))
+    st = rc_error(RC_EINPUT, "%s is not a regular file", path);
+  else if (sb.st_size == 0)
+    st = rc_error(RC_EINPUT, "%s is empty", path);
+  else if (pread(fd, hdr, SEAL, 0) < (ssize_t)strlen(seal_magic) ||
+           strncmp(hdr, seal_magic, strlen(seal_magic)))
+    st = has_h5_signature(fd, sb.st_size)
+             ? rc_error(RC_EINPUT, "%s: an HDF5 file without rheocap's checksum (written by "
+                        "another program or by an older rheocap), so it cannot be verified",
+                        path)
+             : rc_error(RC_EINPUT, "%s: not an HDF5 file", path);
+  long long bytes = -1;
+  unsigned long want = 0, got = 0;
+  char canon[SEAL];
+  /* the header must be exactly what seal() writes, padding included: then
+   * no flipped bit anywhere in the file goes unnoticed */
+  if (st == RC_OK &&
+      (sscanf(hdr + strlen(seal_magic), "bytes %lld\ncrc32 %8lx\n", &bytes, &want) != 2 ||
+       (seal_header(canon, bytes, want), memcmp(canon, hdr, SEAL))))
+    st = rc_error(RC_EINPUT, "%s: damaged (its checksum header is not the one written)", path);
+  if (st == RC_OK && bytes != (long long)sb.st_size)
+    st = rc_error(RC_EINPUT, "%s: %s: %lld bytes, %lld were written", path,
+                  (long long)sb.st_size < bytes ? "truncated" : "damaged",
+                  (long long)sb.st_size, bytes);
+  int e = st == RC_OK ? crc_range(fd, SEAL, sb.st_size, &got) : 0;
+  if (st == RC_OK && e) st = rc_error(RC_EIO, "cannot read %s: %s", path, strerror(e));
+  if (st == RC_OK && got != want)
+    st = rc_error(RC_EINPUT, "%s: damaged: the contents' CRC-32 is %08lx, %08lx was written",
+                  path, got, want);
+  close(fd);
+  return st;
+}
+
 rc_status rc_h5_open_read(const char *path, rc_h5_t **out) {
   quiet();
+  RC_TRY(check_seal(path));
   rc_h5_t *h = calloc(1, sizeof *h);
   if (!h) return rc_error(RC_ENOMEM, "out of memory");
   snprintf(h->path, sizeof h->path, "%s", path);
   h->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   if (h->file < 0) {
+    reason_t r;
+    h5_reason(&r);
     free(h);
-    return rc_error(RC_EIO, "cannot open HDF5 file %s", path);
+    return rc_error(RC_EINPUT, "%s: HDF5 cannot open it: %s", path, r.text);
   }
   *out = h;
   return RC_OK;
+}
+
+int rc_h5_has(rc_h5_t *h, const char *obj, const char *attr) {
+  if (strcmp(obj, "/") && H5Lexists(h->file, obj, H5P_DEFAULT) <= 0) return 0;
+  if (!attr) return 1;
+  return H5Aexists_by_name(h->file, obj, attr, H5P_DEFAULT) > 0;
 }
 
 void rc_h5_close(rc_h5_t *h) {
@@ -177,12 +356,13 @@ void rc_h5_close(rc_h5_t *h) {
 
 rc_status rc_h5_size(rc_h5_t *h, const char *path, size_t *n) {
   hid_t ds = H5Dopen2(h->file, path, H5P_DEFAULT);
-  if (ds < 0) return rc_error(RC_EIO, "%s: no dataset %s", h->path, path);
+  /* the seal held: what is missing is a file of another kind */
+  if (ds < 0) return rc_error(RC_EINPUT, "%s: no dataset %s", h->path, path);
   hid_t sp = H5Dget_space(ds);
   hssize_t np = H5Sget_simple_extent_npoints(sp);
   H5Sclose(sp);
   H5Dclose(ds);
-  if (np < 0) return rc_error(RC_EIO, "%s: cannot size %s", h->path, path);
+  if (np < 0) return rc_error(RC_EINPUT, "%s: cannot size %s", h->path, path);
   *n = (size_t)np;
   return RC_OK;
 }
@@ -195,7 +375,7 @@ rc_status rc_h5_read_double(rc_h5_t *h, const char *path, double *data,
     return rc_error(RC_EINPUT, "%s: dataset %s has %zu values, expected %zu",
                     h->path, path, have, n);
   if (H5LTread_dataset_double(h->file, path, data) < 0)
-    return rc_error(RC_EIO, "%s: cannot read %s", h->path, path);
+    return rc_error(RC_EINPUT, "%s: cannot read %s", h->path, path);
   return RC_OK;
 }
 
@@ -205,12 +385,12 @@ rc_status rc_h5_read_attr_string(rc_h5_t *h, const char *obj,
   H5T_class_t cls;
   size_t size;
   if (H5LTget_attribute_info(h->file, obj, name, &dims, &cls, &size) < 0)
-    return rc_error(RC_EIO, "%s: no attribute %s:%s", h->path, obj, name);
+    return rc_error(RC_EINPUT, "%s: no attribute %s:%s", h->path, obj, name);
   *value = malloc(size + 1);
   if (!*value) return rc_error(RC_ENOMEM, "out of memory");
   if (H5LTget_attribute_string(h->file, obj, name, *value) < 0) {
     free(*value);
-    return rc_error(RC_EIO, "%s: cannot read %s:%s", h->path, obj, name);
+    return rc_error(RC_EINPUT, "%s: cannot read %s:%s", h->path, obj, name);
   }
   (*value)[size] = '\0';
   return RC_OK;

@@ -1,5 +1,10 @@
 /* Minimal HDF5 writer/reader: groups, string/number attributes, and double
- * or int datasets, written under a temporary name and renamed on commit. */
+ * or int datasets, written under a temporary name and renamed on commit.
+ *
+ * Every file is sealed: its first 512 bytes (an HDF5 user block) hold its
+ * size and the CRC-32 of the rest, and a reader opens only a file whose
+ * seal holds, so a truncated or bit-flipped file is refused with one line
+ * rather than read wrong. */
 #ifndef RC_H5_H
 #define RC_H5_H
 
@@ -9,9 +14,16 @@
 
 typedef struct rc_h5_s rc_h5_t;
 
+/* Call first in main(), before anything touches HDF5: no error stacks on
+ * stderr, and no exit handler (which would crash on a file whose close
+ * failed, e.g. on a full disk). */
+void rc_h5_init(void);
+
 /* Opens PATH's temporary file for writing. */
 rc_status rc_h5_create(const char *path, rc_h5_t **out);
-/* Closes and renames into place. The handle is freed either way. */
+/* Closes, seals, syncs and renames into place (then syncs the directory).
+ * The handle is freed either way; on failure the temporary file is
+ * removed and whatever had the final name before is untouched. */
 rc_status rc_h5_commit(rc_h5_t *h);
 /* Closes and removes the temporary file (NULL-safe). */
 void rc_h5_abort(rc_h5_t *h);
@@ -36,8 +48,12 @@ rc_status rc_h5_write_float(rc_h5_t *h, const char *path, int rank,
 rc_status rc_h5_write_int(rc_h5_t *h, const char *path, int rank,
                           const size_t *dims, const int *data);
 
-/* Reading (for checkpoints and tests). */
+/* Reading (for checkpoints and tests): RC_EINPUT, one line naming the
+ * file and what is wrong, for a file that is missing, empty, not HDF5,
+ * not sealed by rheocap, truncated or damaged. */
 rc_status rc_h5_open_read(const char *path, rc_h5_t **out);
+/* 1 if the object exists (and has the attribute, when attr is not NULL). */
+int rc_h5_has(rc_h5_t *h, const char *obj, const char *attr);
 void rc_h5_close(rc_h5_t *h); /* NULL-safe, read handles */
 /* Number of elements of a dataset. */
 rc_status rc_h5_size(rc_h5_t *h, const char *path, size_t *n);

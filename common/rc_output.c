@@ -1,6 +1,9 @@
 #include "rc_output.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -38,6 +41,26 @@ void rc_tmp_path(char *buf, size_t n, const char *path) {
   snprintf(buf, n, "%s.tmp%ld", path, (long)getpid());
 }
 
+rc_status rc_fsync_parent(const char *path) {
+  char dir[4096];
+  snprintf(dir, sizeof dir, "%s", path);
+  char *slash = strrchr(dir, '/');
+  if (!slash)
+    snprintf(dir, sizeof dir, ".");
+  else if (slash == dir)
+    dir[1] = '\0';
+  else
+    *slash = '\0';
+  int fd = open(dir, O_RDONLY | O_DIRECTORY);
+  if (fd < 0) return rc_error(RC_EIO, "cannot open directory %s: %s", dir, strerror(errno));
+  /* some file systems cannot sync a directory (EINVAL): nothing to wait for */
+  int bad = fsync(fd) && errno != EINVAL;
+  int e = errno;
+  close(fd);
+  if (bad) return rc_error(RC_EIO, "cannot sync directory %s: %s", dir, strerror(e));
+  return RC_OK;
+}
+
 rc_status rc_commit_tmp(const char *path) {
   char tmp[4200];
   rc_tmp_path(tmp, sizeof tmp, path);
@@ -47,7 +70,8 @@ rc_status rc_commit_tmp(const char *path) {
     return rc_error(RC_EIO, "cannot rename %s to %s: %s", tmp, path,
                     strerror(e));
   }
-  return RC_OK;
+  /* the rename itself reaches the disk only with its directory */
+  return rc_fsync_parent(path);
 }
 
 rc_status rc_file_write_atomic(const char *path, const char *text) {
@@ -57,13 +81,36 @@ rc_status rc_file_write_atomic(const char *path, const char *text) {
   if (!fp)
     return rc_error(RC_EIO, "cannot write %s: %s", tmp, strerror(errno));
   size_t len = strlen(text);
-  int bad = fwrite(text, 1, len, fp) != len;
-  bad |= fclose(fp) != 0;
-  if (bad) {
+  /* the first failure's errno: ENOSPC or EFBIG usually shows at the flush */
+  int e = 0;
+  if (fwrite(text, 1, len, fp) != len) e = errno;
+  if (!e && fflush(fp)) e = errno;
+  if (!e && fsync(fileno(fp))) e = errno;
+  if (fclose(fp) && !e) e = errno;
+  if (e) {
     remove(tmp);
-    return rc_error(RC_EIO, "cannot write %s", path);
+    return rc_error(RC_EIO, "cannot write %s: %s", path, strerror(e));
   }
   return rc_commit_tmp(path);
+}
+
+void rc_remove_stale_tmp(const char *dir) {
+  DIR *d = opendir(dir);
+  if (!d) return;
+  struct dirent *ent;
+  while ((ent = readdir(d))) {
+    const char *t = strstr(ent->d_name, ".tmp");
+    if (!t || t == ent->d_name) continue;
+    /* NAME.tmpPID: the last ".tmp" followed by digits only */
+    for (const char *u; (u = strstr(t + 1, ".tmp"));) t = u;
+    char *end;
+    long pid = strtol(t + 4, &end, 10);
+    if (t[4] == '\0' || *end != '\0' || pid <= 0) continue;
+    if (kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue; /* alive, or not ours to judge */
+    char path[4200];
+    if (snprintf(path, sizeof path, "%s/%s", dir, ent->d_name) < (int)sizeof path) remove(path);
+  }
+  closedir(d);
 }
 
 rc_status rc_json_write_file(const char *path, const cJSON *root) {

@@ -43,6 +43,7 @@ int rc_status_exit_code(rc_status s) {
     case RC_OK: return 0;
     case RC_EINPUT: return 2;
     case RC_EUNSTABLE: return 3;
+    case RC_ESTOPPED: return 4;
     default: return 1;
   }
 }
@@ -56,6 +57,7 @@ const char *rc_status_name(rc_status s) {
     case RC_EIO: return "i/o error";
     case RC_ESOLVER: return "solver failure";
     case RC_EINTERNAL: return "internal error";
+    case RC_ESTOPPED: return "stopped by a signal";
   }
   return "unknown";
 }

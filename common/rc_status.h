@@ -13,7 +13,8 @@ typedef enum {
   RC_ENOMEM,     /* allocation failed */
   RC_EIO,        /* file could not be read or written */
   RC_ESOLVER,    /* an ODE/fit/minimiser failed to converge */
-  RC_EINTERNAL   /* a bug: an invariant does not hold */
+  RC_EINTERNAL,  /* a bug: an invariant does not hold */
+  RC_ESTOPPED    /* stopped on request (SIGINT/SIGTERM) after a checkpoint (exit 4) */
 } rc_status;
 
 /* Records the message for the current thread and returns `code`, so that
@@ -27,7 +28,8 @@ const char *rc_last_error(void);
 void rc_error_clear(void);
 
 /* Exit status of the command-line contract: 0 ok, 2 bad input,
- * 3 numerical instability, 1 anything else. */
+ * 3 numerical instability, 4 stopped by a signal with a checkpoint
+ * written, 1 anything else. */
 int rc_status_exit_code(rc_status s);
 const char *rc_status_name(rc_status s);
 

@@ -347,7 +347,11 @@ static rc_status place_file(const rc_scene_t *s, const lbm_params_t *lp, const m
   if (rc_h5_open_read(path, &h) != RC_OK)
     return rc_scene_key_error(s, "cells", "file", "cannot be read as HDF5 (%s)", rc_last_error());
   double ncell = 0, nper = 0, nx = 0, ny = 0, nz = 0, walls = 0, hash = 0;
-  rc_status st = file_attr(h, path, "ncell", &ncell);
+  rc_status st = RC_OK;
+  if (rc_h5_has(h, "/", "checkpoint_format"))
+    st = rc_error(RC_EINPUT, "%s is a checkpoint, not a packing: continue its run with "
+                  "--restart %s", path, path);
+  if (st == RC_OK) st = file_attr(h, path, "ncell", &ncell);
   if (st == RC_OK) st = file_attr(h, path, "nper", &nper);
   if (st == RC_OK) st = file_attr(h, path, "nx", &nx);
   if (st == RC_OK) st = file_attr(h, path, "ny", &ny);

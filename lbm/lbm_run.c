@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "lbm.h"
 #include "lbm_bulk.h"
@@ -70,6 +71,7 @@ static rc_status outputs_setup(const rc_scene_t *s, const lbm_run_opts_t *o,
     out->cells_final = strcmp(cs, "none") != 0;
   }
   RC_TRY(rc_mkdir_p(out->dir));
+  rc_remove_stale_tmp(out->dir); /* what a killed run left half-written */
   RC_TRY(rc_path_join(out->h5, sizeof out->h5, out->dir, "run.h5"));
   RC_TRY(rc_path_join(out->xmf, sizeof out->xmf, out->dir, "run.xmf"));
   RC_TRY(rc_path_join(out->cxmf, sizeof out->cxmf, out->dir, "cells.xmf"));
@@ -163,7 +165,7 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
                                long first, double seconds, int threads,
                                double mass_drift, double pois_err,
                                const lbm_cells_t *cells, const lbm_glue_t *glue,
-                               const lbm_bulk_t *bulk) {
+                               const lbm_bulk_t *bulk, const lbm_checkpoint_info_t *restart) {
   const long n = ts->n - first;
   double *top_s = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
   double *bot_s = malloc(sizeof(double) * (size_t)(n > 0 ? n : 1));
@@ -194,6 +196,12 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   cJSON_AddNumberToObject(root, "mlups", (double)d->steps_run * lbm_nodes(lb) / seconds / 1e6);
   cJSON_AddNumberToObject(root, "steps_this_run", (double)d->steps_run);
   cJSON_AddNumberToObject(root, "threads", threads);
+  if (restart) { /* the result is of two binaries when the commits differ */
+    cJSON *r = cJSON_AddObjectToObject(root, "restarted_from");
+    cJSON_AddStringToObject(r, "file", o->restart);
+    cJSON_AddNumberToObject(r, "step", (double)restart->step);
+    cJSON_AddStringToObject(r, "commit", restart->commit);
+  }
   cJSON_AddNumberToObject(root, "shear_rate", d->shear_rate);
   cJSON_AddNumberToObject(root, "eta0", d->eta0);
   cJSON_AddNumberToObject(root, "reynolds", d->re);
@@ -327,6 +335,12 @@ static rc_status init_couette(lbm_t *lb) {
   return st;
 }
 
+/* 1 if both paths name the same existing file. */
+static int same_file(const char *a, const char *b) {
+  struct stat sa, sb;
+  return !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
 static rc_status add_snapshot(long **snaps, int *n, int *cap, long t) {
   if (*n == *cap) {
     *cap = *cap ? 2 * *cap : 16;
@@ -397,9 +411,6 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     return st;
   }
   const int threads = lbm_threads(lb);
-  print_derived(&p, &d, threads);
-  if (cells) lbm_cells_print(cells);
-  lbm_glue_print(glue);
 
   /* time-series columns: the walls', the glue's, then the cells' */
   const int nglue = glue ? lbm_glue_ncolumns() : 0;
@@ -425,21 +436,34 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   if (st == RC_OK) st = rc_provenance_h5(h, s, o->command_line);
   if (st == RC_OK && cells) st = lbm_cells_topology(cells, h);
   long first_avg = -1;
+  lbm_checkpoint_info_t rinfo = {0, 0, ""};
   if (st == RC_OK && o->restart) {
-    st = lbm_checkpoint_read(lb, o->restart, &ts, cells, bulk);
-    if (st == RC_OK && lbm_time(lb) >= d.steps)
+    st = lbm_checkpoint_read(lb, o->restart, s, &ts, cells, bulk, &rinfo);
+    /* continuing in place: the file restarted from is the last good one */
+    if (st == RC_OK && same_file(o->restart, out.ckpt)) ckpt_step = lbm_time(lb);
+    /* at the last step: the run was killed while writing its results, and
+     * the checkpoint holds all they are made of */
+    if (st == RC_OK && lbm_time(lb) > d.steps)
       st = rc_error(RC_EINPUT, "%s: the checkpoint is at step %ld, the scene ends at step %ld; "
                     "ask for more [run] steps or strain", o->restart, lbm_time(lb), d.steps);
     for (long i = 0; st == RC_OK && i < ts.n && first_avg < 0; i++)
       if (rc_series_get(&ts, i, 0) > d.transient) first_avg = i;
-    if (st == RC_OK && !o->quiet)
+  }
+  /* after the checkpoint is known good: a refused one is one line */
+  if (st == RC_OK) {
+    print_derived(&p, &d, threads);
+    if (cells) lbm_cells_print(cells);
+    lbm_glue_print(glue);
+    if (o->restart && !o->quiet)
       printf("restarted from %s at step %ld\n", o->restart, lbm_time(lb));
   }
-  const double m0 = lbm_mass(lb);
+  /* the drift is from step 0, also across restarts */
+  const double m0 = o->restart && st == RC_OK ? rinfo.mass0 : lbm_mass(lb);
   rc_progress_t prog;
   rc_progress_start(&prog, d.steps, o->quiet);
   const double t0 = rc_wtime();
   const long t_start = lbm_time(lb);
+  if (o->stop) o->stop->polled = 1; /* from here a signal stops at a sample */
   while (st == RC_OK && lbm_time(lb) < d.steps) {
     long chunk = d.every;
     if (lbm_time(lb) + chunk > d.steps) chunk = d.steps - lbm_time(lb);
@@ -481,21 +505,45 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
       if (st == RC_OK) st = add_snapshot(&csnaps, &ncsnap, &csnapcap, t);
     }
     if (st == RC_OK && out.ckpt_every > 0 && (t % out.ckpt_every < chunk || final)) {
-      st = lbm_checkpoint_write(lb, out.ckpt, s, &ts, cells, bulk);
+      st = lbm_checkpoint_write(lb, out.ckpt, s, &ts, cells, bulk, m0);
       if (st == RC_OK) ckpt_step = t;
+    }
+    /* a stop request: only at a sample, where a checkpoint restarts bitwise
+     * (no partial sums or held forces in flight); a finished run finishes */
+    if (st == RC_OK && o->stop && o->stop->requested && !final) {
+      if (ckpt_step != t) st = lbm_checkpoint_write(lb, out.ckpt, s, &ts, cells, bulk, m0);
+      if (st == RC_OK)
+        st = rc_error(RC_ESTOPPED, "stopped by %s at step %ld of %ld; checkpoint: %s",
+                      rc_stop_signal_name(o->stop->requested), t, d.steps, out.ckpt);
+      else
+        st = rc_error(st, "stopped by %s, but the checkpoint could not be written: %s",
+                      rc_stop_signal_name(o->stop->requested), rc_last_error());
     }
     const double el = rc_wtime() - t0;
     rc_progress_update(&prog, t, "MLUPS",
                        el > 0 ? (double)(t - t_start) * lbm_nodes(lb) / el / 1e6 : 0);
   }
+  if (o->stop) o->stop->polled = 0; /* the final outputs are not interrupted cleanly */
+  if (st == RC_OK && t_start == d.steps) { /* restarted at the end: the final snapshots */
+    if (out.velocity || out.density) {
+      st = lbm_snapshot_write(lb, h, out.velocity, out.density);
+      if (st == RC_OK) st = add_snapshot(&snaps, &nsnap, &snapcap, d.steps);
+    }
+    if (st == RC_OK && cells && (out.cells_all || out.cells_final)) {
+      st = lbm_cells_snapshot(cells, h, d.steps);
+      if (st == RC_OK) st = add_snapshot(&csnaps, &ncsnap, &csnapcap, d.steps);
+    }
+  }
   rc_progress_end(&prog);
   const double seconds = rc_wtime() - t0;
   d.steps_run = lbm_time(lb) - t_start;
-  if (st == RC_EUNSTABLE) {
+  /* a run that fails half way says what it leaves to restart from */
+  if (st != RC_OK && st != RC_ESTOPPED && st != RC_EINPUT) {
     if (ckpt_step >= 0)
-      rc_error(RC_EUNSTABLE, "%s; last good checkpoint: %s (step %ld)", rc_last_error(), out.ckpt, ckpt_step);
+      rc_error(st, "%s; last good checkpoint: %s (step %ld)", rc_last_error(), out.ckpt, ckpt_step);
     else
-      rc_error(RC_EUNSTABLE, "%s; no checkpoint was written (set [output] checkpoint_every)", rc_last_error());
+      rc_error(st, "%s; no checkpoint was written%s", rc_last_error(),
+               out.ckpt_every > 0 ? "" : " (set [output] checkpoint_every)");
   }
   double *prof = st == RC_OK ? profile_ux(lb) : NULL;
   if (st == RC_OK && !prof) st = rc_error(RC_ENOMEM, "out of memory");
@@ -516,7 +564,8 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     st = lbm_cells_xdmf(cells, out.cxmf, "run.h5", csnaps, ncsnap);
   if (st == RC_OK)
     st = write_summary(&out, s, o, lb, &d, &ts, first, seconds, threads,
-                       (lbm_mass(lb) - m0) / m0, poiseuille_error(lb, prof), cells, glue, bulk);
+                       (lbm_mass(lb) - m0) / m0, poiseuille_error(lb, prof), cells, glue, bulk,
+                       o->restart ? &rinfo : NULL);
   free(prof);
   rc_h5_abort(h);
   free(snaps);

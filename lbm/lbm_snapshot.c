@@ -2,9 +2,15 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "rc_output.h"
 #include "rc_provenance.h"
+#include "rc_scene_diff.h"
+
+/* Bumped whenever what a checkpoint holds, or what it means, changes: a
+ * checkpoint of another format is refused rather than read wrong. */
+enum { CHECKPOINT_FORMAT = 2 };
 
 rc_status lbm_snapshot_write(const lbm_t *lb, rc_h5_t *h, int velocity,
                              int density) {
@@ -92,7 +98,8 @@ static const char *identity_names[9] = {"[box] nx", "[box] ny", "[box] nz", "[fl
 
 rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
                                const rc_scene_t *s, const rc_series_t *ts,
-                               const lbm_cells_t *cells, const lbm_bulk_t *bulk) {
+                               const lbm_cells_t *cells, const lbm_bulk_t *bulk,
+                               double mass0) {
   const long n = lbm_nodes(lb);
   double *buf = malloc(sizeof(double) * 19 * (size_t)n);
   if (!buf) return rc_error(RC_ENOMEM, "checkpoint: out of memory");
@@ -100,7 +107,9 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   rc_status st = lbm_state_get(lb, buf);
   if (st == RC_OK) st = rc_h5_create(path, &h);
   if (st == RC_OK) st = rc_provenance_h5(h, s, NULL);
+  if (st == RC_OK) st = rc_h5_attr_long(h, "/", "checkpoint_format", CHECKPOINT_FORMAT);
   if (st == RC_OK) st = rc_h5_attr_double(h, "/", "step", (double)lbm_time(lb));
+  if (st == RC_OK) st = rc_h5_attr_double(h, "/", "mass_initial", mass0);
   double id[9];
   identity(lb, id);
   const size_t nid = 9;
@@ -118,13 +127,61 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   return rc_h5_commit(h);
 }
 
-rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, rc_series_t *ts,
-                              lbm_cells_t *cells, lbm_bulk_t *bulk) {
+/* What a file given to --restart is, when it is not a checkpoint. */
+static rc_status not_a_checkpoint(rc_h5_t *h, const char *path) {
+  if (rc_h5_has(h, "/cells", "ncell"))
+    return rc_error(RC_EINPUT, "%s is a packing (rheocap pack), not a checkpoint: start from it "
+                    "with [cells] placement = file, file = %s", path, path);
+  if (rc_h5_has(h, "/timeseries", NULL) || rc_h5_has(h, "/profile", NULL))
+    return rc_error(RC_EINPUT, "%s is the output of a run (run.h5), not a checkpoint: restart "
+                    "from the checkpoint.h5 beside it ([output] checkpoint_every)", path);
+  return rc_error(RC_EINPUT, "%s is not a rheocap checkpoint (no checkpoint_format)", path);
+}
+
+/* The checkpoint's format and scene against this binary's and the run's. */
+static rc_status check_origin(rc_h5_t *h, const char *path, const rc_scene_t *s,
+                              lbm_checkpoint_info_t *info) {
+  if (!rc_h5_has(h, "/", "checkpoint_format")) return not_a_checkpoint(h, path);
+  double format = 0;
+  char *commit = NULL, *was = NULL;
+  rc_status st = rc_h5_read_attr_double(h, "/", "checkpoint_format", &format);
+  if (st == RC_OK && rc_h5_read_attr_string(h, "/", "commit", &commit) != RC_OK) commit = NULL;
+  if (st == RC_OK && format != CHECKPOINT_FORMAT)
+    st = rc_error(RC_EINPUT, "%s: checkpoint format %g (rheocap %s), this rheocap reads format "
+                  "%d: continue it with the binary that wrote it", path, format,
+                  commit ? commit : "?", CHECKPOINT_FORMAT);
+  if (st == RC_OK) st = rc_h5_read_attr_string(h, "/", "scene", &was);
+  char *now = st == RC_OK ? rc_scene_resolved_ini(s) : NULL;
+  if (st == RC_OK && !now) st = rc_error(RC_ENOMEM, "out of memory");
+  /* [run] may ask for more steps, [output] for other files; everything
+   * else defines the system the checkpoint holds */
+  static const char *const free_sections[] = {"run", "output", NULL};
+  char what[512];
+  if (st == RC_OK && rc_scene_ini_differ(was, now, free_sections, what, sizeof what))
+    st = rc_error(RC_EINPUT, "%s: written by another scene: %s; a restart continues the same "
+                  "scene (only [run] and [output] may change)", path, what);
+  if (info) snprintf(info->commit, sizeof info->commit, "%s", commit ? commit : "");
+  free(commit);
+  free(was);
+  free(now);
+  return st;
+}
+
+rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, const rc_scene_t *s, rc_series_t *ts,
+                              lbm_cells_t *cells, lbm_bulk_t *bulk, lbm_checkpoint_info_t *info) {
   rc_h5_t *h;
   RC_TRY(rc_h5_open_read(path, &h));
   double id[9], want[9], step = 0;
-  rc_status st = rc_h5_read_double(h, "/lattice/identity", id, 9);
+  rc_status st = RC_OK;
+  /* the scene first: its message names the key the user changed; the
+   * lattice parameters derived from it are checked again below */
+  if (!rc_h5_has(h, "/lattice/identity", NULL)) st = not_a_checkpoint(h, path);
+  if (st == RC_OK) st = check_origin(h, path, s, info);
+  if (st == RC_OK) st = rc_h5_read_double(h, "/lattice/identity", id, 9);
   if (st == RC_OK) st = rc_h5_read_attr_double(h, "/", "step", &step);
+  double mass0 = 0;
+  if (st == RC_OK) st = rc_h5_read_attr_double(h, "/", "mass_initial", &mass0);
+  if (info) info->mass0 = mass0;
   identity(lb, want);
   for (int i = 0; st == RC_OK && i < 9; i++)
     if (id[i] != want[i])
@@ -132,6 +189,7 @@ rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, rc_series_t *ts,
                     "%s: checkpoint was written with %s = %.17g, the scene has %.17g; "
                     "a restart needs the same box, fluid and walls",
                     path, identity_names[i], id[i], want[i]);
+  if (info) info->step = (long)step;
   const long n = lbm_nodes(lb);
   double *buf = st == RC_OK ? malloc(sizeof(double) * 19 * (size_t)n) : NULL;
   if (st == RC_OK && !buf) st = rc_error(RC_ENOMEM, "out of memory");
@@ -146,5 +204,8 @@ rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, rc_series_t *ts,
   if (st == RC_OK && cells) st = lbm_cells_state_read(cells, h);
   if (st == RC_OK && bulk) st = lbm_bulk_state_read(bulk, h);
   rc_h5_close(h);
+  /* the parts read their own datasets; name the file in what they say */
+  if (st != RC_OK && !strstr(rc_last_error(), path))
+    st = rc_error(st, "%s: %s", path, rc_last_error());
   return st;
 }

@@ -3,7 +3,7 @@
 # Idempotent: a second run installs nothing.  Usage: scripts/setup.sh [--plots] [--fuzz]
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config git libsundials-dev libgsl-dev libhdf5-dev
-      liblapacke-dev libopenblas-dev libinih-dev libcjson-dev)
+      liblapacke-dev libopenblas-dev libinih-dev libcjson-dev zlib1g-dev)
 # Plots in docs/ are regenerated with gnuplot/matplotlib; tests do not need them.
 # The fuzz harnesses (scripts/fuzz.sh) need clang with libFuzzer's runtime
 # (libclang_rt.fuzzer) and clang's OpenMP; the default build does not.

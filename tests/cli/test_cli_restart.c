@@ -49,10 +49,19 @@ int main(void) {
   CHECK(rc_cli_summary(db, "steps_this_run") == 11000, "restart ran the remaining 11000 steps");
 
   snprintf(args, sizeof args, "run scenes/good.ini -q -o %s/other --set fluid.tau=0.9 --restart %s", dir, b);
-  CHECK(run(args) == 2 && strstr(out, "checkpoint was written with [fluid] tau = 0.8"),
+  CHECK(run(args) == 2 && strstr(out, "[fluid] tau = 0.9 (was 0.8)"),
         "mismatched restart: %s", out);
+  /* a checkpoint at the last step (a run killed while writing its
+   * results) gives them again; one beyond the scene's end is refused */
   snprintf(args, sizeof args, "run scenes/good.ini -q -o %s/other --restart %s", dir, b);
-  CHECK(run(args) == 2 && strstr(out, "ask for more [run] steps"), "finished restart: %s", out);
+  CHECK(run(args) == 0, "restart at the last step: %s", out);
+  snprintf(a, sizeof a, "%s/other", dir);
+  CHECK(rc_cli_summary(a, "steps_this_run") == 0 && rc_cli_summary(a, "sigma_xz_wall") == eb,
+        "restart at the last step: no step run, the same averaged wall stress");
+  snprintf(args, sizeof args,
+           "run scenes/good.ini -q -o %s/short --set run.strain=10 --set run.transient_strain=4 "
+           "--restart %s", dir, b);
+  CHECK(run(args) == 2 && strstr(out, "ask for more [run] steps"), "restart past the end: %s", out);
   snprintf(args, sizeof args, "rm -rf '%s'", dir);
   CHECK(system(args) == 0, "cleanup");
   RC_TEST_END();

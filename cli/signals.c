@@ -1,0 +1,33 @@
+#include "signals.h"
+
+#include <string.h>
+
+static rc_stop_t stop;
+
+static void on_signal(int sig) {
+  /* async-signal-safe only: flag writes, signal(), raise() */
+  if (!stop.polled || stop.requested) {
+    /* nothing can stop cleanly now, or asked twice: stop at once (the
+     * previous checkpoint is whole; temporary files are not final names) */
+    signal(sig, SIG_DFL);
+    raise(sig);
+    return;
+  }
+  stop.requested = sig;
+}
+
+rc_stop_t *signals_install(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART; /* a write interrupted by the signal goes on */
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  return &stop;
+}
+
+void signals_restore(void) {
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+}
