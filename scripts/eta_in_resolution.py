@@ -36,6 +36,7 @@ def run(r):
     rate = 4.6e-4 * (6 / r) ** 2
     out = f"out/eta_in_resolution/ca{ca:g}_r{r:g}"
     t0 = time.time()
+    rc_record.fresh_dir(out)  # not in the record: an earlier try's leftovers
     subprocess.run([exe, "run", "data/scenes/rbc_single.ini", "-q", "-o", out,
                     "--set", f"capsule.radius={r:g}", "--set", f"box.nx={n}",
                     "--set", f"box.ny={n}", "--set", f"box.nz={n}",

@@ -90,6 +90,7 @@ def run(point):
         extra = ["--set", f"box.nz={nz}", "--set", f"cells.center_z={(nz - 1) / 2}"]
         lead = f"{ca:g},{2 * radius / nz:.6g},{chi:g},"
     t0 = time.time()
+    rc_record.fresh_dir(out)  # not in the record: an earlier try's leftovers
     subprocess.run([exe, "run", "data/scenes/rbc_single.ini", "-q", "-o", out] + scale + [
                     "--set", f"cells.axis={axis}", "--set", f"membrane.capillary_number={ca:g}"]
                    + extra, check=True, stdout=subprocess.DEVNULL,

@@ -21,7 +21,7 @@ out = "docs/data/force_every_sphere.csv"
 rc_record.keep_diff(ident, out)
 rows, ref = [], None
 for n in (1, 2, 4, 8):
-    d = os.path.abspath(f"out/force_every/N{n}")
+    d = rc_record.fresh_dir(os.path.abspath(f"out/force_every/N{n}"))  # every point is made again
     r = subprocess.run([exe, "run", "scene_capsule_r9.ini", "-q", "-o", d, "--set",
                         "membrane.capillary_number=0.01", "--set", f"cells.force_every={n}"],
                        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,

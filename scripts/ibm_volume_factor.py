@@ -35,6 +35,7 @@ for r in [4.5, 6.0, 9.0]:
     n, sub, rate = round(8 * r), round(1.5 * r), 4.6e-4 * (6 / r) ** 2
     out = f"out/ibm_volume_factor/s{stencil}_r{r:g}"
     t0 = time.time()
+    rc_record.fresh_dir(out)  # not in the record: an earlier try's leftovers
     subprocess.run([exe, "run", "data/scenes/sphere_rigid.ini", "-q", "-o", out,
                     "--set", f"capsule.radius={r:g}", "--set", f"capsule.subdivision={sub}",
                     "--set", f"box.nx={n}", "--set", f"box.ny={n}", "--set", f"box.nz={n}",

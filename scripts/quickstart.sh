@@ -8,7 +8,8 @@ cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh
 out="${1:-out/default}"
-build/rheocap run data/scenes/default.ini -o "$out"
+# --overwrite: running the quick start again replaces its own results
+build/rheocap run data/scenes/default.ini -o "$out" --overwrite
 echo
 echo "effective-medium prediction (Krieger-type model, eq_effmed2_visc_unconf, from"
 echo "data/eta_in/rbc_perpendicular_r6.csv): relative viscosity of an RBC suspension"

@@ -201,6 +201,17 @@ def keep_diff(ident, record):
     return dest
 
 
+def fresh_dir(out):
+    """Removes OUT, the output folder of a point the record does not hold
+    (an earlier try killed before its row was written), so that the point
+    runs afresh: `rheocap run -o DIR` refuses a DIR holding earlier results
+    unless --overwrite, which binaries frozen before that option do not know.
+    Returns OUT."""
+    if os.path.isdir(out):
+        shutil.rmtree(out)
+    return out
+
+
 def rows_by_first_column(path):
     """{float(first field): list of fields} of the data lines of a CSV record
     ('#' provenance and the header skipped); {} if there is no file yet."""

@@ -14,7 +14,8 @@ mkdir -p "$out"
 ks=0.1
 for ratio in 0 0.2 1; do
   kb=$(awk -v r="$ratio" -v k="$ks" 'BEGIN { printf "%.10g", r * k }')
-  "$exe" run data/scenes/squeeze.ini -q -o "$out/ratio_$ratio" \
+  # the figure is remade whole: earlier results in OUT_DIR are replaced
+  "$exe" run data/scenes/squeeze.ini -q -o "$out/ratio_$ratio" --overwrite \
     --set membrane.kappa_s=$ks --set membrane.kappa_b="$kb"
 done
 # Table (markdown) from the three summaries.

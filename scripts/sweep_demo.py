@@ -27,7 +27,7 @@ HEADER = ("# demo sweep: data/scenes/default.ini, box 8 x 8 x nz, strain 0.5 aft
 
 def run_point(exe, ident, record, nz, scene="data/scenes/default.ini"):
     d = os.path.dirname(record)
-    out = os.path.join(d, "work", f"nz{nz}")
+    out = rc_record.fresh_dir(os.path.join(d, "work", f"nz{nz}"))  # not in the record yet
     subprocess.run([exe, "run", scene, "-q", "-o", out, "--set", "box.nx=8", "--set", "box.ny=8",
                     "--set", f"box.nz={nz}", "--set", "run.strain=0.5",
                     "--set", "run.transient_strain=0.25", "--set", "output.fields=none"],
