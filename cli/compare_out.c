@@ -47,7 +47,8 @@ static void csv_header(FILE *fp, const cmp_opts_t *o, const cmp_points_t *pts,
     fprintf(fp, "# columns: phi_eff = %s, ca = %s, eta_sim = %s, eta_sim_err = %s\n",
             pts->cols[0], pts->cols[1], pts->cols[2], pts->cols[3]);
   fprintf(fp, "# dev_pct = 100 (eta_model - eta_sim)/eta_sim; dev_sigma = (eta_model - "
-          "eta_sim)/sqrt(eta_sim_err^2 + (%g %% eta_model)^2)\n", o->table_err_pct);
+          "eta_sim)/sqrt(eta_sim_err^2 + (%g %% eta_model ln eta_model)^2), %g %% the error of "
+          "eta_in\n", o->table_err_pct, o->table_err_pct);
   for (int k = 0; k < nmodels; k++) {
     fprintf(fp, "# --- %s\n", effmed_model_name(m[k].p.model));
     effmed_table_info_t ti;
@@ -174,7 +175,8 @@ static rc_status summary_json(const cmp_opts_t *o, const cmp_points_t *pts, cons
   cJSON_AddNumberToObject(root, "table_err_pct", o->table_err_pct);
   cJSON_AddStringToObject(root, "dev_pct", "100 (eta_model - eta_sim)/eta_sim");
   cJSON_AddStringToObject(root, "dev_sigma",
-                          "(eta_model - eta_sim)/sqrt(eta_sim_err^2 + (table_err eta_model)^2)");
+                          "(eta_model - eta_sim)/sqrt(eta_sim_err^2 + (table_err eta_model "
+                          "ln eta_model)^2), table_err: relative error of eta_in");
   cJSON_AddStringToObject(root, "holds", "n > 0 and frac_within_2sigma >= 0.8");
   cJSON *models = cJSON_AddObjectToObject(root, "models");
   rc_status st = models ? RC_OK : rc_error(RC_ENOMEM, "out of memory");

@@ -246,9 +246,13 @@ typedef struct {
   double eta, eta_err; /* eta_rel = eta/eta0 and its error, > 0 */
 } effmed_sim_point_t;
 
-/* The model at one simulated point.  sigma = hypot(eta_err, table_err *
- * eta_model): the simulated error and, in quadrature, the relative error
- * the caller assigns to the model (e.g. the table's resolution error). */
+/* The model at one simulated point.  sigma = hypot(eta_err, sigma_model):
+ * the simulated error and, in quadrature, the model's error from a
+ * relative error table_err of the table's eta_in (e.g. its resolution
+ * error), sigma_model = table_err eta_model ln(eta_model).  That is exact
+ * for a constant eta_in in every model (eta = exp(k phi) dilute,
+ * (1 - phi/phi_m)^(-k phi_m) krieger: d ln eta / d ln k = ln eta) and the
+ * first-order effect of scaling the table otherwise. */
 typedef struct {
   double eta_model;    /* eta/eta0 of the model at the point's phi and Ca */
   double ca_eff_model; /* Ca eta_model (eq_Caeff) */
@@ -265,7 +269,7 @@ typedef struct {
  * krieger); a violation is RC_EINPUT naming the point ("LABEL:LINE" with
  * the caller's file name and line numbers when both are given, else
  * "point INDEX+1") and the allowed range, before anything is integrated.
- * table_err >= 0 is relative. */
+ * table_err >= 0 is the relative error of eta_in. */
 rc_status effmed_compare_points(effmed_solver_t *s, const effmed_params_t *p,
                                 int n, const effmed_sim_point_t *pts,
                                 const char *label, const int *line, double table_err,

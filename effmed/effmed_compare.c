@@ -56,7 +56,7 @@ rc_status effmed_compare_points(effmed_solver_t *s, const effmed_params_t *p,
     r->chi = NAN;
     if (p->model == EFFMED_CONFINED) RC_TRY(effmed_chi(p, q->phi, &r->chi));
     const double d = r->eta_model - q->eta;
-    r->sigma = hypot(q->eta_err, table_err * r->eta_model);
+    r->sigma = hypot(q->eta_err, table_err * r->eta_model * log(r->eta_model));
     r->dev_pct = 100.0 * d / q->eta;
     r->dev_sigma = d / r->sigma;
   }

@@ -10,6 +10,10 @@
  *  - eta_rel_bulk is read where cells_glued > 0, eta_rel elsewhere;
  *  - with the shipped tables compare gives what predict gives at the same
  *    (phi, Ca): one code path;
+ *  - a stored direct simulation at phi_eff 0.06 (data/lowphi_r4.5.csv) agrees
+ *    with the dilute and Krieger models within its error plus the tables'
+ *    resolution error (the model-versus-simulation test on stored data;
+ *    test_compare_long reruns the simulation);
  *  - bad input is exit 2 with one line, and nothing is written. */
 #include <math.h>
 #include <stdio.h>
@@ -127,13 +131,24 @@ int main(void) {
     CHECK(rnum(cJSON_GetObjectItem(js, "columns"), "points_bulk") == 15, "15 glued points");
     cJSON_Delete(js);
   }
-  /* --table-err widens sigma in quadrature: dilute at phi 0.3 within 2 sigma at 20 % */
+  /* --table-err widens sigma in quadrature: dilute at phi 0.3 (13 % below) within 2 sigma
+   * when eta_in may be 20 % off (sigma_model = 0.2 eta ln eta = 0.32 against 0.05) */
   snprintf(args, sizeof args, "compare data/rheology_tiny.csv %s --model dilute --table-err 20 "
-           "-o %s", TABLES, json);
-  CHECK(run(args) == 0 && strstr(out, "dev_sigma = (eta_model - eta_sim)/sqrt(eta_sim_err^2 + "
-                                 "(20 % eta_model)^2)"), "--table-err: %.300s", out);
+           "-o %s --csv %s", TABLES, json, csv);
+  CHECK(run(args) == 0 && !strstr(out, "line,model"), "--table-err, the CSV to --csv: %.300s", out);
   if (rc_json_read_file(json, &js) == RC_OK) {
     CHECK(rholds(range(js, "dilute", 1)), "with a 20 %% model error dilute holds at phi 0.3");
+    if (rc_csv_read_mixed(csv, &t) == RC_OK) {
+      int said = 0;
+      for (int i = 0; i < t->ncomments; i++)
+        said |= strstr(t->comments[i], "sqrt(eta_sim_err^2 + (20 % eta_model ln eta_model)^2)") != 0;
+      CHECK(said, "the CSV header states sigma");
+      const double em = exp(0.75), es = pow(0.7, -2.5) * 0.99;
+      CHECK_REL(point(t, 8, "dilute", "dev_sigma"),
+                (em - es) / hypot(0.02 * es, 0.2 * em * log(em)), 1e-4,
+                "sigma = sqrt(err^2 + (0.2 eta ln eta)^2)");
+      rc_csv_free(t);
+    }
     CHECK(cJSON_GetObjectItem(cJSON_GetObjectItem(js, "models"), "krieger") == NULL,
           "--model dilute: one model");
     cJSON_Delete(js);
@@ -164,6 +179,33 @@ int main(void) {
   if (row) sscanf(row, "\n0.3,0.001,%lf", &pred_eta);
   CHECK(isfinite(cmp_eta) && fabs(cmp_eta - pred_eta) <= 1e-9 * pred_eta,
         "compare %.12g = predict %.12g", cmp_eta, pred_eta);
+
+  /* ---- a stored direct simulation (data/lowphi_r4.5.csv: ten RBCs at phi_eff 0.0626, r = 4.5,
+   * Ca 0.01, eta_rel 1.2868 +- 0.0045, made by test_compare_long's scene) against the shipped
+   * r = 6 tables: dilute and krieger agree within 2 sigma when sigma holds the simulated error
+   * and the tables' stated resolution error, 18 % of eta_in (docs/eta_in.md), propagated as
+   * 0.18 eta ln eta (0.045 here, ten times the simulated error: without it neither agrees).
+   * Measured: dilute -4.5 % (-1.28 sigma), krieger -3.9 % (-1.06 sigma).  New default tables
+   * (r = 9, 2.8 instead of 3.3) move both by about -5 %: this test must then be revisited. */
+  snprintf(args, sizeof args, "compare data/lowphi_r4.5.csv --table-err 18 -o %s --csv %s", json,
+           csv);
+  CHECK(run(args) == 0, "compare on the stored simulation: %s", out);
+  if (rc_csv_read_mixed(csv, &t) == RC_OK) {
+    for (int k = 0; k < 2; k++) {
+      const char *m = k ? "krieger" : "dilute";
+      double dv = point(t, 7, m, "dev_sigma"), dp = point(t, 7, m, "dev_pct");
+      printf("stored simulation vs %s: %+.2f %% = %+.2f sigma\n", m, dp, dv);
+      CHECK(fabs(dv) <= 2 && fabs(dp) < 10, "%s within 2 sigma of the simulation", m);
+    }
+    rc_csv_free(t);
+  }
+  snprintf(args, sizeof args, "compare data/lowphi_r4.5.csv -o %s", json);
+  CHECK(run(args) == 0, "compare without the table error: %s", out);
+  if (rc_json_read_file(json, &js) == RC_OK) {
+    CHECK(!rholds(range(js, "dilute", 0)) && !rholds(range(js, "krieger", 0)),
+          "without the table's error neither model is within 2 sigma of the simulation");
+    cJSON_Delete(js);
+  }
 
   /* ---- bad input: exit 2, one line, nothing written ---- */
   write_file("nan.csv", "# test\nphi_eff,ca,eta_rel,eta_rel_err,commit\n0.1,0.01,1.3,0.01,abc\n"
