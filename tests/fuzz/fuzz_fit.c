@@ -11,6 +11,8 @@
  * --group-table) are dropped: the harness must not write wherever the
  * fuzzer says.  stdout (the JSON) goes to /dev/null.
  *
+ * Data files and tables of more than MAX_LINES lines are skipped (below).
+ *
  * Properties: the exit status is 0, 2 (bad input, RC_EINPUT) or 1 only for
  * a fit that failed (RC_ESOLVER), and a failure leaves one line in
  * rc_last_error(). */
@@ -20,7 +22,19 @@
 #include "commands.h"
 #include "fuzz_util.h"
 
-enum { MAX_OPTS = 8 };
+/* Inputs whose data file or dE table has more lines are not run.  The
+ * fits cost rows x starts (collapse: x the splits between distinct phi),
+ * and with 100-row inputs the harness made 100 executions a second, too
+ * few for 10^6; the CSV reader's growth past 64 rows is fuzzed by the
+ * eta_in target, which shares rc_csv. */
+enum { MAX_OPTS = 8, MAX_LINES = 48 };
+
+static int too_long(const char *text) {
+  int n = 0;
+  for (const char *p = text; (p = strchr(p, '\n')); p++)
+    if (++n > MAX_LINES) return 1;
+  return 0;
+}
 
 static int writes_a_file(const char *arg) {
   /* every option of cmd_fit that names a file to write (or, --table, one
@@ -39,6 +53,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   const char *kind = kinds[data[0] % 5];
   char *parts[2 + MAX_OPTS];
   const int n = fuzz_split(data + 1, size - 1, parts, 2 + MAX_OPTS, NULL);
+  if (too_long(parts[0]) || (n > 1 && too_long(parts[1]))) {
+    fuzz_parts_free(parts, n);
+    return 0;
+  }
   const char *csv = fuzz_file(0, parts[0], strlen(parts[0]));
   const char *table = fuzz_file(1, n > 1 ? parts[1] : "", n > 1 ? strlen(parts[1]) : 0);
   char *argv[6 + MAX_OPTS + 1];

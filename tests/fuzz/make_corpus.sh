@@ -49,7 +49,11 @@ fit yield_phic 1 $j/yield.csv "" --phic 0.66
 fit contact 2 $j/contact.csv $j/squeeze_dE.csv
 fit contact_lattice 2 $j/contact.csv $j/squeeze_dE.csv --units lattice --dphi-exp=-1 --radius 9
 fit powerlaw 3 $j/eta.csv "" --window 1e-2:10
-fit collapse 4 $j/flow.csv "" --degree 2
+# the harness skips inputs of more than 48 lines: every third row of flow.csv
+awk 'NR <= 4 || (NR - 5) % 3 == 0' $j/flow.csv >"$c/flow_thin.csv"
+fit collapse 4 "$c/flow_thin.csv" "" --degree 2
+fit collapse_deg4 4 "$c/flow_thin.csv" ""
+rm "$c/flow_thin.csv"
 fit columns 0 $j/hb.csv "" --columns ca,sigma
 # a campaign-like table: a text column, --where and --group
 campaign='phi,ca,sigma,commit\n0.7,0.001,0.06,abc\n0.7,0.01,0.08,abc\n0.7,0.1,0.2,abc\n0.7,1,1.1,abc\n0.8,0.001,0.1,def\n0.8,0.01,0.13,def\n0.8,0.1,0.3,def\n0.8,1,1.5,def\n'
