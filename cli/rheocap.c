@@ -44,7 +44,8 @@ static void usage(FILE *fp) {
   fprintf(fp,
           "  help     this text, or `help COMMAND`\n\n"
           "exit status: 0 ok, 2 bad input, 3 numerical instability stopped "
-          "the run, 1 anything else\n");
+          "the run, 4 a signal stopped the run\n"
+          "(a checkpoint was written), 1 anything else (e.g. output not writable)\n");
 }
 
 int main(int argc, char **argv) {

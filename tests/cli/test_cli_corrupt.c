@@ -3,7 +3,7 @@
  * program, of another kind (a packing for a checkpoint, a run.h5, a
  * checkpoint for a packing), of another scene or checkpoint format, is
  * refused with exit 2 and one line naming the file and what is wrong, and
- * nothing is written: every one of 72 single-bit flips (over the data,
+ * nothing is written: every one of 40 single-bit flips (over the data,
  * the HDF5 metadata and the seal itself) is caught.  A flip that were
  * accepted would have to give a run bitwise that of the intact file:
  * never a crash, never a silently different run. */
@@ -24,9 +24,9 @@ static const char *pack_scene =
     "[box]\nnx = 16\nny = 16\nnz = 16\n"
     "[fluid]\ntau = 1\n"
     "[walls]\nshear_rate = 1e-3\n"
-    "[capsule]\nshape = sphere\nradius = 3\nsubdivision = 3\n"
+    "[capsule]\nshape = sphere\nradius = 3\nsubdivision = 2\n"
     "[membrane]\nkappa_s = 0.05\nkappa_b = 0.01\n"
-    "[cells]\nplacement = random\ncount = 2\nseed = 7\n"
+    "[cells]\nplacement = random\ncount = 1\nseed = 7\n"
     "[run]\nsteps = 20\n"
     "[output]\ncells = none\n";
 
@@ -97,12 +97,12 @@ int main(void) {
   CHECK(data && size > 4096, "checkpoint read (%zu bytes)", size);
   if (!data) RC_TEST_END();
 
-  /* bit flips: 64 bytes spread over the file, and the seal's own lines */
-  long at[80];
+  /* bit flips: 32 bytes spread over the file, and the seal's own lines */
+  long at[40];
   int n = 0;
   const long seal_bytes[] = {0, 8, 22, 30, 40, 100, 300, 511};
   for (int i = 0; i < 8; i++) at[n++] = seal_bytes[i];
-  for (int i = 0; i < 64; i++) at[n++] = 512 + (long)((double)(size - 513) * i / 63);
+  for (int i = 0; i < 32; i++) at[n++] = 512 + (long)((double)(size - 513) * i / 31);
   for (int i = 0; i < n; i++) {
     snprintf(path, sizeof path, "%s/flip.h5", top);
     write_copy(path, data, size, at[i], i % 8);

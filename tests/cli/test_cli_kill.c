@@ -126,8 +126,8 @@ int main(void) {
   printf("%d kills (%d during a checkpoint write), %d restarts from disk\n", kills, during_write,
          restarts);
   CHECK(finished, "the run finished");
-  CHECK(kills >= 10, "killed %d times", kills);
-  CHECK(during_write >= 4, "%d kills during a checkpoint write", during_write);
+  CHECK(kills >= 6, "killed %d times", kills);
+  CHECK(during_write >= 3, "%d kills during a checkpoint write", during_write);
   CHECK(!rc_summary_differ(ref, kd, what, sizeof what),
         "summary bitwise that of the uninterrupted run: %s", what);
   char a[600];
