@@ -596,6 +596,22 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
   }
   unsigned char *cand = p->cand;
   const size_t n = (size_t)(off[ncell] - base);
+  if (!*all) {
+    /* In a dense suspension nearly every node is a candidate and the node
+     * tests below (serial, one per node of each overlapping pair) would
+     * cost more than binning them all: count the overlapping pairs first. */
+    size_t tests = 0;
+    for (int k = 0; k < ncell; k++)
+      for (int l = k + 1; l < ncell; l++) {
+        const double *bk = p->cbox + 6 * k, *bl = p->cbox + 6 * l;
+        int overlap = 1;
+        for (int d = 0; d < 3 && overlap; d++)
+          overlap = fabs(image(bk[d] - bl[d], par->box[d], par->periodic[d])) <=
+                    bk[3 + d] + bl[3 + d] + g;
+        if (overlap) tests += (size_t)(off[k + 1] - off[k] + off[l + 1] - off[l]);
+      }
+    *all = tests > 4 * n;
+  }
   memset(cand, *all ? 1 : 0, n);
   if (*all) return RC_OK;
   for (int k = 0; k < ncell; k++)
