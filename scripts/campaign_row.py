@@ -23,7 +23,10 @@ MECHANISMS = ("shear", "bending", "area", "volume", "int")
 TEXT = ("motion_cell0", "commit", "summary")
 
 
-def row(path, rel_to):
+def row(path, rel_to, commit=None):
+    """One row from the summary at PATH (its path written relative to
+    REL_TO); COMMIT, if given, replaces the summary's own commit (a data
+    record cites the binary as scripts/rc_record.cite does)."""
     s = json.load(open(path))
     scene = s.get("scene", {})
     v = {k: s.get(k) for k in COLUMNS}
@@ -39,6 +42,8 @@ def row(path, rel_to):
     v["strain"] = scene.get("run", {}).get("strain")
     v["transient_strain"] = scene.get("run", {}).get("transient_strain")
     v["summary"] = os.path.relpath(path, rel_to)
+    if commit is not None:
+        v["commit"] = commit
     out = []
     for k in COLUMNS:
         x = v[k]

@@ -175,6 +175,12 @@ def cite(summary):
     return c[:7] + ("-dirty" if c.endswith("-dirty") else "")
 
 
+def cite_ident(ident):
+    """The commit column of a row made by the frozen binary of IDENT, for a
+    point that wrote no summary (a run stopped by a guard)."""
+    return ident["commit"][:7] + ("+diff." + ident["diff_sha256"][:12] if ident["dirty"] else "")
+
+
 def check_point(summary, ident):
     """Raises Refused unless the point's summary.json was written by the
     frozen binary of IDENT (same commit, dirty flag and diff)."""

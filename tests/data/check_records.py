@@ -65,7 +65,9 @@ def ratio(a, b):
 
 # Column -> the value the summary holds for it (None: the summary does not have it).
 EXTRACT = {
-    "ca": lambda s: scene(s, "membrane", "capillary_number"),
+    # the summary's ca is at the rate eta refers to (the bulk rate with glued layers);
+    # summaries older than it hold only the scene's capillary number
+    "ca": lambda s: s.get("ca", scene(s, "membrane", "capillary_number")),
     "r": lambda s: scene(s, "capsule", "radius"),
     "n": lambda s: scene(s, "box", "nx"),
     "nz": lambda s: scene(s, "box", "nz"),

@@ -1,0 +1,147 @@
+#!/usr/bin/python3
+"""The dense-suspension rheology campaign: eta, Pi, N1, N2 over phi_eff and Ca.
+
+One `rheocap run data/scenes/dense.ini` per point (phi_eff, Ca), each on a
+packing made once per phi_eff by the same binary (`rheocap pack`, dry, no
+fluid), sheared between glued wall layers.  Finished points are kept in
+the record data/dense/rheology.csv (the campaign format of docs/dense.md:
+`#` provenance lines, one row per point with the commit of the binary that
+made it, read from its summary.json) and their summaries under
+data/dense/summaries/campaign/.  Points already in the record are skipped,
+so the script resumes where a previous session stopped.
+
+  /usr/bin/python3 scripts/dense_campaign.py [--commit SHA | --allow-dirty] [--list]
+
+Scale (environment, defaults in brackets):
+  RC_CAMPAIGN_R=6          cell radius [6], 812-node cells
+  RC_CAMPAIGN_BOX=40x40x80 the box [40x40x80: dense.ini's 60x60x120 at r = 9
+                           (the paper's box / 3) scaled to r = 6; the same
+                           cell count]
+  RC_CAMPAIGN_STRAIN=4     strain per point [4], of which
+  RC_CAMPAIGN_TRANSIENT=1  [1] are discarded; errors from block averages
+  RC_CAMPAIGN_PHI=...      comma list [0.3,0.5,0.66,0.75,0.85,0.9]
+  RC_CAMPAIGN_CA=...       comma list [0.001,0.003,0.01,0.03,0.1]
+The shear rate is fixed at 1.6e-4 (9/r)^2 (the particle Reynolds number of
+the paper's largest rate at r = 9, 0.078), the wall Mach number is printed
+in each row; Ca is set through kappa_s = eta0 rate r / Ca with
+kappa_b / (kappa_s r^2) fixed and kappa_alpha = kappa_A = kappa_V = 1, as
+tab_param does.  It freezes build/rheocap before the first point
+(scripts/rc_record.py) and refuses a dirty binary unless --allow-dirty.
+Run from the repository root; one point at a time, 2 OpenMP threads
+(RC_THREADS).
+"""
+import json, os, shutil, subprocess, sys, time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import campaign_row
+import rc_record
+
+SCENE = "data/scenes/dense.ini"
+RECORD = "data/dense/rheology.csv"
+KEEP = "data/dense/summaries/campaign"
+
+def env_list(name, default):
+    return [float(v) for v in os.environ.get(name, default).split(",")]
+
+
+R = float(os.environ.get("RC_CAMPAIGN_R", "6"))
+BOX = tuple(int(v) for v in os.environ.get("RC_CAMPAIGN_BOX", "40x40x80").split("x"))
+STRAIN = float(os.environ.get("RC_CAMPAIGN_STRAIN", "4"))
+TRANSIENT = float(os.environ.get("RC_CAMPAIGN_TRANSIENT", "1"))
+PHIS = env_list("RC_CAMPAIGN_PHI", "0.3,0.5,0.66,0.75,0.85,0.9")
+CAS = env_list("RC_CAMPAIGN_CA", "0.001,0.003,0.01,0.03,0.1")
+RATE = 1.6e-4 * (9 / R) ** 2
+THREADS = os.environ.get("RC_THREADS", "2")
+WORK = "out/dense_campaign"
+
+
+def scale_args(phi):
+    return ["--set", f"box.nx={BOX[0]}", "--set", f"box.ny={BOX[1]}", "--set", f"box.nz={BOX[2]}",
+            "--set", f"capsule.radius={R:g}", "--set", f"walls.shear_rate={RATE:.6g}",
+            "--set", f"cells.volume_fraction_effective={phi:g}"]
+
+
+def header():
+    return (f"# dense-suspension rheology: data/scenes/dense.ini at r = {R:g} l.u. (812-node RBCs), "
+            f"box {BOX[0]} x {BOX[1]} x {BOX[2]} between walls, glued layers as in the scene\n"
+            f"# shear rate {RATE:.6g} (particle Re {RATE * R * R * 6:.3g}), kappa_s = eta0 rate r / Ca, "
+            "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), kappa_alpha = kappa_A = kappa_V = 1\n"
+            f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
+            "the time series (summary.json *_err)\n"
+            "# each phi_eff packed once by the same binary (rheocap pack; its acceptance figures are in "
+            "each summary's \"placement\")\n"
+            "# eta_rel: wall stress / (eta0 nominal rate); eta_rel_bulk: against the bulk rate (slope of "
+            "the profile between the glued layers); ca, ca_eff: at the bulk rate (eq_Ca, eq_Caeff);\n"
+            "#   shares: particle shear stress by mechanism over the whole box; Pi, N1, N2 over the box\n"
+            "# produced by scripts/dense_campaign.py; commit: of the binary that made the row (from its "
+            "summary.json); summary: the kept summary.json\n"
+            + ",".join(campaign_row.COLUMNS) + "\n")
+
+
+def done_points():
+    if not os.path.exists(RECORD):
+        return set()
+    cols = None
+    pts = set()
+    for line in open(RECORD):
+        if line.startswith("#"):
+            continue
+        f = line.strip().split(",")
+        if cols is None:
+            cols = f
+            continue
+        pts.add((float(f[cols.index("phi_eff_nominal")]),
+                 float(f[cols.index("kappa_s")])))  # Ca is at the bulk rate: identify by kappa_s
+    return pts
+
+
+def kappa_s(ca):
+    return (1 / 6) * RATE * R / ca
+
+
+def main():
+    todo = [(phi, ca) for phi in PHIS for ca in CAS]
+    done = done_points()
+    todo = [(p, c) for p, c in todo if not any(abs(p - q) < 1e-9 and abs(kappa_s(c) / k - 1) < 1e-4
+                                              for q, k in done)]
+    if "--list" in sys.argv:
+        for p, c in todo:
+            print(f"phi_eff {p:g}  Ca {c:g}  (kappa_s {kappa_s(c):.4g})")
+        return
+    exe, ident = rc_record.data_binary()  # frozen before the first point; exit 2 if refused
+    env = dict(os.environ, OMP_NUM_THREADS=THREADS)
+    for phi, ca in todo:
+        pack = f"{WORK}/pack_phi{phi:g}"
+        if not os.path.exists(f"{pack}/packing.h5"):
+            print(f"packing phi_eff {phi:g} ...", flush=True)
+            rc_record.fresh_dir(pack)
+            subprocess.run([exe, "pack", SCENE, "-q", "-o", pack] + scale_args(phi), check=True, env=env)
+        out = rc_record.fresh_dir(f"{WORK}/phi{phi:g}_ca{ca:g}")
+        t0 = time.time()
+        r = subprocess.run([exe, "run", SCENE, "-q", "-o", out] + scale_args(phi) + [
+            "--set", f"membrane.capillary_number={ca:g}", "--set", f"run.strain={STRAIN:g}",
+            "--set", f"run.transient_strain={TRANSIENT:g}", "--set", "cells.placement=file",
+            "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none"],
+            capture_output=True, text=True, env=env)
+        if r.returncode != 0:
+            print(f"phi_eff {phi:g} Ca {ca:g}: exit {r.returncode} after {time.time() - t0:.0f} s: "
+                  f"{r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ''}", flush=True)
+            continue  # not recorded: docs/dense.md and the stability map say why
+        s = json.load(open(f"{out}/summary.json"))
+        rc_record.check_point(s, ident)  # the frozen binary made it
+        rc_record.keep_diff(ident, RECORD)
+        keep = f"summaries/campaign/phi{phi:g}_ca{ca:g}.json"
+        os.makedirs(KEEP, exist_ok=True)
+        shutil.copyfile(f"{out}/summary.json", f"data/dense/{keep}")
+        line = campaign_row.row(f"data/dense/{keep}", "data/dense", rc_record.cite(s))
+        if not os.path.exists(RECORD):
+            os.makedirs(os.path.dirname(RECORD), exist_ok=True)
+            with open(RECORD, "w") as f:
+                f.write(header())
+        with open(RECORD, "a") as f:
+            f.write(line + "\n")
+        print(line, flush=True)
+
+
+if __name__ == "__main__":
+    main()
