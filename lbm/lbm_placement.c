@@ -503,6 +503,8 @@ rc_status lbm_placement_stats_json(const lbm_placement_t *info, const lbm_params
   cJSON_AddNumberToObject(obj, "seconds_grow", r->seconds_grow);
   cJSON_AddNumberToObject(obj, "seconds_polish", r->seconds_polish);
   cJSON_AddNumberToObject(obj, "seconds_check", r->seconds_check);
+  cJSON_AddNumberToObject(obj, "seconds_faces", r->seconds_faces);
+  cJSON_AddNumberToObject(obj, "face_list_builds", r->face_rebuilds);
   /* phi(z) in slabs of r/2 over the gap (whole slabs; the last may be thinner) */
   const double dz = 0.5 * radius;
   const int nslab = (int)ceil(lp->nz / dz);
