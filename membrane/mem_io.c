@@ -1,6 +1,7 @@
 /* Mesh file input (OFF) and visualisation output (HDF5 + XDMF). */
 #include <errno.h>
 #include <limits.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -103,6 +104,21 @@ rc_status mem_mesh_read_off(const char *path, int cell_id, mem_mesh_t **out) {
     tri[3 * f + 2] = (int)v[3];
   }
   st = mem_mesh_create_from_arrays(nv, x, nf, tri, cell_id, path, out);
+  if (st == RC_OK) {
+    /* A closed, consistently oriented surface can still enclose nothing
+     * (two triangles on the same three nodes, found by tests/fuzz): a cell
+     * read from a file needs a volume, the volume and bending energies
+     * divide by it.  Relative to area^(3/2), so that units do not matter (a
+     * sphere has 0.094).  (Built in code, such a "pillow" is a legitimate
+     * test of one triangle's energy, so the check is here.) */
+    const double vol = mem_mesh_volume0(*out), area = mem_mesh_area0(*out);
+    if (!(vol > 1e-10 * area * sqrt(area))) {
+      st = rc_error(RC_EINPUT, "%s: the surface encloses no volume (volume %g, area %g); "
+                    "allowed: a closed surface around a volume > 0", path, vol, area);
+      mem_mesh_free(*out);
+      *out = NULL;
+    }
+  }
 done:
   fclose(fp);
   free(x);

@@ -277,16 +277,7 @@ rc_status mem_mesh_finish_(mem_mesh_t *m, const char *what) {
                       m->tri[3 * f + 2], a, amean);
   }
   RC_TRY(build_edges(m, what));
-  /* A closed, consistently oriented surface can still enclose nothing (two
-   * triangles on the same three nodes, found by tests/fuzz): the volume
-   * and bending energies divide by the reference volume.  Relative to the
-   * area^(3/2), so that units do not matter (a sphere has 0.094). */
   const double vol = signed_volume(m->x0, m->tri, m->nf);
-  const double area = amean * m->nf;
-  if (!(fabs(vol) > 1e-10 * area * sqrt(area)))
-    return rc_error(RC_EINPUT, "%s: cell %d: the surface encloses no volume (volume %g, "
-                    "area %g); allowed: a closed surface around a volume > 0",
-                    src, m->cell_id, vol, area);
   if (vol < 0) {
     /* Inward orientation: flip every face, then rebuild the edges. */
     for (int f = 0; f < m->nf; f++) {
