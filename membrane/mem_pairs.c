@@ -560,6 +560,16 @@ static inline int in_grown_box(const mem_pairs_params_t *par, const double *q,
   return 1;
 }
 
+/* Do the bounding boxes (centre, half extent) of two capsules, grown by g,
+ * overlap (minimum image)? */
+static inline int boxes_overlap(const mem_pairs_params_t *par, const double *bk,
+                                const double *bl, double g) {
+  for (int d = 0; d < 3; d++)
+    if (fabs(image(bk[d] - bl[d], par->box[d], par->periodic[d])) > bk[3 + d] + bl[3 + d] + g)
+      return 0;
+  return 1;
+}
+
 /* Prefilter: a node can only have a partner if it lies inside the bounding
  * box, grown by the cutoff, of another capsule whose grown box overlaps its
  * own.  Only those nodes are binned; the result is the same as binning
@@ -603,12 +613,7 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
     size_t tests = 0;
     for (int k = 0; k < ncell; k++)
       for (int l = k + 1; l < ncell; l++) {
-        const double *bk = p->cbox + 6 * k, *bl = p->cbox + 6 * l;
-        int overlap = 1;
-        for (int d = 0; d < 3 && overlap; d++)
-          overlap = fabs(image(bk[d] - bl[d], par->box[d], par->periodic[d])) <=
-                    bk[3 + d] + bl[3 + d] + g;
-        if (overlap) tests += (size_t)(off[k + 1] - off[k] + off[l + 1] - off[l]);
+        if (boxes_overlap(par, p->cbox + 6 * k, p->cbox + 6 * l, g)) tests += (size_t)(off[k + 1] - off[k] + off[l + 1] - off[l]);
       }
     *all = tests > 4 * n;
   }
@@ -617,11 +622,7 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
   for (int k = 0; k < ncell; k++)
     for (int l = k + 1; l < ncell; l++) {
       const double *bk = p->cbox + 6 * k, *bl = p->cbox + 6 * l;
-      int overlap = 1;
-      for (int d = 0; d < 3 && overlap; d++)
-        overlap = fabs(image(bk[d] - bl[d], par->box[d], par->periodic[d])) <=
-                  bk[3 + d] + bl[3 + d] + g;
-      if (!overlap) continue;
+      if (!boxes_overlap(par, bk, bl, g)) continue;
       for (int i = off[k]; i < off[k + 1]; i++)
         if (!cand[i - base] && in_grown_box(par, x + 3 * (size_t)i, bl, g)) cand[i - base] = 1;
       for (int i = off[l]; i < off[l + 1]; i++)

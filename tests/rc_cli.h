@@ -74,4 +74,16 @@ static inline double *rc_cli_dataset(const char *path, const char *name, size_t 
           (args), (out));                                                                    \
   } while (0)
 
+/* A one-cell scene that packs in a blink (placement = random, subdivision
+ * 2): for the tests of packing.h5 files and of output folders. */
+static const char *const pack_scene =
+    "[box]\nnx = 16\nny = 16\nnz = 16\n"
+    "[fluid]\ntau = 1\n"
+    "[walls]\nshear_rate = 1e-3\n"
+    "[capsule]\nshape = sphere\nradius = 3\nsubdivision = 2\n"
+    "[membrane]\nkappa_s = 0.05\nkappa_b = 0.01\n"
+    "[cells]\nplacement = random\ncount = 1\nseed = 7\n"
+    "[run]\nsteps = 20\n"
+    "[output]\ncells = none\n";
+
 #endif

@@ -20,15 +20,6 @@ static char top[] = "/tmp/rheocap_corrupt_XXXXXX";
 static char log_[600];
 static int refused, harmless;
 
-static const char *pack_scene =
-    "[box]\nnx = 16\nny = 16\nnz = 16\n"
-    "[fluid]\ntau = 1\n"
-    "[walls]\nshear_rate = 1e-3\n"
-    "[capsule]\nshape = sphere\nradius = 3\nsubdivision = 2\n"
-    "[membrane]\nkappa_s = 0.05\nkappa_b = 0.01\n"
-    "[cells]\nplacement = random\ncount = 1\nseed = 7\n"
-    "[run]\nsteps = 20\n"
-    "[output]\ncells = none\n";
 
 /* Writes `n` bytes of `data`, with bit `bit` of byte `flip` inverted
  * (flip < 0: none). */

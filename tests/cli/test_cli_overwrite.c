@@ -13,15 +13,6 @@
 static char out[16384];
 static int run(const char *args) { return rc_cli_run(args, out, sizeof out); }
 
-static const char *pack_scene =
-    "[box]\nnx = 16\nny = 16\nnz = 16\n"
-    "[fluid]\ntau = 1\n"
-    "[walls]\nshear_rate = 1e-3\n"
-    "[capsule]\nshape = sphere\nradius = 3\nsubdivision = 2\n"
-    "[membrane]\nkappa_s = 0.05\nkappa_b = 0.01\n"
-    "[cells]\nplacement = random\ncount = 1\nseed = 7\n"
-    "[run]\nsteps = 20\n"
-    "[output]\ncells = none\n";
 
 int main(void) {
   if (!getenv("RHEOCAP")) return 1;
