@@ -56,6 +56,12 @@ struct mem_pack_faces_s {
   worker_t *wk;
 };
 
+/* The thread's block of nodes [*n0, *n1). */
+static void block(const mem_pack_faces_t *F, int t, long *n0, long *n1) {
+  *n0 = F->nnode * t / F->nthr;
+  *n1 = F->nnode * (t + 1) / F->nthr;
+}
+
 rc_status mem_pack_faces_create(int ncell, int nper, int nface, const int *tri,
                                 const double box[3], const double origin[3],
                                 const int periodic[3], double range, double kappa,
@@ -82,7 +88,14 @@ rc_status mem_pack_faces_create(int ncell, int nper, int nface, const int *tri,
   F->xlist = malloc(sizeof(double) * 3 * (size_t)F->nnode);
   F->bface = malloc(sizeof(int) * (size_t)F->nf);
   F->wk = calloc((size_t)F->nthr, sizeof(worker_t));
-  if (!F->cen || !F->xlist || !F->bface || !F->wk) {
+  int fail = !F->cen || !F->xlist || !F->bface || !F->wk;
+  for (int t = 0; t < F->nthr && !fail; t++) { /* the node blocks are fixed */
+    long n0, n1;
+    block(F, t, &n0, &n1);
+    F->wk[t].start = malloc(sizeof(long) * (size_t)(n1 - n0 + 1));
+    fail = !F->wk[t].start;
+  }
+  if (fail) {
     mem_pack_faces_free(F);
     return rc_error(RC_ENOMEM, "out of memory");
   }
@@ -181,12 +194,6 @@ static int bin_of(const mem_pack_faces_t *F, const double *y, int a) {
   return i;
 }
 
-/* The thread's block of nodes [*n0, *n1). */
-static void block(const mem_pack_faces_t *F, int t, long *n0, long *n1) {
-  *n0 = F->nnode * t / F->nthr;
-  *n1 = F->nnode * (t + 1) / F->nthr;
-}
-
 /* Face centroids at x; returns the largest centroid-vertex distance. */
 static double centroids(mem_pack_faces_t *F, const double *x) {
   const int nper = F->nper, nface = F->nface;
@@ -260,9 +267,7 @@ static rc_status build_list(mem_pack_faces_t *F, const double *x, double reach) 
     long n0, n1;
     block(F, th, &n0, &n1);
     W->ncand = 0;
-    free(W->start);
-    W->start = malloc(sizeof(long) * (size_t)(n1 - n0 + 1));
-    int fail = !W->start;
+    int fail = 0;
     for (long gi = n0; gi < n1 && !fail; gi++) {
       W->start[gi - n0] = W->ncand;
       const int c = (int)(gi / F->nper);
@@ -298,7 +303,7 @@ static rc_status build_list(mem_pack_faces_t *F, const double *x, double reach) 
             }
           }
     }
-    if (!fail) W->start[n1 - n0] = W->ncand;
+    W->start[n1 - n0] = W->ncand;
     if (fail) {
 #pragma omp atomic write
       oom = 1;

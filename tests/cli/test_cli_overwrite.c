@@ -13,7 +13,6 @@
 static char out[16384];
 static int run(const char *args) { return rc_cli_run(args, out, sizeof out); }
 
-
 int main(void) {
   if (!getenv("RHEOCAP")) return 1;
   setenv("OMP_NUM_THREADS", "1", 1);
