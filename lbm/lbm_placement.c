@@ -498,6 +498,8 @@ rc_status lbm_placement_stats_json(const lbm_placement_t *info, const lbm_params
   cJSON_AddNumberToObject(obj, "iterations", (double)r->iterations);
   cJSON_AddNumberToObject(obj, "stages", r->stages_done);
   cJSON_AddNumberToObject(obj, "refinements", r->refinements);
+  cJSON_AddNumberToObject(obj, "fold_undos", r->fold_undos);
+  cJSON_AddNumberToObject(obj, "polish_undos", r->polish_undos);
   cJSON_AddNumberToObject(obj, "wall_seconds", r->seconds);
   cJSON_AddNumberToObject(obj, "seconds_seed", r->seconds_seed);
   cJSON_AddNumberToObject(obj, "seconds_grow", r->seconds_grow);

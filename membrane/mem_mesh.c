@@ -338,20 +338,24 @@ rc_status mem_mesh_geometry(const mem_mesh_t *m, const double *x,
   return RC_OK;
 }
 
-rc_status mem_mesh_check_state(const mem_mesh_t *m, const double *x,
-                               double max_fold_deg) {
+/* The first defect of a state, or 0: 1 a non-finite coordinate (*where =
+ * its index), 2 a collapsed triangle (*where = the face, *val its area),
+ * 3 a fold (*where = the edge, *val the angle in degrees). */
+static int state_defect(const mem_mesh_t *m, const double *x, double max_fold_deg,
+                        int *where, double *val) {
   for (int k = 0; k < 3 * m->nn; k++)
-    if (!isfinite(x[k]))
-      return rc_error(RC_EUNSTABLE, "cell %d: node %d has a non-finite "
-                      "position (%c = %g): the membrane blew up",
-                      m->cell_id, k / 3, "xyz"[k % 3], x[k]);
+    if (!isfinite(x[k])) {
+      *where = k;
+      *val = x[k];
+      return 1;
+    }
   for (int f = 0; f < m->nf; f++) {
     double a = face_area(x, m->tri + 3 * f, NULL);
-    if (!(a >= 1e-6 * m->fref[f].a0))
-      return rc_error(RC_EUNSTABLE, "cell %d: triangle %d (nodes %d %d %d) "
-                      "collapsed: area %g, reference %g",
-                      m->cell_id, f, m->tri[3 * f], m->tri[3 * f + 1],
-                      m->tri[3 * f + 2], a, m->fref[f].a0);
+    if (!(a >= 1e-6 * m->fref[f].a0)) {
+      *where = f;
+      *val = a;
+      return 2;
+    }
   }
   double cmin = cos((max_fold_deg > 0 ? max_fold_deg : 150.0) * M_PI / 180.0);
   for (int e = 0; e < m->ne; e++) {
@@ -363,13 +367,43 @@ rc_status mem_mesh_check_state(const mem_mesh_t *m, const double *x,
     mem_cross3_(ed, ta, na);
     mem_cross3_(tb, ed, nb);
     double c = mem_dot3_(na, nb) / sqrt(mem_dot3_(na, na) * mem_dot3_(nb, nb));
-    if (c < cmin)
-      return rc_error(RC_EUNSTABLE, "cell %d: the triangles on both sides of "
-                      "edge %d (nodes %d-%d) are folded onto each other "
-                      "(normals %.0f degrees apart): a triangle inverted",
-                      m->cell_id, e, v[0], v[1], acos(c) * 180.0 / M_PI);
+    if (c < cmin) {
+      *where = e;
+      *val = acos(c) * 180.0 / M_PI;
+      return 3;
+    }
   }
-  return RC_OK;
+  return 0;
+}
+
+int mem_mesh_state_ok(const mem_mesh_t *m, const double *x, double max_fold_deg) {
+  int where;
+  double val;
+  return state_defect(m, x, max_fold_deg, &where, &val) == 0;
+}
+
+rc_status mem_mesh_check_state(const mem_mesh_t *m, const double *x,
+                               double max_fold_deg) {
+  int w = 0;
+  double val = 0;
+  switch (state_defect(m, x, max_fold_deg, &w, &val)) {
+  case 1:
+    return rc_error(RC_EUNSTABLE, "cell %d: node %d has a non-finite "
+                    "position (%c = %g): the membrane blew up",
+                    m->cell_id, w / 3, "xyz"[w % 3], val);
+  case 2:
+    return rc_error(RC_EUNSTABLE, "cell %d: triangle %d (nodes %d %d %d) "
+                    "collapsed: area %g, reference %g",
+                    m->cell_id, w, m->tri[3 * w], m->tri[3 * w + 1],
+                    m->tri[3 * w + 2], val, m->fref[w].a0);
+  case 3:
+    return rc_error(RC_EUNSTABLE, "cell %d: the triangles on both sides of "
+                    "edge %d (nodes %d-%d) are folded onto each other "
+                    "(normals %.0f degrees apart): a triangle inverted",
+                    m->cell_id, w, m->edge[4 * w], m->edge[4 * w + 1], val);
+  default:
+    return RC_OK;
+  }
 }
 
 rc_status mem_mesh_set_flat_bending_reference(mem_mesh_t *m) {

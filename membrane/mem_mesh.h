@@ -113,5 +113,8 @@ rc_status mem_mesh_geometry(const mem_mesh_t *m, const double *x,
  * cell and the node, triangle or edge. */
 rc_status mem_mesh_check_state(const mem_mesh_t *m, const double *x,
                                double max_fold_deg);
+/* The same test as a predicate, for callers that undo a bad state rather
+ * than stop: 1 when mem_mesh_check_state would return RC_OK. */
+int mem_mesh_state_ok(const mem_mesh_t *m, const double *x, double max_fold_deg);
 
 #endif

@@ -35,6 +35,8 @@ mem_pack_params_t mem_pack_params_default(void) {
       .stages = 40,
       .stage_iter = 600,
       .polish_iter = 3000,
+      .polish_chunk = 250,
+      .fold_deg = 150,
       .stage_ftol = 1e-4,
       .ftol = 1e-5,
       .dt_max = 0.3,
@@ -93,8 +95,11 @@ static rc_status check_params(const mem_pack_params_t *p) {
                     p->box[1], p->box[2]);
   if (p->ncell < 1) return rc_error(RC_EINPUT, "pack: %d cells: at least one is needed", p->ncell);
   if (!(p->s0 > 0 && p->s0 <= 1)) return rc_error(RC_EINPUT, "pack: s0 = %g: allowed 0 < s0 <= 1", p->s0);
-  if (p->stages < 1 || p->stage_iter < 1 || p->polish_iter < 0 || p->check_every < 1)
-    return rc_error(RC_EINPUT, "pack: stages, stage_iter, check_every must be >= 1");
+  if (p->stages < 1 || p->stage_iter < 1 || p->polish_iter < 0 || p->check_every < 1 ||
+      p->polish_chunk < 1)
+    return rc_error(RC_EINPUT, "pack: stages, stage_iter, check_every, polish_chunk must be >= 1");
+  if (!(p->fold_deg > 0 && p->fold_deg < 180))
+    return rc_error(RC_EINPUT, "pack: fold_deg %g: allowed 0 < fold_deg < 180", p->fold_deg);
   if (!(p->dt_max > 0 && p->max_disp > 0 && p->pack_cutoff > 0 && p->cutoff > 0))
     return rc_error(RC_EINPUT, "pack: dt_max, max_disp and the cutoffs must be > 0");
   if (p->walls && !(p->z_hi > p->z_lo))
@@ -226,17 +231,35 @@ static rc_status pack_forces(packer_t *P, const mem_mesh_t *m, double cap, doubl
   return RC_OK;
 }
 
+/* FIRE's adaptive state, kept across calls so that a relaxation can be
+ * run in chunks (the polish checks folds between them) along the same
+ * trajectory as in one go. */
+typedef struct {
+  double dt, alpha;
+  int npos;
+} fire_state_t;
+
+static const double fire_alpha0 = 0.1;
+
+/* A relaxation starts at rest with a short step. */
+static void fire_start(packer_t *P, fire_state_t *fs) {
+  memset(P->v, 0, sizeof(double) * 3 * (size_t)P->ncell * (size_t)P->nper);
+  fs->dt = 0.1 * P->p->dt_max;
+  fs->alpha = fire_alpha0;
+  fs->npos = 0;
+}
+
 /* FIRE (Bitzek et al., PRL 97, 170201, 2006) with unit masses: at most
- * `iters` iterations, until max |F| < ftol.  Returns the iterations run. */
+ * `iters` iterations from state fs, until max |F| < ftol.  Adds the
+ * iterations run to *done. */
 static rc_status fire(packer_t *P, const mem_mesh_t *m, double cap, int iters, double ftol,
-                      long *done, double *fmax) {
-  const double finc = 1.1, fdec = 0.5, alpha0 = 0.1, falpha = 0.99;
+                      fire_state_t *fs, long *done, double *fmax) {
+  const double finc = 1.1, fdec = 0.5, falpha = 0.99;
   const int nmin = 5;
   const long n3 = 3L * P->ncell * P->nper;
   const double cap2 = P->p->max_disp * P->p->max_disp;
-  double dt = 0.1 * P->p->dt_max, alpha = alpha0;
-  int npos = 0;
-  memset(P->v, 0, sizeof(double) * (size_t)n3);
+  double dt = fs->dt, alpha = fs->alpha;
+  int npos = fs->npos;
   long it = 0;
   for (; it < iters; it++) {
     RC_TRY(pack_forces(P, m, cap, fmax));
@@ -259,7 +282,7 @@ static rc_status fire(packer_t *P, const mem_mesh_t *m, double cap, int iters, d
     } else {
       mix_v = 0; /* uphill: stop, shorten the step, restart the mixing */
       dt *= fdec;
-      alpha = alpha0;
+      alpha = fire_alpha0;
       npos = 0;
     }
     const long n = n3 / 3;
@@ -278,6 +301,9 @@ static rc_status fire(packer_t *P, const mem_mesh_t *m, double cap, int iters, d
     }
   }
   *done += it;
+  fs->dt = dt;
+  fs->alpha = alpha;
+  fs->npos = npos;
   return RC_OK;
 }
 
@@ -402,7 +428,12 @@ static rc_status shape_errors(const packer_t *P, const mem_mesh_t *tmpl, mem_pac
     const double *xc = P->x + 3 * (size_t)P->off[c];
     mem_geometry_t g;
     RC_TRY(mem_mesh_geometry(tmpl, xc, &g));
-    RC_TRY(mem_mesh_check_state(tmpl, xc, 0));
+    if (mem_mesh_check_state(tmpl, xc, P->p->fold_deg) != RC_OK) {
+      /* the template's message names the template's cell id: name the packed cell */
+      const char *msg = rc_last_error(), *tail = strstr(msg, ": ");
+      return rc_error(RC_EINPUT, "pack: acceptance failed: cell %d: %s", c,
+                      strncmp(msg, "cell ", 5) == 0 && tail ? tail + 2 : msg);
+    }
     vsum += g.volume;
     const double ev = fabs(g.volume / mem_mesh_volume0(tmpl) - 1),
                  ea = fabs(g.area / mem_mesh_area0(tmpl) - 1);
@@ -453,6 +484,21 @@ static rc_status accept(const packer_t *P, const mem_pack_report_t *r) {
   return RC_OK;
 }
 
+/* Cells whose membrane has folded or collapsed a triangle on mesh m
+ * (mem_mesh_state_ok at p->fold_deg); *first: the lowest such cell. */
+static long fold_scan(const packer_t *P, const mem_mesh_t *m, int *first) {
+  long n = 0;
+  int lo = P->ncell;
+#pragma omp parallel for schedule(dynamic, 4) reduction(+ : n) reduction(min : lo)
+  for (int c = 0; c < P->ncell; c++)
+    if (!mem_mesh_state_ok(m, P->x + 3 * (size_t)P->off[c], P->p->fold_deg)) {
+      n++;
+      if (c < lo) lo = c;
+    }
+  *first = lo;
+  return n;
+}
+
 static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r) {
   const mem_pack_params_t *p = P->p;
   const size_t n3 = 3 * (size_t)P->ncell * (size_t)P->nper;
@@ -473,36 +519,55 @@ static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r)
     mem_mesh_t *m = NULL;
     st = mem_mesh_scaled_copy(tmpl, s, &m);
     double fmax = 0;
+    fire_state_t fs;
+    fire_start(P, &fs);
     if (st == RC_OK)
-      st = fire(P, m, p->force_cap * p->pack_kappa, p->stage_iter, p->stage_ftol, &r->iterations,
-                &fmax);
-    mem_mesh_free(m);
-    if (st != RC_OK) break;
+      st = fire(P, m, p->force_cap * p->pack_kappa, p->stage_iter, p->stage_ftol, &fs,
+                &r->iterations, &fmax);
+    if (st != RC_OK) {
+      mem_mesh_free(m);
+      break;
+    }
     r->stages_done++;
     char what[160];
     snprintf(what, sizeof what, "pack: grow  scale %.3f  phi_bare %.3f  iterations %ld  max|F| %.1e",
              s, s3 * P->ncell * mem_mesh_volume0(tmpl) / P->box_volume, r->iterations, fmax);
     rc_progress_update_text(&prog, (long)((s3 - s3_0) / (1 - s3_0) * p->stages), what);
-    if (++since_check < p->check_every && s3 < 1) continue;
+    if (++since_check < p->check_every && s3 < 1) {
+      mem_mesh_free(m);
+      continue;
+    }
     since_check = 0;
     const double t0 = rc_wtime();
     mem_intersect_report_t q;
     st = intersect(P, &q);
+    int fold_cell = -1;
+    const long folds = st == RC_OK ? fold_scan(P, m, &fold_cell) : 0;
+    mem_mesh_free(m);
     r->seconds_check += rc_wtime() - t0;
     if (st != RC_OK) break;
-    if (q.intersections == 0) {
+    if (q.intersections == 0 && folds == 0) {
       memcpy(good, P->x, sizeof(double) * n3);
       s3_good = s3;
       continue;
     }
     /* undo to the last clean state; the rest of the way in half steps */
+    r->fold_undos += folds > 0;
     if (++r->refinements > p->max_refine) {
-      st = rc_error(RC_EINPUT,
-                    "pack: phi_bare %.4f cannot be reached: cells still intersect at scale "
-                    "%.3f after %d refinements of the growth schedule (%ld triangle pairs); "
-                    "lower the volume fraction",
-                    P->ncell * mem_mesh_volume0(tmpl) / P->box_volume, s, p->max_refine,
-                    q.intersections);
+      if (q.intersections > 0)
+        st = rc_error(RC_EINPUT,
+                      "pack: phi_bare %.4f cannot be reached: cells still intersect at scale "
+                      "%.3f after %d refinements of the growth schedule (%ld triangle pairs); "
+                      "lower the volume fraction",
+                      P->ncell * mem_mesh_volume0(tmpl) / P->box_volume, s, p->max_refine,
+                      q.intersections);
+      else
+        st = rc_error(RC_EINPUT,
+                      "pack: phi_bare %.4f cannot be reached: membranes still fold at scale "
+                      "%.3f after %d refinements of the growth schedule (%ld cells, first cell "
+                      "%d); lower the volume fraction or stiffen the membrane (kappa_s)",
+                      P->ncell * mem_mesh_volume0(tmpl) / P->box_volume, s, p->max_refine, folds,
+                      fold_cell);
       break;
     }
     memcpy(P->x, good, sizeof(double) * n3);
@@ -510,6 +575,48 @@ static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r)
     ds3 *= 0.5;
   }
   rc_progress_end(&prog);
+  free(good);
+  return st;
+}
+
+/* The polish at full size, without the growth's force cap, in chunks of
+ * polish_chunk iterations along one FIRE trajectory.  A chunk that folds
+ * a membrane is undone: the uncapped area and volume forces (kappa_A,
+ * kappa_V ~ 1) can crease a soft (small kappa_s), squeezed cell in a few
+ * iterations, and a fold, unlike a compressed cell, does not relax back.
+ * After the first fold the rest runs with the cap; after a second, the
+ * last clean state is kept and acceptance judges it. */
+static rc_status polish(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r) {
+  const mem_pack_params_t *p = P->p;
+  const size_t n3 = 3 * (size_t)P->ncell * (size_t)P->nper;
+  double *good = malloc(sizeof(double) * n3);
+  if (!good) return rc_error(RC_ENOMEM, "out of memory");
+  memcpy(good, P->x, sizeof(double) * n3);
+  fire_state_t fs;
+  fire_start(P, &fs);
+  double cap = 0;
+  rc_status st = RC_OK;
+  for (int left = p->polish_iter; st == RC_OK && left > 0;) {
+    const int n = left < p->polish_chunk ? left : p->polish_chunk;
+    const long before = r->iterations;
+    st = fire(P, tmpl, cap, n, p->ftol, &fs, &r->iterations, &r->max_force);
+    if (st != RC_OK) break;
+    left -= n;
+    int cell;
+    if (fold_scan(P, tmpl, &cell) == 0) {
+      memcpy(good, P->x, sizeof(double) * n3);
+      if (r->iterations - before < n) break; /* converged */
+      continue;
+    }
+    memcpy(P->x, good, sizeof(double) * n3);
+    r->polish_undos++;
+    if (!p->quiet && !rc_progress_quiet())
+      fprintf(stderr, "pack: polish folded cell %d; undone, %s\n", cell,
+              cap > 0 ? "the last clean state kept" : "the rest with the force cap");
+    if (cap > 0) break;
+    cap = p->force_cap * p->pack_kappa;
+    fire_start(P, &fs);
+  }
   free(good);
   return st;
 }
@@ -556,7 +663,7 @@ rc_status mem_pack_run(const mem_pack_params_t *p, const mem_mesh_t *tmpl,
   t0 = rc_wtime();
   if (st == RC_OK) {
     P.faces_on = 1;
-    st = fire(&P, tmpl, 0, p->polish_iter, p->ftol, &r->iterations, &r->max_force);
+    st = polish(&P, tmpl, r);
     if (!p->quiet && !rc_progress_quiet()) fprintf(stderr, "pack: polish done, %ld iterations in all, max|F| %.2e\n",
                            r->iterations, r->max_force);
   }

@@ -10,11 +10,13 @@
  *      node-node repulsion and a node-wall repulsion, every node's step
  *      capped so that no node can tunnel through a neighbour, and its
  *      membrane force capped below what the repulsion holds; the exact
- *      triangle-triangle test (mem_intersect) runs every check_every
- *      stages, and a stage that ends with an intersection is undone and
+ *      triangle-triangle test (mem_intersect) and a fold test run every
+ *      check_every stages, and a stage that ends with an intersection or
+ *      a folded membrane is undone and
  *      the rest of the schedule refined (half the step in s^3);
  *   3. polish at full size, without the force cap (it starts near
- *      equilibrium, so there is no transient to guard against), with the
+ *      equilibrium), in chunks checked for folds (a chunk that folds a
+ *      membrane is undone and the rest run capped), with the
  *      packing's repulsion (the production one,
  *      weaker, would let compressed cells push nodes through each
  *      other's triangles; the run then starts with gaps >= min_gap), then
@@ -46,6 +48,11 @@ typedef struct {
   int stages;          /* growth stages (40) */
   int stage_iter;      /* FIRE iterations per stage, at most (600) */
   int polish_iter;     /* FIRE iterations at full size, at most (3000) */
+  int polish_chunk;    /* ... checked for folds every this many (250); a chunk that
+                          folds a membrane is undone and the rest capped */
+  double fold_deg;     /* a fold: normals across an edge more than this apart (150);
+                          checked with the intersections while growing (undone
+                          like them), in the polish and at acceptance */
   double stage_ftol;   /* a stage ends when max |F_i| < this (1e-4) */
   double ftol;         /* the polish ends when max |F_i| < this (1e-5) */
   double dt_max;       /* FIRE time step bound (0.3; unit node mass) */
@@ -80,6 +87,8 @@ typedef struct {
   double phi_bare;               /* sum of the cells' mesh volumes / box volume */
   long iterations;               /* FIRE iterations, all stages */
   int stages_done, refinements;
+  int fold_undos;                /* of the refinements, those undoing a fold */
+  int polish_undos;              /* polish chunks undone for a fold (0-2) */
   double max_force;              /* max |F_i| at the end */
   double vol_err_max, area_err_max; /* max |V/V0 - 1|, |A/A0 - 1| over cells */
   int vol_err_cell, area_err_cell;

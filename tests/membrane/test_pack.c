@@ -129,6 +129,30 @@ int main(void) {
     mem_mesh_free(m);
   }
 
+  /* the fold test is on while growing: with a fold angle below the rest
+   * shape's own (neighbouring normals of this coarse sphere are ~20 deg
+   * apart) every check finds a "fold", each is undone, and the packer
+   * gives up with one line naming the fold, not an intersection */
+  {
+    mem_mesh_t *m = sphere(3, 3);
+    mem_pack_params_t p = params(20, 20, 1);
+    p.fold_deg = 5;
+    double *x = malloc(sizeof(double) * 3 * (size_t)mem_mesh_nnodes(m));
+    mem_pack_report_t r;
+    rc_status st = mem_pack_run(&p, m, &k, x, &r);
+    printf("fold angle 5 deg: %s (refinements %d, fold undos %d)\n", rc_last_error(), r.refinements,
+           r.fold_undos);
+    CHECK(st == RC_EINPUT && strstr(rc_last_error(), "fold") && !strchr(rc_last_error(), '\n'),
+          "a fold that persists: status %d, '%s'", (int)st, rc_last_error());
+    CHECK(r.fold_undos == p.max_refine + 1 && r.refinements == p.max_refine + 1,
+          "each fold undone: %d of %d refinements", r.fold_undos, r.refinements);
+    p.fold_deg = 150; /* the default: the same cell packs */
+    CHECK(mem_pack_run(&p, m, &k, x, &r) == RC_OK && r.fold_undos == 0 && r.polish_undos == 0,
+          "default fold angle: %s", rc_last_error());
+    free(x);
+    mem_mesh_free(m);
+  }
+
 #ifdef __SANITIZE_ADDRESS__
   /* under the sanitizers (-O0, ~20x slower) the dense case is left to the
    * Release run of the same test: the cases above cover the same code */
@@ -158,6 +182,8 @@ int main(void) {
            r.seconds_faces, r.face_rebuilds);
     CHECK(st == RC_OK && r.accepted, "dense packing accepted: %s", rc_last_error());
     CHECK(r.isect.intersections == 0, "no intersections");
+    CHECK(r.fold_undos == 0 && r.polish_undos == 0, "no fold undone: %d, %d", r.fold_undos,
+          r.polish_undos);
     CHECK(fabs(r.phi_bare - 0.5) < 0.005, "phi_bare %.4f", r.phi_bare);
     double phi[8];
     CHECK(mem_pack_phi_profile(n, mem_mesh_nnodes(m), x, mem_mesh_nfaces(m), mem_mesh_triangles(m),
