@@ -223,10 +223,10 @@ rc_status lbm_bulk_summary(const lbm_bulk_t *b, const rc_series_t *ts, long firs
    * stresslets of the cells that are not glued */
   if (st == RC_OK && glue && zhi > zlo) {
     const double vol = in->area * (zhi - zlo);
-    const char *cols[4] = {"S_bulk_xz", "S_bulk_xx", "S_bulk_yy", "S_bulk_zz"};
-    int ci[4];
-    for (int j = 0; j < 4; j++) ci[j] = rc_series_col(ts, cols[j]);
-    if (ci[0] >= 0 && ci[1] >= 0 && ci[2] >= 0 && ci[3] >= 0) {
+    const char *cols[5] = {"P_bulk_xz", "S_bulk_xx", "S_bulk_yy", "S_bulk_zz", "S_bulk_xz"};
+    int ci[5];
+    for (int j = 0; j < 5; j++) ci[j] = rc_series_col(ts, cols[j]);
+    if (ci[0] >= 0 && ci[1] >= 0 && ci[2] >= 0 && ci[3] >= 0 && ci[4] >= 0) {
       double m, me;
       for (long r = 0; r < len; r++) {
         const double *u = profile(b, p0 + r);
@@ -240,6 +240,11 @@ rc_status lbm_bulk_summary(const lbm_bulk_t *b, const rc_series_t *ts, long firs
       for (long r = 0; r < len; r++) v[r] = rc_series_get(ts, r0 + r, ci[0]) / vol;
       rc_block_average(v, len, 10, &m, &me);
       put(root, "particle_stress_xz_bulk", m, me);
+      /* the free cells' stresslets counted whole: biased where cells
+       * straddle the slab's edges, kept to show by how much */
+      for (long r = 0; r < len; r++) v[r] = rc_series_get(ts, r0 + r, ci[4]) / vol;
+      rc_block_average(v, len, 10, &m, &me);
+      put(root, "particle_stress_xz_bulk_whole_cells", m, me);
       /* N1, N2 (eq_normstress) and the particle pressure of the slab */
       const double w[3][3] = {{1, 0, -1}, {0, -1, 1}, {-1.0 / 3, -1.0 / 3, -1.0 / 3}};
       const char *names[3] = {"N1_bulk", "N2_bulk", "particle_pressure_bulk"};
@@ -267,8 +272,13 @@ rc_status lbm_bulk_summary(const lbm_bulk_t *b, const rc_series_t *ts, long firs
     if (glue)
       cJSON_AddStringToObject(u, "sigma_xz_bulk",
                               "eta0 (U(slab_z_hi) - U(slab_z_lo)) / (slab_z_hi - slab_z_lo) + "
-                              "S_bulk_xz / (nx ny (slab_z_hi - slab_z_lo)): fluid + stresslets "
-                              "of the cells that are not glued, over the slab");
+                              "P_bulk_xz / (nx ny (slab_z_hi - slab_z_lo)): fluid + the shear "
+                              "force the cells carry across the planes of the slab, averaged "
+                              "over it (-sum_i f_i,x clamp(z_i - slab_z_lo, 0, H) / H, every "
+                              "node, forces before the glue's); "
+                              "particle_stress_xz_bulk_whole_cells: the stresslets of the "
+                              "cells that are not glued, counted whole, over the slab volume "
+                              "(biased by the cells straddling the slab's edges)");
     cJSON_AddStringToObject(u, "bulk", "profile_residual_max: largest |U - fit| over the fit "
                             "nodes / the fitted velocity difference across them; slope_spread: "
                             "(max - min) of the slopes of 4 sub-slabs / the slope; "

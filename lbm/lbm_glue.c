@@ -20,6 +20,8 @@ struct lbm_glue_s {
   double sum[2][3]; /* glue force into the fluid per wall, since the last sample */
   long nsum;
   double lag_sample, lag_run; /* largest lag since the last sample, over the run */
+  double plane_xz;  /* sum over force steps of the slab's particle shear force (below) */
+  long nplane;
 };
 
 rc_status lbm_glue_params_from_scene(const rc_scene_t *s, const lbm_params_t *lp,
@@ -144,8 +146,43 @@ void lbm_glue_print(const lbm_glue_t *g) {
   fflush(stdout);
 }
 
+/* The slab between the glued layers: from the highest node of the
+ * bottom glued cells to the lowest of the top ones (the walls' planes on
+ * a side with none glued). */
+static void slab(const lbm_glue_t *g, const double *x, double *zlo, double *zhi) {
+  *zlo = g->count[0] ? -INFINITY : -0.5;
+  *zhi = g->count[1] ? INFINITY : g->box[2] - 0.5;
+  for (int k = 0; k < g->ncell; k++)
+    for (int i = g->off[k]; i < g->off[k + 1]; i++) {
+      if (g->side[k] == LBM_GLUE_BOTTOM) *zlo = fmax(*zlo, x[3 * i + 2]);
+      if (g->side[k] == LBM_GLUE_TOP) *zhi = fmin(*zhi, x[3 * i + 2]);
+    }
+}
+
+/* The particle shear stress of the slab by the momentum balance across
+ * planes: the stress the cells carry across the plane z is -sum f_x over
+ * the nodes above it, per area; its mean over the slab [z0, z0 + H] is
+ * -sum_i f_i,x clamp(z_i - z0, 0, H) / (A H), over every node of every
+ * cell (glued ones too: they lie outside the slab, weight 0 or H) with
+ * the forces before the glue's.  For a cell inside the slab this is its
+ * stresslet S_xz (its forces sum to zero); unlike counting the free
+ * cells' stresslets whole, it is exact for cells that straddle the slab's
+ * edges.  Returns the slab's mean times H (a force). */
+static double slab_shear_force(const lbm_glue_t *g, const double *x, const double *f) {
+  double zlo, zhi;
+  slab(g, x, &zlo, &zhi);
+  const double H = zhi - zlo;
+  if (!(H > 0)) return 0;
+  double sum = 0;
+  for (int i = 0; i < g->off[g->ncell]; i++)
+    sum -= f[3 * i] * fmin(fmax(x[3 * i + 2] - zlo, 0), H);
+  return sum / H;
+}
+
 rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int compute) {
   if (compute) {
+    g->plane_xz += slab_shear_force(g, x, f);
+    g->nplane++;
     const double dt = (double)(t - g->t0);
     int worst = -1;
     double lagmax = 0;
@@ -206,7 +243,7 @@ double lbm_glue_lag_max(const lbm_glue_t *g) { return g->lag_run; }
 
 static const char *columns[] = {"glue_xz_bottom", "glue_xz_top", "glue_zlo", "glue_zhi",
                                 "glue_lag_max",   "S_bulk_xx",   "S_bulk_yy", "S_bulk_zz",
-                                "S_bulk_xz"};
+                                "S_bulk_xz",      "P_bulk_xz"};
 int lbm_glue_ncolumns(void) { return (int)(sizeof columns / sizeof columns[0]); }
 const char *lbm_glue_column(int i) { return columns[i]; }
 
@@ -216,15 +253,8 @@ rc_status lbm_glue_sample(lbm_glue_t *g, const lbm_cells_t *cells, double area, 
    * bottom, +sigma A at the top */
   row[0] = -g->sum[0][0] / (n * area);
   row[1] = g->sum[1][0] / (n * area);
-  const double *x = lbm_cells_positions(cells);
-  double zlo = -0.5, zhi = g->box[2] - 0.5;
-  if (g->count[0]) zlo = -INFINITY;
-  if (g->count[1]) zhi = INFINITY;
-  for (int k = 0; k < g->ncell; k++)
-    for (int i = g->off[k]; i < g->off[k + 1]; i++) {
-      if (g->side[k] == LBM_GLUE_BOTTOM) zlo = fmax(zlo, x[3 * i + 2]);
-      if (g->side[k] == LBM_GLUE_TOP) zhi = fmin(zhi, x[3 * i + 2]);
-    }
+  double zlo, zhi;
+  slab(g, lbm_cells_positions(cells), &zlo, &zhi);
   row[2] = zlo;
   row[3] = zhi;
   row[4] = g->lag_sample;
@@ -234,6 +264,9 @@ rc_status lbm_glue_sample(lbm_glue_t *g, const lbm_cells_t *cells, double area, 
   row[6] = S[4];
   row[7] = S[8];
   row[8] = S[2];
+  row[9] = g->nplane > 0 ? g->plane_xz / g->nplane * (zhi - zlo) : 0;
+  g->plane_xz = 0;
+  g->nplane = 0;
   memset(g->sum, 0, sizeof g->sum);
   g->nsum = 0;
   g->lag_sample = 0;

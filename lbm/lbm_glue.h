@@ -75,7 +75,10 @@ double lbm_glue_lag_max(const lbm_glue_t *g);
  * the largest lag since the last sample, and the stresslet sums of the
  * cells that are not glued (S_bulk_ab = sum over those cells and
  * mechanisms of -sum f_a (x - x_c)_b, mean over the interval, l.u.; divide
- * by the slab volume for a stress). */
+ * by the slab volume for a stress; cells that straddle the slab's edges
+ * count whole), and P_bulk_xz: the same shear component by the momentum
+ * balance across planes (every node weighted by its height in the slab,
+ * exact for straddling cells; divide by the slab volume). */
 int lbm_glue_ncolumns(void);
 const char *lbm_glue_column(int i);
 /* Row entries (lbm_glue_ncolumns of them) for the interval since the last

@@ -2,8 +2,8 @@
  * suspension of spheres between glued layers the wall stress (bounce-back
  * momentum exchange + glue forces, eq_wallstress and the text after it)
  * equals the bulk stress of the slab between the glued layers (eta0 times
- * the mean gradient across it + the stresslets of the cells that are not
- * glued over the slab volume, eq_stresslet) within 2 sigma of their
+ * the mean gradient across it + the shear force the cells carry across
+ * the slab's planes, averaged over it) within 2 sigma of their
  * combined error, and the bulk profile is steeper than nominal.  Two
  * suspensions: 45 neo-Hookean-like spheres on a lattice (r = 4, phi 0.24),
  * and a dense random packing (`placement = random`, dry growth, phi_bare
@@ -60,9 +60,10 @@ int main(void) {
    * volume is 1.1 % off (the packer's acceptance refuses both); with
    * kappa_alpha 1 as well the run trips the density guard at strain 2.9;
    * K_g 1 let a glued cell lag 0.5 l.u. (the guard) at strain 1.7.  So:
-   * kappa_alpha 0.1, kappa_A = kappa_V = 1, K_g 2.5.  Known to fail at
-   * this density (docs/dense.md): the slab estimate is 10 % above the wall
-   * stress, 6.8 sigma. */
+   * kappa_alpha 0.1, kappa_A = kappa_V = 1, K_g 2.5.  Here the slab's
+   * particle stress must come from the momentum balance across its planes
+   * (P_bulk_xz): the free cells' stresslets counted whole put it 10 %
+   * (6.8 sigma) above the wall stress (docs/dense.md). */
   suspension(dir, "random_phi0.5", 2.5,
              "kappa_b = 0.002\nkappa_alpha = 0.1\nkappa_a = 1\nkappa_v = 1",
              "volume_fraction = 0.5\nplacement = random\nseed = 3", 6);
