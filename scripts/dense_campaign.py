@@ -78,6 +78,27 @@ def header():
             + ",".join(campaign_row.COLUMNS) + "\n")
 
 
+def pack_args():
+    """The packer's repulsion range scales with the cell: its 2 l.u. at r = 9
+    is a shell as thick as an r = 6 cell's dimple (1.5 l.u.), which then cannot
+    be packed to phi_bare 0.70 without folding (66c61cb, exit 3 after 40 min)."""
+    return ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}"]
+
+
+def ensure_packing(exe, phi, env):
+    """The packing of phi_eff `phi` (made once, by the frozen binary); its
+    progress lines go to WORK/pack_phiX.log, so a long one can be watched."""
+    pack = f"{WORK}/pack_phi{phi:g}"
+    if not os.path.exists(f"{pack}/packing.h5"):
+        log = f"{pack}.log"
+        print(f"packing phi_eff {phi:g} ... (progress: {log})", flush=True)
+        rc_record.fresh_dir(pack)
+        with open(log, "w") as f:
+            subprocess.run([exe, "pack", SCENE, "-o", pack] + scale_args(phi) + pack_args(), check=True,
+                           env=env, stdout=f, stderr=subprocess.STDOUT)
+    return pack
+
+
 def done_points():
     if not os.path.exists(RECORD):
         return set()
@@ -111,11 +132,7 @@ def main():
     exe, ident = rc_record.data_binary()  # frozen before the first point; exit 2 if refused
     env = dict(os.environ, OMP_NUM_THREADS=THREADS)
     for phi, ca in todo:
-        pack = f"{WORK}/pack_phi{phi:g}"
-        if not os.path.exists(f"{pack}/packing.h5"):
-            print(f"packing phi_eff {phi:g} ...", flush=True)
-            rc_record.fresh_dir(pack)
-            subprocess.run([exe, "pack", SCENE, "-q", "-o", pack] + scale_args(phi), check=True, env=env)
+        pack = ensure_packing(exe, phi, env)
         out = rc_record.fresh_dir(f"{WORK}/phi{phi:g}_ca{ca:g}")
         t0 = time.time()
         r = subprocess.run([exe, "run", SCENE, "-q", "-o", out] + scale_args(phi) + [

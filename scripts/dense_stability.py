@@ -61,12 +61,7 @@ def header(ident, pack_summary):
 def main():
     exe, ident = rc_record.data_binary()  # frozen before anything runs; exit 2 if refused
     work = "out/dense_stability"
-    pack_dir = f"{C.WORK}/pack_phi{PHI:g}"
-    if not os.path.exists(f"{pack_dir}/packing.h5"):
-        print(f"packing phi_eff {PHI:g} ...", flush=True)
-        rc_record.fresh_dir(pack_dir)
-        subprocess.run([exe, "pack", SCENE, "-q", "-o", pack_dir] + C.scale_args(PHI), check=True,
-                       env=dict(os.environ, OMP_NUM_THREADS=C.THREADS))
+    pack_dir = C.ensure_packing(exe, PHI, dict(os.environ, OMP_NUM_THREADS=C.THREADS))
     pack = json.load(open(f"{pack_dir}/summary.json"))
     packing = pack.get("packing", pack)
     done = set()
