@@ -93,6 +93,7 @@ def ensure_packing(exe, phi, env):
         log = f"{pack}.log"
         print(f"packing phi_eff {phi:g} ... (progress: {log})", flush=True)
         rc_record.fresh_dir(pack)
+        os.makedirs(WORK, exist_ok=True)
         with open(log, "w") as f:
             subprocess.run([exe, "pack", SCENE, "-o", pack] + scale_args(phi) + pack_args(), check=True,
                            env=env, stdout=f, stderr=subprocess.STDOUT)
