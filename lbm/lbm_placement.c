@@ -59,6 +59,10 @@ static const rc_key_spec specs[] = {
     {"cells", "pack_face_range", RC_KEY_REAL, "0", 0, 2, 0, NULL, "l.u.",
      "random placement: range of a node-triangle repulsion from scale 0.9 on (0: off; 0.5 "
      "stops nodes being pushed through triangles, at ~10x the cost per iteration)"},
+    {"cells", "pack_stiffen", RC_KEY_REAL, "1", 1, 1e4, 0, NULL, "",
+     "random placement: kappa_s and kappa_b multiplied by this while packing (a soft membrane "
+     "squeezed past phi_bare ~0.6 folds; the run relaxes the packed shapes under the scene's "
+     "moduli)"},
 };
 
 const rc_key_spec *lbm_placement_specs(int *n) {
@@ -313,8 +317,15 @@ static rc_status place_random(const rc_scene_t *s, const lbm_params_t *lp, const
   double kw;
   RC_TRY(rc_scene_get_real(s, "cells", "kappa_wall", &kw));
   p.kappa_wall = fmax(kw, p.pack_kappa);
+  /* only the cells' shapes leave the packer, so its moduli may be stiffer
+   * than the run's: the shear and bending stiffness keep a squeezed
+   * membrane from creasing (packing.md sec. 5) */
+  RC_TRY(rc_scene_get_real(s, "cells", "pack_stiffen", &info->pack_stiffen));
+  mem_moduli_t kp = *k;
+  kp.kappa_s *= info->pack_stiffen;
+  kp.kappa_b *= info->pack_stiffen;
   info->packed = 1;
-  rc_status st = mem_pack_run(&p, mesh, k, x, &info->pack);
+  rc_status st = mem_pack_run(&p, mesh, &kp, x, &info->pack);
   if (st != RC_OK) return rc_error(st, "%s: %s", rc_scene_source(s), rc_last_error());
   return RC_OK;
 }
@@ -499,6 +510,7 @@ rc_status lbm_placement_stats_json(const lbm_placement_t *info, const lbm_params
   cJSON_AddNumberToObject(obj, "stages", r->stages_done);
   cJSON_AddNumberToObject(obj, "refinements", r->refinements);
   cJSON_AddNumberToObject(obj, "fold_undos", r->fold_undos);
+  cJSON_AddNumberToObject(obj, "moduli_factor", info->pack_stiffen);
   cJSON_AddNumberToObject(obj, "polish_undos", r->polish_undos);
   cJSON_AddNumberToObject(obj, "wall_seconds", r->seconds);
   cJSON_AddNumberToObject(obj, "seconds_seed", r->seconds_seed);

@@ -49,6 +49,7 @@ struct mem_pack_faces_s {
   double w[3];
   long nnode, nf;
   double *cen;       /* 3 per face, all cells */
+  double *nrm;       /* 4 per face: unit normal (0 if degenerate), own reach */
   double *xlist;     /* positions when the list was built */
   int *bstart, *bface; /* faces sorted by bin: bface[bstart[b] .. bstart[b + 1]) */
   int nbins, have_list, nthr;
@@ -85,10 +86,11 @@ rc_status mem_pack_faces_create(int ncell, int nper, int nface, const int *tri,
   F->nf = (long)ncell * nface;
   F->nthr = omp_get_max_threads();
   F->cen = malloc(sizeof(double) * 3 * (size_t)F->nf);
+  F->nrm = malloc(sizeof(double) * 4 * (size_t)F->nf);
   F->xlist = malloc(sizeof(double) * 3 * (size_t)F->nnode);
   F->bface = malloc(sizeof(int) * (size_t)F->nf);
   F->wk = calloc((size_t)F->nthr, sizeof(worker_t));
-  int fail = !F->cen || !F->xlist || !F->bface || !F->wk;
+  int fail = !F->cen || !F->nrm || !F->xlist || !F->bface || !F->wk;
   for (int t = 0; t < F->nthr && !fail; t++) { /* the node blocks are fixed */
     long n0, n1;
     block(F, t, &n0, &n1);
@@ -113,6 +115,7 @@ void mem_pack_faces_free(mem_pack_faces_t *F) {
     }
   free(F->wk);
   free(F->cen);
+  free(F->nrm);
   free(F->xlist);
   free(F->bstart);
   free(F->bface);
@@ -195,6 +198,8 @@ static int bin_of(const mem_pack_faces_t *F, const double *y, int a) {
 }
 
 /* Face centroids at x; returns the largest centroid-vertex distance. */
+/* Centroids, unit normals and each face's reach (largest centroid-vertex
+ * distance) at x; returns the largest reach. */
 static double centroids(mem_pack_faces_t *F, const double *x) {
   const int nper = F->nper, nface = F->nface;
   double reach2 = 0;
@@ -202,14 +207,24 @@ static double centroids(mem_pack_faces_t *F, const double *x) {
   for (long t = 0; t < F->nf; t++) {
     const int *v = F->tri + 3 * (t % nface);
     const double *xc = x + 3 * (size_t)(t / nface) * nper;
-    double *g = F->cen + 3 * t;
-    for (int a = 0; a < 3; a++) g[a] = (xc[3 * v[0] + a] + xc[3 * v[1] + a] + xc[3 * v[2] + a]) / 3;
+    const double *A = xc + 3 * v[0], *B = xc + 3 * v[1], *C = xc + 3 * v[2];
+    double *g = F->cen + 3 * t, *n = F->nrm + 4 * t;
+    for (int a = 0; a < 3; a++) g[a] = (A[a] + B[a] + C[a]) / 3;
+    double own2 = 0;
     for (int k = 0; k < 3; k++) {
       const double *p = xc + 3 * v[k];
       const double d2 = (p[0] - g[0]) * (p[0] - g[0]) + (p[1] - g[1]) * (p[1] - g[1]) +
                         (p[2] - g[2]) * (p[2] - g[2]);
-      if (d2 > reach2) reach2 = d2;
+      if (d2 > own2) own2 = d2;
     }
+    const double u[3] = {B[0] - A[0], B[1] - A[1], B[2] - A[2]},
+                 w[3] = {C[0] - A[0], C[1] - A[1], C[2] - A[2]};
+    const double c[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+                         u[0] * w[1] - u[1] * w[0]};
+    const double cl = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    for (int a = 0; a < 3; a++) n[a] = cl > 0 ? c[a] / cl : 0;
+    n[3] = sqrt(own2);
+    if (own2 > reach2) reach2 = own2;
   }
   return sqrt(reach2);
 }
@@ -378,6 +393,14 @@ rc_status mem_pack_faces_compute(mem_pack_faces_t *F, const double *x, double *f
           d2 += e * e;
         }
         if (d2 > cut2) continue;
+        /* cheap rejections before the closest point: the face's own
+         * reach, and its plane (the face is no nearer than its plane);
+         * the margin keeps rounding from rejecting a pair in range */
+        const double *n = F->nrm + 4 * t, rt = F->range + n[3];
+        if (d2 > rt * rt) continue;
+        const double hp = n[0] * (g[0] + sh[0] - p[0]) + n[1] * (g[1] + sh[1] - p[1]) +
+                          n[2] * (g[2] + sh[2] - p[2]);
+        if (fabs(hp) > F->range * (1 + 1e-9)) continue;
         const long ct = t / nface;
         const int *v = F->tri + 3 * (t % nface);
         const double *xc = x + 3 * (size_t)ct * nper;
