@@ -322,7 +322,12 @@ rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *
   const int two = p->s == LBM_STENCIL_2;
   const unsigned char *part = p->part;
   mark_rows(lb, p);
-#pragma omp parallel num_threads(2) if (p->n > 20000)
+  /* two halves of rows, whatever the threads (the sums do not depend on
+   * them); never more threads than asked: a second one started under
+   * OMP_NUM_THREADS=1 spins in the runtime and takes a core from the job
+   * beside it */
+  const int nthr = omp_get_max_threads() >= 2 ? 2 : 1;
+#pragma omp parallel num_threads(nthr) if (p->n > 20000)
   {
     const int nt = omp_get_num_threads();
     for (int half = omp_get_thread_num(); half < 2; half += nt)
