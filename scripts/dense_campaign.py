@@ -81,8 +81,10 @@ def header():
 def pack_args():
     """The packer's repulsion range scales with the cell: its 2 l.u. at r = 9
     is a shell as thick as an r = 6 cell's dimple (1.5 l.u.), which then cannot
-    be packed to phi_bare 0.70 without folding (66c61cb, exit 3 after 40 min)."""
-    return ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}"]
+    be packed to phi_bare 0.70 without folding (66c61cb, exit 3 after 40 min).
+    The membranes are packed 10x stiffer in shear and bending (pack_stiffen:
+    soft ones fold when squeezed; the run relaxes the shapes in its transient)."""
+    return ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}", "--set", "cells.pack_stiffen=10"]
 
 
 def ensure_packing(exe, phi, env):
