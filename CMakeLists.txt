@@ -11,6 +11,7 @@ endif()
 option(RHEOCAP_WERROR   "Treat warnings as errors (CI)" OFF)
 option(RHEOCAP_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(RHEOCAP_NATIVE   "Optimise for this CPU (-march=native)" ON)
+option(RHEOCAP_MPI      "Build against OpenMPI and parallel HDF5: the fluid is cut over MPI ranks (scripts/build.sh --mpi)" OFF)
 option(RHEOCAP_FUZZ     "Build the libFuzzer harnesses of tests/fuzz (clang; implies the sanitizers)" OFF)
 
 include(cmake/dependencies.cmake)

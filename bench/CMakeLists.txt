@@ -8,3 +8,7 @@ foreach(lib rc_lbm rc_membrane rc_effmed rc_jamming rc_common)
 endforeach()
 target_link_libraries(rc_bench PUBLIC OpenMP::OpenMP_C)
 target_compile_definitions(rc_bench PRIVATE RHEOCAP_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+if(RHEOCAP_MPI)
+  # bench mpi starts the MPI runs it times itself
+  target_compile_definitions(rc_bench PRIVATE RHEOCAP_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

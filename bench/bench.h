@@ -7,6 +7,7 @@ int bench_membrane(int argc, char **argv);
 int bench_coupled(int argc, char **argv);
 int bench_effmed(int argc, char **argv);
 int bench_dense(int argc, char **argv);
+int bench_mpi(int argc, char **argv);
 /* The coupled-step timing of bench coupled for any scene text. */
 int bench_coupled_scene(const char *name, const char *source, const char *text,
                         const char *const *sets, int nsets, long steps);

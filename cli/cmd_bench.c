@@ -1,4 +1,4 @@
-/* rheocap bench lbm|membrane|coupled|dense|effmed */
+/* rheocap bench lbm|membrane|coupled|dense|effmed|mpi */
 #include <stdio.h>
 #include <string.h>
 
@@ -17,6 +17,7 @@ static const bench_t benches[] = {
     {"coupled", bench_coupled, "coupled LB-IBM step against the fluid-only step"},
     {"dense", bench_dense, "packed dense box (phi_eff 0.9, glued walls) against its fluid-only step"},
     {"effmed", bench_effmed, "confined effective-medium model on a 200x91 grid"},
+    {"mpi", bench_mpi, "fluid MLUPS on 1 and 2 MPI ranks against the OpenMP lattice (MPI build)"},
 };
 
 int cmd_bench(int argc, char **argv) {

@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "rc_h5.h"
+#include "rc_par.h"
 #include "rc_provenance.h"
 #include "rc_status.h"
 #include "rc_version.h"
@@ -23,7 +24,7 @@ static const command_t commands[] = {
     {"compare", cmd_compare, "effective-medium models against simulated eta_rel, per point and phi range"},
     {"fit", cmd_fit, "fit Herschel-Bulkley, yield stress, contact, power law, collapse"},
     {"pack", cmd_pack, "pack cells densely without fluid (packing.h5 for placement = file)"},
-    {"bench", cmd_bench, "benchmarks: lbm | membrane | coupled | dense | effmed"},
+    {"bench", cmd_bench, "benchmarks: lbm | membrane | coupled | dense | effmed | mpi"},
 };
 enum { NCOMMANDS = sizeof commands / sizeof commands[0] };
 
@@ -48,10 +49,38 @@ static void usage(FILE *fp) {
           "(a checkpoint was written), 1 anything else (e.g. output not writable)\n");
 }
 
+static int run_command(int argc, char **argv);
+
 int main(int argc, char **argv) {
+  /* `bench mpi` starts mpirun itself and must not be an MPI process */
+  const int mpi = !(argc >= 3 && !strcmp(argv[1], "bench") && !strcmp(argv[2], "mpi") &&
+                    !(argc >= 4 && !strcmp(argv[3], "--worker")));
+  if (mpi) {
+    rc_status st = rc_par_init(&argc, &argv);
+    if (st != RC_OK) {
+      int rc = cli_fail(st);
+      rc_par_finalize();
+      return rc;
+    }
+  }
+  int rc = run_command(argc, argv);
+  if (mpi) rc_par_finalize();
+  return rc;
+}
+
+static int run_command(int argc, char **argv) {
   /* GSL's default handler aborts; library code reports through statuses. */
   gsl_set_error_handler_off();
   rc_h5_init();
+  /* on several ranks every rank would do the whole job and write the same
+   * files: only what is decomposed runs there */
+  if (rc_par_size() > 1 && argc >= 2 && strcmp(argv[1], "run") &&
+      !(argc >= 4 && !strcmp(argv[1], "bench") && !strcmp(argv[3], "--worker"))) {
+    fprintf(stderr, "rheocap: '%s' does not run on more than one MPI rank (%d started); only "
+            "`rheocap run` of a fluid scene is decomposed: run it without mpirun\n",
+            argv[1], rc_par_size());
+    return 2;
+  }
   if (argc < 2) {
     usage(stderr);
     return 2;

@@ -19,13 +19,27 @@ rc_require(SUNDIALS_FOUND libsundials-dev "SUNDIALS >= 6 (CVODE)")
 find_package(GSL 2.5 QUIET)
 rc_require(GSL_FOUND libgsl-dev "GSL >= 2.5")
 
-# libsundials-dev pulls in the OpenMPI flavour of HDF5 as well; we link the
-# serial one explicitly.
-set(HDF5_PREFER_PARALLEL OFF)
-find_package(HDF5 QUIET COMPONENTS C HL)
-rc_require(HDF5_FOUND libhdf5-dev "HDF5 (serial C and HL)")
-if(HDF5_IS_PARALLEL)
-  message(STATUS "HDF5 found is the parallel flavour; serial I/O is used")
+# libsundials-dev pulls in the OpenMPI flavour of HDF5 as well; the default
+# build links the serial one explicitly, the MPI build (RHEOCAP_MPI) the
+# OpenMPI one: one binary links one flavour.
+if(RHEOCAP_MPI)
+  find_package(MPI QUIET COMPONENTS C)
+  rc_require(MPI_C_FOUND "libopenmpi-dev openmpi-bin" "MPI for C (OpenMPI)")
+  set(HDF5_PREFER_PARALLEL ON)
+  find_package(HDF5 QUIET COMPONENTS C HL)
+  rc_require(HDF5_FOUND libhdf5-openmpi-dev "HDF5 (parallel C and HL)")
+  if(NOT HDF5_IS_PARALLEL)
+    message(FATAL_ERROR "RHEOCAP_MPI needs the OpenMPI flavour of HDF5, found the serial one.\n"
+                        "Install the Debian package: apt-get install libhdf5-openmpi-dev\n"
+                        "(or run scripts/setup.sh --mpi)")
+  endif()
+else()
+  set(HDF5_PREFER_PARALLEL OFF)
+  find_package(HDF5 QUIET COMPONENTS C HL)
+  rc_require(HDF5_FOUND libhdf5-dev "HDF5 (serial C and HL)")
+  if(HDF5_IS_PARALLEL)
+    message(STATUS "HDF5 found is the parallel flavour; serial I/O is used")
+  endif()
 endif()
 
 # zlib: the CRC-32 that seals every HDF5 file rheocap writes (rc_h5.c)

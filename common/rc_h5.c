@@ -12,11 +12,13 @@
 #include <zlib.h>
 
 #include "rc_output.h"
+#include "rc_par.h"
 
 struct rc_h5_s {
   hid_t file;
   char path[4096];
   int writing;
+  int null; /* MPI ranks other than 0: every write succeeds and does nothing */
 };
 
 /* HDF5 prints its error stack by default; rheocap reports one line. */
@@ -115,6 +117,11 @@ rc_status rc_h5_create(const char *path, rc_h5_t **out) {
   rc_h5_t *h = calloc(1, sizeof *h);
   if (!h) return rc_error(RC_ENOMEM, "out of memory");
   snprintf(h->path, sizeof h->path, "%s", path);
+  if (!rc_par_is_root()) { /* rank 0 writes what all ranks hold or gathered */
+    h->null = 1;
+    *out = h;
+    return RC_OK;
+  }
   char tmp[4200];
   rc_tmp_path(tmp, sizeof tmp, path);
   hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
@@ -133,6 +140,10 @@ rc_status rc_h5_create(const char *path, rc_h5_t **out) {
 }
 
 rc_status rc_h5_commit(rc_h5_t *h) {
+  if (h->null) {
+    free(h);
+    return RC_OK;
+  }
   herr_t e = H5Fclose(h->file);
   reason_t r;
   if (e < 0) h5_reason(&r);
@@ -150,6 +161,10 @@ rc_status rc_h5_commit(rc_h5_t *h) {
 
 void rc_h5_abort(rc_h5_t *h) {
   if (!h) return;
+  if (h->null) {
+    free(h);
+    return;
+  }
   H5Fclose(h->file);
   char tmp[4200];
   rc_tmp_path(tmp, sizeof tmp, h->path);
@@ -158,6 +173,7 @@ void rc_h5_abort(rc_h5_t *h) {
 }
 
 rc_status rc_h5_group(rc_h5_t *h, const char *path) {
+  if (h->null) return RC_OK;
   char buf[1024];
   snprintf(buf, sizeof buf, "%s", path);
   for (char *p = buf + 1;; p++) {
@@ -188,6 +204,7 @@ static rc_status attr_fail(const rc_h5_t *h, const char *obj, const char *name) 
 
 rc_status rc_h5_attr_string(rc_h5_t *h, const char *obj, const char *name,
                             const char *value) {
+  if (h->null) return RC_OK;
   if (H5LTset_attribute_string(h->file, obj, name, value) < 0)
     return attr_fail(h, obj, name);
   return RC_OK;
@@ -195,6 +212,7 @@ rc_status rc_h5_attr_string(rc_h5_t *h, const char *obj, const char *name,
 
 rc_status rc_h5_attr_double(rc_h5_t *h, const char *obj, const char *name,
                             double value) {
+  if (h->null) return RC_OK;
   if (H5LTset_attribute_double(h->file, obj, name, &value, 1) < 0)
     return attr_fail(h, obj, name);
   return RC_OK;
@@ -202,6 +220,7 @@ rc_status rc_h5_attr_double(rc_h5_t *h, const char *obj, const char *name,
 
 rc_status rc_h5_attr_long(rc_h5_t *h, const char *obj, const char *name,
                           long value) {
+  if (h->null) return RC_OK;
   if (H5LTset_attribute_long(h->file, obj, name, &value, 1) < 0)
     return attr_fail(h, obj, name);
   return RC_OK;
@@ -220,6 +239,7 @@ static rc_status parent(rc_h5_t *h, const char *path) {
 static rc_status write_any(rc_h5_t *h, const char *path, int rank,
                            const size_t *dims, hid_t type, const void *data,
                            int compress) {
+  if (h->null) return RC_OK;
   RC_TRY(parent(h, path));
   hsize_t hd[8], chunk[8];
   size_t total = 1;

@@ -10,6 +10,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "rc_par.h"
+
 rc_status rc_mkdir_p(const char *dir) {
   char buf[4096];
   if (snprintf(buf, sizeof buf, "%s", dir) >= (int)sizeof buf)
@@ -75,6 +77,7 @@ rc_status rc_commit_tmp(const char *path) {
 }
 
 rc_status rc_file_write_atomic(const char *path, const char *text) {
+  if (!rc_par_is_root()) return RC_OK; /* one writer under MPI: rank 0 */
   char tmp[4200];
   rc_tmp_path(tmp, sizeof tmp, path);
   FILE *fp = fopen(tmp, "wb");
@@ -95,6 +98,7 @@ rc_status rc_file_write_atomic(const char *path, const char *text) {
 }
 
 void rc_remove_stale_tmp(const char *dir) {
+  if (!rc_par_is_root()) return;
   DIR *d = opendir(dir);
   if (!d) return;
   struct dirent *ent;

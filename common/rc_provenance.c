@@ -106,6 +106,7 @@ typedef struct {
 
 static void visit(const rc_key_spec *k, const char *value, void *ud) {
   visit_t *v = ud;
+  if (k->flags & RC_KEY_RUNTIME) return; /* how it ran: "parallel" in the summary */
   cJSON *sec = cJSON_GetObjectItemCaseSensitive(v->scene, k->section);
   if (!sec) sec = cJSON_AddObjectToObject(v->scene, k->section);
   if (!sec) {

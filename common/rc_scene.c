@@ -556,6 +556,7 @@ char *rc_scene_resolved_ini(const rc_scene_t *s) {
       for (int j = i; j < s->n; j++) {
         const entry_t *e = &s->entries[j];
         if (strcmp(e->spec->section, sec)) continue;
+        if (e->spec->flags & RC_KEY_RUNTIME) continue;
         if (pass == 1 && !e->value) continue;
         size_t need = strlen(sec) + strlen(e->spec->key) +
                       (e->value ? strlen(e->value) : 0) + 16;

@@ -22,7 +22,11 @@ typedef enum {
   RC_KEY_STRING   /* any non-empty text */
 } rc_key_type;
 
-enum { RC_KEY_MIN_OPEN = 1, RC_KEY_MAX_OPEN = 2 };
+/* RC_KEY_RUNTIME: how the run is carried out, not what it computes (the
+ * MPI process grid): left out of the resolved scene, so outputs and
+ * checkpoints of runs that differ only there compare equal and restart
+ * each other. */
+enum { RC_KEY_MIN_OPEN = 1, RC_KEY_MAX_OPEN = 2, RC_KEY_RUNTIME = 4 };
 
 typedef struct {
   const char *section;

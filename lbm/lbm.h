@@ -32,6 +32,11 @@ typedef struct {
   int nthreads;            /* OpenMP threads; 0: the OpenMP default */
   double max_velocity;     /* guard: |u| above this stops the run (0.1) */
   double max_density_dev;  /* guard: |rho - 1| above this stops it (0.05) */
+  /* MPI build: 1 cuts the lattice over the ranks (a Cartesian grid, dims
+   * 0 = chosen from the box), with results independent of the rank count
+   * (lbm_mpi.h).  No force field then: cells are not decomposed yet. */
+  int distributed;
+  int dims[3];
 } lbm_params_t;
 
 void lbm_params_default(lbm_params_t *p);
@@ -88,8 +93,21 @@ double *lbm_force_field(lbm_t *lb, int component);
 /* Bytes one node update moves in this scheme (for the roofline). */
 double lbm_bytes_per_update(const lbm_t *lb);
 
+/* Mean u_x over each plane z (nz values), for profiles and the bulk
+ * rate.  Collective when distributed. */
+rc_status lbm_profile_ux(const lbm_t *lb, double *prof);
+
+/* 1 when the lattice is cut over MPI ranks; its process grid in dims. */
+int lbm_distributed(const lbm_t *lb, int dims[3]);
+/* This rank's halo: doubles sent per exchange (one exchange per step) and
+ * messages (neighbours across faces and edges, self included); 0 when not
+ * distributed. */
+void lbm_halo_size(const lbm_t *lb, long *doubles, int *messages);
+
 /* Raw state for checkpoints: 19 * nodes doubles in the internal layout,
- * valid together with lbm_time(). */
+ * valid together with lbm_time().  Distributed: collective; get fills buf
+ * on rank 0 only (buf may be NULL elsewhere), set reads the whole buf on
+ * every rank. */
 rc_status lbm_state_get(const lbm_t *lb, double *buf);
 rc_status lbm_state_set(lbm_t *lb, const double *buf, long time);
 

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "rc_output.h"
+#include "rc_par.h"
 #include "rc_provenance.h"
 #include "rc_stats.h"
 
@@ -48,18 +49,10 @@ static rc_status reserve(lbm_bulk_t *b, long n) {
 }
 
 rc_status lbm_bulk_sample(lbm_bulk_t *b, const lbm_t *lb) {
-  RC_TRY(reserve(b, b->n + 1));
+  /* agreed: the profile below is collective on a decomposed lattice */
+  RC_TRY(rc_par_agree(reserve(b, b->n + 1)));
   double *row = b->prof + (size_t)b->n * (size_t)b->nz;
-  for (int z = 0; z < b->nz; z++) {
-    double sum = 0;
-    for (int y = 0; y < b->ny; y++)
-      for (int x = 0; x < b->nx; x++) {
-        double rho, u[3];
-        lbm_node_moments(lb, x, y, z, &rho, u);
-        sum += u[0];
-      }
-    row[z] = sum / ((double)b->nx * b->ny);
-  }
+  RC_TRY(lbm_profile_ux(lb, row));
   b->n++;
   return RC_OK;
 }

@@ -12,6 +12,8 @@ typedef struct {
   double drhomax; /* max |rho - 1| */
 } lbm_reduce_t;
 
+typedef struct lbm_dist_s lbm_dist_t;
+
 struct lbm_s {
   lbm_params_t p;
   long n;          /* nodes */
@@ -34,11 +36,29 @@ struct lbm_s {
   double wall_top[3], wall_bot[3];
   long wall_steps;
   lbm_reduce_t last;
+  lbm_dist_t *dist; /* NULL unless the lattice is cut over MPI ranks */
 };
 
 static inline long lbm_idx(const lbm_t *lb, int x, int y, int z) {
   return x + (long)lb->p.nx * (y + (long)lb->p.ny * z);
 }
+
+/* The kernel's collision parameters and one run of n nodes, read through
+ * q[i] and written through q[opp(i)] (lbm_kernel.c), for the decomposed
+ * lattice's own row loop (lbm_mpi_lattice.c). */
+typedef struct {
+  double omp, omm;     /* relaxation rates of the even and odd moments */
+  double sp, sm;       /* forcing weights 1 - omega/2 */
+  double F[3];         /* uniform force */
+} lbm_kparams_t;
+void lbm_kernel_setup(const lbm_t *lb, lbm_kparams_t *kp, int *fmode);
+void lbm_kernel_run(double *const *q, long n, const lbm_kparams_t *kp, int fmode,
+                    lbm_reduce_t *r);
+/* rho and the Guo velocity from 19 populations and the force density. */
+void lbm_moments_of(const double f[Q], const double F[3], double *rho, double u[3]);
+/* RC_OK if the node's rho and u pass the guards, else the stop message
+ * (the same text for the serial and the decomposed lattice). */
+rc_status lbm_guard_node(const lbm_t *lb, int x, int y, int z, double rho, const double u[3]);
 
 /* One time step over the whole lattice: collide and stream in place. */
 void lbm_kernel_step(lbm_t *lb, lbm_reduce_t *r);

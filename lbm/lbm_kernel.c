@@ -14,12 +14,9 @@
 #include <omp.h>
 
 #include "lbm_impl.h"
+#include "lbm_mpi.h"
 
-typedef struct {
-  double omp, omm;     /* relaxation rates of the even and odd moments */
-  double sp, sm;       /* forcing weights 1 - omega/2 */
-  double F[3];         /* uniform force */
-} kparams_t;
+typedef lbm_kparams_t kparams_t;
 
 enum { FORCE_NONE = 0, FORCE_UNIFORM = 1, FORCE_FIELD = 2 };
 
@@ -117,6 +114,9 @@ static inline __attribute__((always_inline)) void run(
   r->drhomax = dmax;
 }
 
+static kparams_t kernel_params(const lbm_t *lb);
+static int kernel_fmode(const lbm_t *lb);
+
 static void run_mode(double *const *q, long n, const kparams_t *kp, int fmode,
                      const double *fx, const double *fy, const double *fz,
                      lbm_reduce_t *r) {
@@ -125,6 +125,16 @@ static void run_mode(double *const *q, long n, const kparams_t *kp, int fmode,
     case FORCE_UNIFORM: run(q, n, kp, FORCE_UNIFORM, fx, fy, fz, r); break;
     default: run(q, n, kp, FORCE_FIELD, fx, fy, fz, r); break;
   }
+}
+
+void lbm_kernel_setup(const lbm_t *lb, lbm_kparams_t *kp, int *fmode) {
+  *kp = kernel_params(lb);
+  *fmode = kernel_fmode(lb);
+}
+
+void lbm_kernel_run(double *const *q, long n, const lbm_kparams_t *kp, int fmode,
+                    lbm_reduce_t *r) {
+  run_mode(q, n, kp, fmode, NULL, NULL, NULL, r);
 }
 
 static inline int wrap(int a, int n) { return a < 0 ? a + n : (a >= n ? a - n : a); }
@@ -158,6 +168,7 @@ static void row_setup(const lbm_t *lb, int odd, int y, int z, double *p[Q],
 int lbm_threads(const lbm_t *lb) {
   /* Small lattices run on one thread: below ~16k nodes the fork/join of a
    * parallel region per step costs more than the update itself. */
+  if (lb->dist) return lbm_mpi_threads(lb);
   return lb->p.nthreads > 0 ? lb->p.nthreads : (lb->n < 16384 ? 1 : omp_get_max_threads());
 }
 

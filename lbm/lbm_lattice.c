@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "lbm_impl.h"
+#include "lbm_mpi.h"
 
 void lbm_params_default(lbm_params_t *p) {
   memset(p, 0, sizeof *p);
@@ -14,6 +15,21 @@ void lbm_params_default(lbm_params_t *p) {
   p->magic = 3.0 / 16.0;
   p->max_velocity = 0.1;
   p->max_density_dev = 0.05;
+}
+
+/* Collision rates and moving-wall terms from the parameters. */
+static void lattice_rates(lbm_t *lb) {
+  const lbm_params_t *p = &lb->p;
+  lb->omega_p = 1.0 / p->tau;
+  if (p->collision == LBM_TRT)
+    lb->omega_m = 1.0 / (0.5 + p->magic / (p->tau - 0.5));
+  else
+    lb->omega_m = lb->omega_p;
+  lb->has_force = p->force[0] != 0 || p->force[1] != 0 || p->force[2] != 0;
+  for (int i = 0; i < Q; i++) {
+    lb->delta_top[i] = -6.0 * W[i] * CX[i] * p->wall_velocity;
+    lb->delta_bot[i] = +6.0 * W[i] * CX[i] * p->wall_velocity;
+  }
 }
 
 rc_status lbm_create(const lbm_params_t *p, lbm_t **out) {
@@ -36,6 +52,22 @@ rc_status lbm_create(const lbm_params_t *p, lbm_t **out) {
   lb->vel_time = -1;
   lb->p = *p;
   lb->n = (long)p->nx * p->ny * p->nz;
+  if (p->distributed) {
+    if (p->force_field) {
+      free(lb);
+      return rc_error(RC_EINPUT, "a lattice cut over MPI ranks has no force field yet: scenes "
+                      "with [cells] run on one rank");
+    }
+    lattice_rates(lb);
+    rc_status st = lbm_mpi_create(lb);
+    if (st == RC_OK) st = lbm_mpi_init(lb, NULL, NULL);
+    if (st != RC_OK) {
+      lbm_free(lb);
+      return st;
+    }
+    *out = lb;
+    return RC_OK;
+  }
   /* Pad each direction array to a whole number of cache lines plus an odd
    * number of lines, so the 19 streams do not map onto the same cache sets
    * when n is a power of two. */
@@ -62,16 +94,7 @@ rc_status lbm_create(const lbm_params_t *p, lbm_t **out) {
       return rc_error(RC_ENOMEM, "lattice: cannot allocate the force field");
     }
   }
-  lb->omega_p = 1.0 / p->tau;
-  if (p->collision == LBM_TRT)
-    lb->omega_m = 1.0 / (0.5 + p->magic / (p->tau - 0.5));
-  else
-    lb->omega_m = lb->omega_p;
-  lb->has_force = p->force[0] != 0 || p->force[1] != 0 || p->force[2] != 0;
-  for (int i = 0; i < Q; i++) {
-    lb->delta_top[i] = -6.0 * W[i] * CX[i] * p->wall_velocity;
-    lb->delta_bot[i] = +6.0 * W[i] * CX[i] * p->wall_velocity;
-  }
+  lattice_rates(lb);
   rc_status st = lbm_init(lb, NULL, NULL);
   if (st != RC_OK) {
     lbm_free(lb);
@@ -83,6 +106,7 @@ rc_status lbm_create(const lbm_params_t *p, lbm_t **out) {
 
 void lbm_free(lbm_t *lb) {
   if (!lb) return;
+  lbm_mpi_free(lb->dist);
   free(lb->mem);
   for (int a = 0; a < 3; a++) {
     free(lb->force[a]);
@@ -100,6 +124,7 @@ static double feq(int i, double rho, const double u[3]) {
 }
 
 rc_status lbm_init(lbm_t *lb, const double *rho, const double *u) {
+  if (lb->dist) return lbm_mpi_init(lb, rho, u);
   for (long k = 0; k < lb->n; k++) {
     const double r = rho ? rho[k] : 1.0;
     const double v[3] = {u ? u[3 * k] : 0, u ? u[3 * k + 1] : 0, u ? u[3 * k + 2] : 0};
@@ -130,6 +155,17 @@ double *lbm_force_field(lbm_t *lb, int component) {
 }
 
 void lbm_node_populations(const lbm_t *lb, int x, int y, int z, double f[Q]) {
+  if (lb->dist) { /* own sites only (global coordinates), else NaN */
+    const lbm_dist_t *d = lb->dist;
+    const int l[3] = {x - d->lo[0], y - d->lo[1], z - d->lo[2]};
+    for (int a = 0; a < 3; a++)
+      if (l[a] < 0 || l[a] >= d->n[a]) {
+        for (int i = 0; i < Q; i++) f[i] = NAN;
+        return;
+      }
+    lbm_mpi_node_populations(lb, l[0], l[1], l[2], f);
+    return;
+  }
   const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
   const long k = lbm_idx(lb, x, y, z);
   if (!(lb->t & 1)) {
@@ -154,7 +190,7 @@ void lbm_node_populations(const lbm_t *lb, int x, int y, int z, double f[Q]) {
 
 static void force_at(const lbm_t *lb, long k, double F[3]) {
   for (int a = 0; a < 3; a++)
-    F[a] = lb->p.force[a] + (lb->force[a] ? lb->force[a][k] : 0.0);
+    F[a] = lb->p.force[a] + (lb->force[a] && !lb->dist ? lb->force[a][k] : 0.0);
 }
 
 static void moments(const double f[Q], const double F[3], double *rho,
@@ -170,6 +206,10 @@ static void moments(const double f[Q], const double F[3], double *rho,
   for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / r;
 }
 
+void lbm_moments_of(const double f[Q], const double F[3], double *rho, double u[3]) {
+  moments(f, F, rho, u);
+}
+
 void lbm_node_moments(const lbm_t *lb, int x, int y, int z, double *rho,
                       double u[3]) {
   double f[Q], F[3];
@@ -179,6 +219,10 @@ void lbm_node_moments(const lbm_t *lb, int x, int y, int z, double *rho,
 }
 
 void lbm_moments(const lbm_t *lb, double *rho, double *u) {
+  if (lb->dist) { /* rho and u on rank 0; failures are agreed inside */
+    lbm_mpi_moments(lb, rho, u);
+    return;
+  }
   const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
 #pragma omp parallel for schedule(static)
   for (int z = 0; z < nz; z++)
@@ -197,6 +241,7 @@ void lbm_moments(const lbm_t *lb, double *rho, double *u) {
 }
 
 double lbm_mass(const lbm_t *lb) {
+  if (lb->dist) return lbm_mpi_mass(lb);
   double m = 0;
   for (int z = 0; z < lb->p.nz; z++)
     for (int y = 0; y < lb->p.ny; y++)
@@ -209,6 +254,10 @@ double lbm_mass(const lbm_t *lb) {
 }
 
 void lbm_momentum(const lbm_t *lb, double p[3]) {
+  if (lb->dist) {
+    lbm_mpi_momentum(lb, p);
+    return;
+  }
   p[0] = p[1] = p[2] = 0;
   for (int z = 0; z < lb->p.nz; z++)
     for (int y = 0; y < lb->p.ny; y++)
@@ -225,6 +274,11 @@ void lbm_momentum(const lbm_t *lb, double p[3]) {
 
 void lbm_wall_momentum(const lbm_t *lb, double top[3], double bottom[3],
                        long *steps) {
+  if (lb->dist) {
+    lbm_mpi_wall_momentum(lb, top, bottom);
+    *steps = lb->wall_steps;
+    return;
+  }
   for (int a = 0; a < 3; a++) {
     top[a] = lb->wall_top[a];
     bottom[a] = lb->wall_bot[a];
@@ -233,38 +287,45 @@ void lbm_wall_momentum(const lbm_t *lb, double top[3], double bottom[3],
 }
 
 void lbm_wall_reset(lbm_t *lb) {
+  if (lb->dist) lbm_mpi_wall_reset(lb);
   for (int a = 0; a < 3; a++) lb->wall_top[a] = lb->wall_bot[a] = 0;
   lb->wall_steps = 0;
+}
+
+rc_status lbm_guard_node(const lbm_t *lb, int x, int y, int z, double rho, const double u[3]) {
+  const double umax = lb->p.max_velocity, dmax = lb->p.max_density_dev;
+  const double un = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  if (!isfinite(rho) || !isfinite(un))
+    return rc_error(RC_EUNSTABLE,
+                    "unstable: NaN check tripped at step %ld, node (%d, %d, %d) "
+                    "(rho = %g); lower [walls] velocity / shear_rate or the forces, "
+                    "or raise [fluid] tau",
+                    lb->t, x, y, z, rho);
+  if (un > umax)
+    return rc_error(RC_EUNSTABLE,
+                    "unstable: velocity check tripped at step %ld, node (%d, %d, %d): "
+                    "|u| = %.4g > %g (Mach %.3g); lower [walls] velocity / shear_rate "
+                    "or [fluid] body_force_x",
+                    lb->t, x, y, z, un, umax, un * sqrt(3.0));
+  if (fabs(rho - 1.0) > dmax)
+    return rc_error(RC_EUNSTABLE,
+                    "unstable: density check tripped at step %ld, node (%d, %d, %d): "
+                    "rho = %.6g deviates more than %g%% from 1; lower the driving "
+                    "([walls] velocity, [fluid] body_force_x) or raise [fluid] tau",
+                    lb->t, x, y, z, rho, 100 * dmax);
+  return RC_OK;
 }
 
 /* Finds the first node that violates a guard and describes it. */
 static rc_status guard_trip(const lbm_t *lb) {
   const int nx = lb->p.nx, ny = lb->p.ny, nz = lb->p.nz;
-  const double umax = lb->p.max_velocity, dmax = lb->p.max_density_dev;
   for (int z = 0; z < nz; z++)
     for (int y = 0; y < ny; y++)
       for (int x = 0; x < nx; x++) {
         double rho, u[3];
         lbm_node_moments(lb, x, y, z, &rho, u);
-        const double un = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-        if (!isfinite(rho) || !isfinite(un))
-          return rc_error(RC_EUNSTABLE,
-                          "unstable: NaN check tripped at step %ld, node (%d, %d, %d) "
-                          "(rho = %g); lower [walls] velocity / shear_rate or the forces, "
-                          "or raise [fluid] tau",
-                          lb->t, x, y, z, rho);
-        if (un > umax)
-          return rc_error(RC_EUNSTABLE,
-                          "unstable: velocity check tripped at step %ld, node (%d, %d, %d): "
-                          "|u| = %.4g > %g (Mach %.3g); lower [walls] velocity / shear_rate "
-                          "or [fluid] body_force_x",
-                          lb->t, x, y, z, un, umax, un * sqrt(3.0));
-        if (fabs(rho - 1.0) > dmax)
-          return rc_error(RC_EUNSTABLE,
-                          "unstable: density check tripped at step %ld, node (%d, %d, %d): "
-                          "rho = %.6g deviates more than %g%% from 1; lower the driving "
-                          "([walls] velocity, [fluid] body_force_x) or raise [fluid] tau",
-                          lb->t, x, y, z, rho, 100 * dmax);
+        const rc_status st = lbm_guard_node(lb, x, y, z, rho, u);
+        if (st != RC_OK) return st;
       }
   return rc_error(RC_EUNSTABLE,
                   "unstable at step %ld: the lattice sum of rho is not finite; "
@@ -272,6 +333,7 @@ static rc_status guard_trip(const lbm_t *lb) {
 }
 
 rc_status lbm_step(lbm_t *lb, long n) {
+  if (lb->dist) return lbm_mpi_step(lb, n);
   const double u2 = lb->p.max_velocity * lb->p.max_velocity;
   for (long s = 0; s < n; s++) {
     lbm_reduce_t r;
@@ -302,14 +364,42 @@ rc_status lbm_step(lbm_t *lb, long n) {
 }
 
 rc_status lbm_state_get(const lbm_t *lb, double *buf) {
+  if (lb->dist) return lbm_mpi_state_get(lb, buf);
   for (int i = 0; i < Q; i++) memcpy(buf + (long)i * lb->n, lb->f[i], (size_t)lb->n * sizeof(double));
   return RC_OK;
 }
 
 rc_status lbm_state_set(lbm_t *lb, const double *buf, long time) {
+  if (lb->dist) return lbm_mpi_state_set(lb, buf, time);
   for (int i = 0; i < Q; i++) memcpy(lb->f[i], buf + (long)i * lb->n, (size_t)lb->n * sizeof(double));
   lb->t = time;
   lb->vel_time = -1;
   lbm_wall_reset(lb);
   return RC_OK;
+}
+
+rc_status lbm_profile_ux(const lbm_t *lb, double *prof) {
+  if (lb->dist) return lbm_mpi_profile_ux(lb, prof);
+  const lbm_params_t *p = &lb->p;
+  for (int z = 0; z < p->nz; z++) {
+    double sum = 0;
+    for (int y = 0; y < p->ny; y++)
+      for (int x = 0; x < p->nx; x++) {
+        double rho, u[3];
+        lbm_node_moments(lb, x, y, z, &rho, u);
+        sum += u[0];
+      }
+    prof[z] = sum / ((double)p->nx * p->ny);
+  }
+  return RC_OK;
+}
+
+int lbm_distributed(const lbm_t *lb, int dims[3]) {
+  for (int a = 0; a < 3; a++) dims[a] = lb->dist ? lb->dist->dims[a] : 1;
+  return lb->dist != NULL;
+}
+
+void lbm_halo_size(const lbm_t *lb, long *doubles, int *messages) {
+  *doubles = lb->dist ? lb->dist->halo_doubles : 0;
+  *messages = lb->dist ? lb->dist->nmsg : 0;
 }

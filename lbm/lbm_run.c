@@ -18,6 +18,7 @@
 #include "rc_clock.h"
 #include "rc_h5.h"
 #include "rc_output.h"
+#include "rc_par.h"
 #include "rc_progress.h"
 #include "rc_provenance.h"
 #include "rc_series.h"
@@ -25,10 +26,15 @@
 
 typedef lbm_derived_t derived_t;
 
-static void print_derived(const lbm_params_t *p, const derived_t *d, int threads) {
+static void print_derived(const lbm_t *lb, const derived_t *d, int threads) {
+  const lbm_params_t *p = lbm_params(lb);
   printf("rheocap run: D3Q19 %s, lattice %d x %d x %d (%s), %d thread%s\n",
          p->collision == LBM_TRT ? "TRT" : "BGK", p->nx, p->ny, p->nz,
          p->walls ? "moving walls in z" : "periodic", threads, threads > 1 ? "s" : "");
+  int dims[3];
+  if (lbm_distributed(lb, dims))
+    printf("  cut over %d MPI rank%s, process grid %d x %d x %d (threads per rank)\n",
+           rc_par_size(), rc_par_size() > 1 ? "s" : "", dims[0], dims[1], dims[2]);
   printf("  %-28s %12.6g  %s\n", "eta0 = (tau - 1/2)/3", d->eta0, "l.u.");
   printf("  %-28s %12.6g  %s\n", "shear rate 2u/nz", d->shear_rate, "1/step");
   printf("  %-28s %12.6g  %s\n", "wall speed u", d->wall_u, "l.u./step");
@@ -163,7 +169,7 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
                                const lbm_run_opts_t *o, const lbm_t *lb,
                                const derived_t *d, const rc_series_t *ts,
                                long first, double seconds, int threads,
-                               double mass_drift, double pois_err,
+                               const double sig[9], double mass_drift, double pois_err,
                                const lbm_cells_t *cells, const lbm_glue_t *glue,
                                const lbm_bulk_t *bulk, const lbm_checkpoint_info_t *restart) {
   const long n = ts->n - first;
@@ -196,6 +202,13 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   cJSON_AddNumberToObject(root, "mlups", (double)d->steps_run * lbm_nodes(lb) / seconds / 1e6);
   cJSON_AddNumberToObject(root, "steps_this_run", (double)d->steps_run);
   cJSON_AddNumberToObject(root, "threads", threads);
+  int dims[3];
+  if (lbm_distributed(lb, dims)) { /* how, not what: differs between runs that agree */
+    cJSON *par = cJSON_AddObjectToObject(root, "parallel");
+    cJSON_AddNumberToObject(par, "ranks", rc_par_size());
+    cJSON *dv = cJSON_AddArrayToObject(par, "dims");
+    for (int a = 0; a < 3; a++) cJSON_AddItemToArray(dv, cJSON_CreateNumber(dims[a]));
+  }
   if (restart) { /* the result is of two binaries when the commits differ */
     cJSON *r = cJSON_AddObjectToObject(root, "restarted_from");
     cJSON_AddStringToObject(r, "file", o->restart);
@@ -212,8 +225,6 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   add_avg(root, "sigma_xz_top", top);
   add_avg(root, "sigma_xz_bottom", bot);
   add_avg(root, "eta_rel", rel);
-  double sig[9];
-  lbm_fluid_stress(lb, sig);
   rc_json_number_or_null(root, "sigma_xz_fluid_final", sig[2]);
   rc_json_number_or_null(root, "mass_relative_drift", mass_drift);
   if (isfinite(pois_err)) cJSON_AddNumberToObject(root, "poiseuille_l2_error", pois_err);
@@ -276,15 +287,11 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
 static double *profile_ux(const lbm_t *lb) {
   const lbm_params_t *p = lbm_params(lb);
   double *prof = calloc((size_t)p->nz, sizeof(double));
-  if (!prof) return NULL;
-  for (int z = 0; z < p->nz; z++) {
-    for (int y = 0; y < p->ny; y++)
-      for (int x = 0; x < p->nx; x++) {
-        double rho, u[3];
-        lbm_node_moments(lb, x, y, z, &rho, u);
-        prof[z] += u[0];
-      }
-    prof[z] /= (double)p->nx * p->ny;
+  /* collective on a decomposed lattice: every rank calls it */
+  if (rc_par_agree(prof ? RC_OK : rc_error(RC_ENOMEM, "out of memory")) != RC_OK ||
+      lbm_profile_ux(lb, prof) != RC_OK) {
+    free(prof);
+    return NULL;
   }
   return prof;
 }
@@ -370,6 +377,24 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   }
   if (glue) lbm_cells_set_glue(cells, glue);
   p.force_field = cells != NULL;
+  /* the MPI build cuts the fluid over the ranks (also on one rank, so that
+   * one rank and many give the same bits); cells are not decomposed yet */
+  p.distributed = rc_par_available() && !cells;
+  if (cells && rc_par_size() > 1) {
+    lbm_cells_free(cells);
+    lbm_glue_free(glue);
+    return rc_error(RC_EINPUT, "%s: scenes with [cells] do not run on more than one MPI rank yet "
+                    "(only the fluid is decomposed, issue 12); run it with mpirun -np 1 or the "
+                    "serial build", rc_scene_source(s));
+  }
+  if (!p.distributed && p.dims[0] * p.dims[1] * p.dims[2] > 1) {
+    lbm_cells_free(cells);
+    lbm_glue_free(glue);
+    return rc_scene_key_error(s, "parallel", "dims", "asks for %d ranks, but %s",
+                              p.dims[0] * p.dims[1] * p.dims[2],
+                              rc_par_available() ? "scenes with [cells] run on one rank"
+                                                 : "this build has no MPI (scripts/build.sh --mpi)");
+  }
   /* Held forces: every sample, the end of the transient and of the run
    * (and so every checkpoint) fall on steps where the forces are computed,
    * so each sample holds a stress evaluation and a restart needs no held
@@ -451,13 +476,15 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   }
   /* after the checkpoint is known good: a refused one is one line */
   if (st == RC_OK) {
-    print_derived(&p, &d, threads);
+    print_derived(lb, &d, threads);
     if (cells) lbm_cells_print(cells);
     lbm_glue_print(glue);
     if (o->restart && !o->quiet)
       printf("restarted from %s at step %ld\n", o->restart, lbm_time(lb));
   }
   /* the drift is from step 0, also across restarts */
+  /* set-up failed on one rank (rank 0's files): all stop before the steps */
+  st = rc_par_agree(st);
   const double m0 = o->restart && st == RC_OK ? rinfo.mass0 : lbm_mass(lb);
   rc_progress_t prog;
   rc_progress_start(&prog, d.steps, o->quiet);
@@ -510,15 +537,20 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     }
     /* a stop request: only at a sample, where a checkpoint restarts bitwise
      * (no partial sums or held forces in flight); a finished run finishes */
-    if (st == RC_OK && o->stop && o->stop->requested && !final) {
+    /* every rank stops at the same sample, whichever got the signal */
+    int stop_req = o->stop ? (int)o->stop->requested : 0;
+    if (rc_par_max_int(&stop_req, 1) != RC_OK) stop_req = SIGTERM;
+    if (st == RC_OK && stop_req && !final) {
       if (ckpt_step != t) st = lbm_checkpoint_write(lb, out.ckpt, s, &ts, cells, bulk, m0);
       if (st == RC_OK)
         st = rc_error(RC_ESTOPPED, "stopped by %s at step %ld of %ld; checkpoint: %s",
-                      rc_stop_signal_name(o->stop->requested), t, d.steps, out.ckpt);
+                      rc_stop_signal_name(stop_req), t, d.steps, out.ckpt);
       else
         st = rc_error(st, "stopped by %s, but the checkpoint could not be written: %s",
-                      rc_stop_signal_name(o->stop->requested), rc_last_error());
+                      rc_stop_signal_name(stop_req), rc_last_error());
     }
+    /* rank 0 writes the files: its failure is every rank's */
+    st = rc_par_agree(st);
     const double el = rc_wtime() - t0;
     rc_progress_update(&prog, t, "MLUPS",
                        el > 0 ? (double)(t - t_start) * lbm_nodes(lb) / el / 1e6 : 0);
@@ -534,6 +566,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
       if (st == RC_OK) st = add_snapshot(&csnaps, &ncsnap, &csnapcap, d.steps);
     }
   }
+  st = rc_par_agree(st);
   rc_progress_end(&prog);
   const double seconds = rc_wtime() - t0;
   d.steps_run = lbm_time(lb) - t_start;
@@ -547,6 +580,12 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   }
   double *prof = st == RC_OK ? profile_ux(lb) : NULL;
   if (st == RC_OK && !prof) st = rc_error(RC_ENOMEM, "out of memory");
+  /* the collective sums before rank 0 alone writes */
+  double sig[9] = {0}, mass_end = NAN;
+  if (st == RC_OK) {
+    lbm_fluid_stress(lb, sig);
+    mass_end = lbm_mass(lb);
+  }
   if (st == RC_OK) st = write_h5_series(h, &ts, lb, prof);
   const long first = first_avg < 0 ? ts.n : first_avg;
   if (st == RC_OK && bulk) {
@@ -563,9 +602,10 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   if (st == RC_OK && ncsnap > 0)
     st = lbm_cells_xdmf(cells, out.cxmf, "run.h5", csnaps, ncsnap);
   if (st == RC_OK)
-    st = write_summary(&out, s, o, lb, &d, &ts, first, seconds, threads,
-                       (lbm_mass(lb) - m0) / m0, poiseuille_error(lb, prof), cells, glue, bulk,
+    st = write_summary(&out, s, o, lb, &d, &ts, first, seconds, threads, sig,
+                       (mass_end - m0) / m0, poiseuille_error(lb, prof), cells, glue, bulk,
                        o->restart ? &rinfo : NULL);
+  st = rc_par_agree(st);
   free(prof);
   rc_h5_abort(h);
   free(snaps);

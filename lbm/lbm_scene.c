@@ -1,6 +1,7 @@
 #include "lbm_scene.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static const rc_key_spec specs[] = {
@@ -30,11 +31,43 @@ static const rc_key_spec specs[] = {
     {"walls", "glue_stiffness", RC_KEY_REAL, NULL, 0, 1e6, RC_KEY_MIN_OPEN, NULL, "l.u.",
      "K_g of the glue spring F = -K_g (C - C0 - U_w t x) on a glued cell's centroid "
      "(default 0.3 when glued_layer is given; a lag above 0.5 l.u. stops the run)"},
+    /* the MPI build's process grid: lbm_mpi_decomp.c */
+    {"parallel", "dims", RC_KEY_STRING, "auto", 0, 0, RC_KEY_RUNTIME, NULL, "ranks",
+     "MPI process grid 'a,b,c' along x, y, z (product = mpirun -np), or auto: the grid "
+     "with the least halo; results are the same for every grid"},
 };
 
 const rc_key_spec *lbm_scene_specs(int *n) {
   *n = (int)(sizeof specs / sizeof specs[0]);
   return specs;
+}
+
+/* "auto" or three positive integers separated by commas, 'x' or blanks. */
+static rc_status parse_dims(const rc_scene_t *s, int dims[3]) {
+  const char *v;
+  RC_TRY(rc_scene_get_string(s, "parallel", "dims", &v));
+  dims[0] = dims[1] = dims[2] = 0;
+  if (!strcmp(v, "auto")) return RC_OK;
+  const char *c = v;
+  for (int a = 0; a < 3; a++) {
+    while (*c == ' ' || *c == '\t' || (a > 0 && (*c == ',' || *c == 'x'))) c++;
+    char *end;
+    const long d = strtol(c, &end, 10);
+    if (end == c || d < 1 || d > 65536) {
+      dims[0] = dims[1] = dims[2] = 0;
+      return rc_scene_key_error(s, "parallel", "dims",
+                                "must be auto or three positive integers a,b,c (ranks along "
+                                "x, y, z)");
+    }
+    dims[a] = (int)d;
+    c = end;
+  }
+  while (*c == ' ' || *c == '\t') c++;
+  if (*c)
+    return rc_scene_key_error(s, "parallel", "dims",
+                              "must be auto or three positive integers a,b,c (ranks along "
+                              "x, y, z)");
+  return RC_OK;
 }
 
 rc_status lbm_params_from_scene(const rc_scene_t *s, lbm_params_t *p,
@@ -57,6 +90,7 @@ rc_status lbm_params_from_scene(const rc_scene_t *s, lbm_params_t *p,
                               "only used with collision = trt; remove it or set "
                               "collision = trt");
   RC_TRY(rc_scene_get_real(s, "fluid", "body_force_x", &p->force[0]));
+  if (rc_scene_has(s, "parallel", "dims")) RC_TRY(parse_dims(s, p->dims));
   *shear_rate = 0;
   p->walls = rc_scene_has_section(s, "walls");
   if (p->walls) {

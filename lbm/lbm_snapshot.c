@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "rc_output.h"
+#include "rc_par.h"
 #include "rc_provenance.h"
 #include "rc_scene_diff.h"
 
@@ -101,8 +102,10 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
                                const lbm_cells_t *cells, const lbm_bulk_t *bulk,
                                double mass0) {
   const long n = lbm_nodes(lb);
-  double *buf = malloc(sizeof(double) * 19 * (size_t)n);
-  if (!buf) return rc_error(RC_ENOMEM, "checkpoint: out of memory");
+  /* under MPI the state is gathered to rank 0, which writes the file */
+  double *buf = rc_par_is_root() ? malloc(sizeof(double) * 19 * (size_t)n) : NULL;
+  RC_TRY(rc_par_agree(rc_par_is_root() && !buf ? rc_error(RC_ENOMEM, "checkpoint: out of memory")
+                                               : RC_OK));
   rc_h5_t *h = NULL;
   rc_status st = lbm_state_get(lb, buf);
   if (st == RC_OK) st = rc_h5_create(path, &h);

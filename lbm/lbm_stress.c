@@ -5,8 +5,13 @@
  * where f^neq = f - f^eq(rho, u) and u is the Guo velocity.  Only the even
  * moments enter, so for TRT the symmetric rate w+ = 1/tau applies. */
 #include "lbm_impl.h"
+#include "lbm_mpi.h"
 
 void lbm_fluid_stress(const lbm_t *lb, double sigma[9]) {
+  if (lb->dist) {
+    lbm_mpi_fluid_stress(lb, sigma);
+    return;
+  }
   const double pref = 1.0 - 0.5 * lb->omega_p;
   double s[9] = {0};
   for (int z = 0; z < lb->p.nz; z++)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages rheocap needs, and only those missing.
-# Idempotent: a second run installs nothing.  Usage: scripts/setup.sh [--plots] [--fuzz]
+# Idempotent: a second run installs nothing.  Usage: scripts/setup.sh [--plots] [--fuzz] [--mpi]
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config git libsundials-dev libgsl-dev libhdf5-dev
       liblapacke-dev libopenblas-dev libinih-dev libcjson-dev zlib1g-dev)
@@ -11,7 +11,9 @@ for opt in "$@"; do
   case "$opt" in
     --plots) pkgs+=(gnuplot-nox python3-matplotlib python3-numpy python3-h5py) ;;
     --fuzz) pkgs+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;
-    *) echo "setup: unknown option '$opt' (--plots, --fuzz)" >&2; exit 2 ;;
+    # the MPI build (scripts/build.sh --mpi): OpenMPI and the HDF5 built on it
+    --mpi) pkgs+=(libopenmpi-dev openmpi-bin libhdf5-openmpi-dev) ;;
+    *) echo "setup: unknown option '$opt' (--plots, --fuzz, --mpi)" >&2; exit 2 ;;
   esac
 done
 missing=()

@@ -1,0 +1,160 @@
+/* rheocap bench mpi: the decomposed fluid on 1 and 2 MPI ranks next to
+ * the shared-memory (OpenMP) lattice, in one run.
+ *
+ * This process is not an MPI process: it times the OpenMP lattice itself
+ * (the kernel the serial build runs) and starts `mpirun -np 1` and
+ * `mpirun -np 2` of `rheocap bench mpi --worker` (one thread per rank),
+ * which print their MLUPS and halo.  Last line: mpi_ratio = MLUPS of 2
+ * ranks over the OpenMP lattice on 2 threads.  Palabos, the peer the issue
+ * names, is not installable here (no Debian package, no network beyond
+ * Debian's mirror), so it is not run: see docs/scaling.md. */
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "bench.h"
+#include "bench_util.h"
+#include "lbm.h"
+#include "rc_clock.h"
+#include "rc_par.h"
+
+static int worker(int n, long steps) {
+  lbm_params_t p;
+  lbm_params_default(&p);
+  p.nx = p.ny = p.nz = n;
+  p.walls = 1;
+  p.wall_velocity = 0.01;
+  p.nthreads = 1;
+  p.distributed = 1;
+  lbm_t *lb = NULL;
+  rc_status st = lbm_create(&p, &lb);
+  if (st == RC_OK) st = lbm_step(lb, 2); /* first touch */
+  double best = 1e300;
+  for (int r = 0; r < 3 && st == RC_OK; r++) {
+    int sync = 0;
+    rc_par_max_int(&sync, 1);
+    const double t0 = rc_wtime();
+    st = lbm_step(lb, steps);
+    /* the slowest rank's time: negated for the min reduction */
+    long us = -(long)((rc_wtime() - t0) * 1e6);
+    rc_par_min_long(&us, 1);
+    const double t = -us * 1e-6;
+    if (t < best) best = t;
+  }
+  if (st != RC_OK) {
+    if (rc_par_is_root()) fprintf(stderr, "rheocap bench mpi --worker: %s\n", rc_last_error());
+    lbm_free(lb);
+    return 1;
+  }
+  long halo;
+  int msgs, dims[3];
+  lbm_halo_size(lb, &halo, &msgs);
+  lbm_distributed(lb, dims);
+  long hmax = halo;
+  long neg = -hmax;
+  rc_par_min_long(&neg, 1);
+  hmax = -neg;
+  int mmax = msgs;
+  rc_par_max_int(&mmax, 1);
+  if (rc_par_is_root())
+    printf("worker_mlups %.3f\nworker_dims %d %d %d\nworker_halo_doubles_max %ld\n"
+           "worker_messages_max %d\n",
+           (double)steps * lbm_nodes(lb) / best / 1e6, dims[0], dims[1], dims[2], hmax, mmax);
+  lbm_free(lb);
+  return 0;
+}
+
+#ifdef RHEOCAP_MPIEXEC
+typedef struct {
+  double mlups;
+  int dims[3];
+  long halo;
+  int msgs;
+} result_t;
+
+/* Runs the worker under mpirun on np ranks and reads its lines. */
+static int launch(const char *mpiexec, int np, int n, long steps, result_t *r) {
+  char self[4096];
+  const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (len <= 0) return 1;
+  self[len] = '\0';
+  char cmd[8400];
+  /* one thread per rank: 2 ranks fill the 2 cores the OpenMP run uses */
+  snprintf(cmd, sizeof cmd,
+           "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+           "'%s' -q --oversubscribe --bind-to none -np %d '%s' bench mpi --worker --size %d "
+           "--steps %ld",
+           mpiexec, np, self, n, steps);
+  FILE *fp = popen(cmd, "r");
+  if (!fp) return 1;
+  char line[512];
+  memset(r, 0, sizeof *r);
+  while (fgets(line, sizeof line, fp)) {
+    sscanf(line, "worker_mlups %lf", &r->mlups);
+    sscanf(line, "worker_dims %d %d %d", &r->dims[0], &r->dims[1], &r->dims[2]);
+    sscanf(line, "worker_halo_doubles_max %ld", &r->halo);
+    sscanf(line, "worker_messages_max %d", &r->msgs);
+  }
+  const int rc = pclose(fp);
+  return rc != 0 || r->mlups <= 0;
+}
+#endif
+
+int bench_mpi(int argc, char **argv) {
+  int n = 64, is_worker = 0;
+  long steps = 20;
+  for (int i = 1; i < argc; i++) {
+    if (!strcmp(argv[i], "--size") && i + 1 < argc) {
+      n = atoi(argv[++i]);
+    } else if (!strcmp(argv[i], "--steps") && i + 1 < argc) {
+      steps = atol(argv[++i]);
+    } else if (!strcmp(argv[i], "--worker")) {
+      is_worker = 1;
+    } else {
+      printf("usage: rheocap bench mpi [--size N (64)] [--steps S (20, even)]\n"
+             "MLUPS of an N^3 box with moving walls: the OpenMP lattice on 1 and all\n"
+             "threads, then the decomposed lattice under mpirun on 1 and 2 ranks (one\n"
+             "thread each), halo doubles and messages per rank.  Needs the MPI build.\n"
+             "Last line: mpi_ratio <2 ranks / OpenMP on 2 threads>.\n");
+      return strcmp(argv[i], "--help") ? 2 : 0;
+    }
+  }
+  if (n < 8 || steps < 2) {
+    fprintf(stderr, "rheocap bench mpi: --size >= 8 and --steps >= 2\n");
+    return 2;
+  }
+  steps += steps & 1;
+  if (is_worker) return worker(n, steps);
+#ifndef RHEOCAP_MPIEXEC
+  fprintf(stderr, "rheocap bench mpi: this build has no MPI (build it with scripts/build.sh "
+          "--mpi and run build-mpi/rheocap bench mpi)\n");
+  return 2;
+#else
+  const char *mpiexec = getenv("RHEOCAP_MPIEXEC") ? getenv("RHEOCAP_MPIEXEC") : RHEOCAP_MPIEXEC;
+  const int all = omp_get_max_threads();
+  printf("mpi_box %d (moving walls)\n", n);
+  printf("mpi_steps %ld\n", steps);
+  const double omp1 = bench_lbm_mlups(n, 1, 1, steps, 3);
+  const double ompa = all > 1 ? bench_lbm_mlups(n, 1, all, steps, 3) : omp1;
+  printf("mpi_openmp_mlups_1t %.2f\n", omp1);
+  printf("mpi_openmp_mlups_%dt %.2f\n", all, ompa);
+  result_t r1, r2;
+  if (launch(mpiexec, 1, n, steps, &r1) || launch(mpiexec, 2, n, steps, &r2)) {
+    fprintf(stderr, "rheocap bench mpi: the mpirun of the worker failed (%s)\n", mpiexec);
+    return 1;
+  }
+  printf("mpi_mlups_1rank %.2f\n", r1.mlups);
+  printf("mpi_mlups_2ranks %.2f\n", r2.mlups);
+  printf("mpi_grid_2ranks %d %d %d\n", r2.dims[0], r2.dims[1], r2.dims[2]);
+  printf("mpi_halo_doubles_per_rank_step_2ranks %ld\n", r2.halo);
+  printf("mpi_halo_bytes_per_rank_step_2ranks %ld\n", 8 * r2.halo);
+  printf("mpi_messages_per_rank_step_2ranks %d\n", r2.msgs);
+  printf("mpi_messages_per_rank_step_1rank %d (to itself)\n", r1.msgs);
+  printf("mpi_1rank_vs_openmp_1t %.3f\n", r1.mlups / omp1);
+  printf("mpi_strong_efficiency_2ranks %.3f\n", r2.mlups / (2 * r1.mlups));
+  printf("mpi_ratio %.3f\n", r2.mlups / ompa);
+  return 0;
+#endif
+}

@@ -1,0 +1,67 @@
+/* The process layer: which rank this is, the Cartesian process grid, and
+ * the few collectives the decomposed lattice needs.  This header and
+ * rc_par_mpi.c are the only places that know MPI; rc_par_serial.c is the
+ * one-process stand-in of the default build (no mpi.h needed), with the
+ * same semantics for one rank, so the decomposed code also runs there.
+ *
+ * Every collective must be called by all ranks in the same order with the
+ * same arguments where they describe shapes.  Results never depend on the
+ * rank count: sums are exact integers (rc_fixsum.h), never MPI_SUM on
+ * doubles. */
+#ifndef RC_PAR_H
+#define RC_PAR_H
+
+#include <stddef.h>
+
+#include "rc_fixsum.h"
+#include "rc_status.h"
+
+/* MPI_Init_thread (FUNNELED: OpenMP inside a rank, MPI from its master
+ * thread).  Ranks other than 0 send stdout and stderr to /dev/null unless
+ * RHEOCAP_ALL_RANKS_PRINT=1, so the terminal shows rank 0 alone. */
+rc_status rc_par_init(int *argc, char ***argv);
+void rc_par_finalize(void);
+/* 1 in the MPI build (also on one rank), 0 in the serial build. */
+int rc_par_available(void);
+int rc_par_rank(void);
+int rc_par_size(void);
+static inline int rc_par_is_root(void) { return rc_par_rank() == 0; }
+
+/* Collective: st if every rank has RC_OK, else the status and message of
+ * the lowest rank that failed, on every rank (so all ranks stop together
+ * with the same line). */
+rc_status rc_par_agree(rc_status st);
+/* Collective: each rank's status and message replaced by those of `root`. */
+rc_status rc_par_bcast_status(rc_status st, int root);
+rc_status rc_par_max_int(int *v, int n);
+rc_status rc_par_min_long(long *v, int n);
+/* Exact sums of fixed-point accumulators (element-wise, flags OR-ed). */
+rc_status rc_par_sum_fix(rc_fixsum_t *v, int n);
+rc_status rc_par_bcast(void *buf, size_t bytes, int root);
+/* Root receives `counts[r]` doubles from each rank r, one after another,
+ * into recv (counts and recv used on root only). */
+rc_status rc_par_gather_double(const double *send, long n, double *recv, const long *counts);
+
+/* Cartesian process grid over the world: axis 0 = x, 1 = y, 2 = z; rank
+ * r has coordinates with z fastest (MPI's row-major order, no reorder). */
+typedef struct rc_cart_s rc_cart_t;
+rc_status rc_cart_create(const int dims[3], const int periodic[3], rc_cart_t **out);
+void rc_cart_free(rc_cart_t *c); /* NULL-safe, collective in the MPI build */
+void rc_cart_coords(const rc_cart_t *c, int rank, int coords[3]);
+/* Rank of the neighbour at offset d (-1, 0, +1 per axis), or -1 where the
+ * offset leaves a non-periodic axis. */
+int rc_cart_neighbour(const rc_cart_t *c, const int d[3]);
+
+/* One neighbour exchange of n messages of doubles: message m goes to
+ * peer[m] with tag stag[m] from sbuf[m] (scount[m] doubles) and is
+ * received from peer[m] with tag rtag[m] into rbuf[m] (rcount[m]).  A peer
+ * may be this rank itself (periodic axes of one rank). */
+typedef struct {
+  int n;
+  const int *peer, *stag, *rtag;
+  double *const *sbuf, *const *rbuf;
+  const long *scount, *rcount;
+} rc_exchange_t;
+rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x);
+
+#endif

@@ -1,0 +1,214 @@
+/* rc_par.h over MPI (OpenMPI 4.1 on Debian 12). */
+#include <mpi.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rc_par.h"
+
+static int g_rank = 0, g_size = 1, g_init = 0;
+
+struct rc_cart_s {
+  MPI_Comm comm;
+  int dims[3], periodic[3];
+  MPI_Request *req;
+  int nreq;
+};
+
+static rc_status mpi_fail(int err, const char *what) {
+  char text[MPI_MAX_ERROR_STRING];
+  int len = 0;
+  MPI_Error_string(err, text, &len);
+  return rc_error(RC_EINTERNAL, "MPI: %s failed: %.*s", what, len, text);
+}
+
+rc_status rc_par_init(int *argc, char ***argv) {
+  int provided = 0;
+  if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
+    return rc_error(RC_EINTERNAL, "MPI_Init_thread failed");
+  g_init = 1;
+  /* errors come back as codes: a failing call reports one line instead of
+   * MPI's abort */
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_size);
+  const char *all = getenv("RHEOCAP_ALL_RANKS_PRINT");
+  if (g_rank != 0 && !(all && !strcmp(all, "1"))) {
+    if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) {
+      /* nothing to report to: keep going with the streams as they are */
+    }
+  }
+  if (provided < MPI_THREAD_FUNNELED)
+    return rc_error(RC_EINTERNAL, "MPI gives thread level %d, rheocap needs FUNNELED", provided);
+  return RC_OK;
+}
+
+void rc_par_finalize(void) {
+  if (g_init) MPI_Finalize();
+  g_init = 0;
+}
+int rc_par_available(void) { return 1; }
+int rc_par_rank(void) { return g_rank; }
+int rc_par_size(void) { return g_size; }
+
+enum { MSG = 1024 };
+
+rc_status rc_par_bcast_status(rc_status st, int root) {
+  char msg[MSG];
+  int code = (int)st;
+  snprintf(msg, sizeof msg, "%s", rc_last_error());
+  if (MPI_Bcast(&code, 1, MPI_INT, root, MPI_COMM_WORLD) != MPI_SUCCESS ||
+      MPI_Bcast(msg, MSG, MPI_CHAR, root, MPI_COMM_WORLD) != MPI_SUCCESS)
+    return rc_error(RC_EINTERNAL, "MPI: broadcast of a status failed");
+  msg[MSG - 1] = '\0';
+  if (code == RC_OK) return RC_OK;
+  return rc_error((rc_status)code, "%s", msg);
+}
+
+rc_status rc_par_agree(rc_status st) {
+  if (g_size == 1) return st;
+  /* the lowest failing rank speaks for all */
+  int who = st != RC_OK ? g_rank : g_size;
+  if (MPI_Allreduce(MPI_IN_PLACE, &who, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD) != MPI_SUCCESS)
+    return rc_error(RC_EINTERNAL, "MPI: agreement on a status failed");
+  if (who == g_size) return RC_OK;
+  return rc_par_bcast_status(st, who);
+}
+
+rc_status rc_par_max_int(int *v, int n) {
+  int e = MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allreduce(MAX)");
+}
+
+rc_status rc_par_min_long(long *v, int n) {
+  int e = MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allreduce(MIN)");
+}
+
+/* rc_fixsum_t travels as bytes; the user operation adds the integers.
+ * Integer addition is associative, so MPI's reduction tree cannot change
+ * the result. */
+static void fix_add_op(void *in, void *inout, int *len, MPI_Datatype *type) {
+  (void)type;
+  for (int i = 0; i < *len; i++) {
+    rc_fixsum_t a, b;
+    memcpy(&a, (char *)in + i * sizeof(rc_fixsum_t), sizeof a);
+    memcpy(&b, (char *)inout + i * sizeof(rc_fixsum_t), sizeof b);
+    rc_fixsum_merge(&b, &a);
+    memcpy((char *)inout + i * sizeof(rc_fixsum_t), &b, sizeof b);
+  }
+}
+
+rc_status rc_par_sum_fix(rc_fixsum_t *v, int n) {
+  if (g_size == 1 || n == 0) return RC_OK;
+  static MPI_Datatype type = MPI_DATATYPE_NULL;
+  static MPI_Op op = MPI_OP_NULL;
+  if (type == MPI_DATATYPE_NULL) {
+    MPI_Type_contiguous((int)sizeof(rc_fixsum_t), MPI_BYTE, &type);
+    MPI_Type_commit(&type);
+    MPI_Op_create(fix_add_op, 1, &op);
+  }
+  int e = MPI_Allreduce(MPI_IN_PLACE, v, n, type, op, MPI_COMM_WORLD);
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allreduce of exact sums");
+}
+
+rc_status rc_par_bcast(void *buf, size_t bytes, int root) {
+  int e = MPI_Bcast(buf, (int)bytes, MPI_BYTE, root, MPI_COMM_WORLD);
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Bcast");
+}
+
+rc_status rc_par_gather_double(const double *send, long n, double *recv, const long *counts) {
+  int *rc = NULL, *displ = NULL;
+  if (g_rank == 0) {
+    rc = malloc(sizeof(int) * (size_t)g_size);
+    displ = malloc(sizeof(int) * (size_t)g_size);
+    long at = 0;
+    for (int r = 0; rc && displ && r < g_size; r++) {
+      if (counts[r] > 0x7fffffffL || at > 0x7fffffffL) {
+        free(rc);
+        free(displ);
+        rc = displ = NULL;
+        break;
+      }
+      rc[r] = (int)counts[r];
+      displ[r] = (int)at;
+      at += counts[r];
+    }
+  }
+  int ok = g_rank != 0 || (rc && displ);
+  MPI_Bcast(&ok, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (!ok) return rc_error(RC_ENOMEM, "gather to rank 0: out of memory or over 2^31 values");
+  int e = MPI_Gatherv(send, (int)n, MPI_DOUBLE, recv, rc, displ, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  free(rc);
+  free(displ);
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Gatherv");
+}
+
+rc_status rc_cart_create(const int dims[3], const int periodic[3], rc_cart_t **out) {
+  *out = NULL;
+  if (dims[0] * dims[1] * dims[2] != g_size)
+    return rc_error(RC_EINPUT, "process grid %d x %d x %d needs %d ranks, mpirun started %d",
+                    dims[0], dims[1], dims[2], dims[0] * dims[1] * dims[2], g_size);
+  rc_cart_t *c = calloc(1, sizeof *c);
+  if (!c) return rc_error(RC_ENOMEM, "out of memory");
+  for (int a = 0; a < 3; a++) {
+    c->dims[a] = dims[a];
+    c->periodic[a] = periodic[a];
+  }
+  int e = MPI_Cart_create(MPI_COMM_WORLD, 3, c->dims, c->periodic, 0, &c->comm);
+  if (e != MPI_SUCCESS) {
+    free(c);
+    return mpi_fail(e, "MPI_Cart_create");
+  }
+  MPI_Comm_set_errhandler(c->comm, MPI_ERRORS_RETURN);
+  *out = c;
+  return RC_OK;
+}
+
+void rc_cart_free(rc_cart_t *c) {
+  if (!c) return;
+  MPI_Comm_free(&c->comm);
+  free(c->req);
+  free(c);
+}
+
+void rc_cart_coords(const rc_cart_t *c, int rank, int coords[3]) {
+  MPI_Cart_coords(c->comm, rank, 3, coords);
+}
+
+int rc_cart_neighbour(const rc_cart_t *c, const int d[3]) {
+  int me[3], at[3];
+  MPI_Cart_coords(c->comm, g_rank, 3, me);
+  for (int a = 0; a < 3; a++) {
+    at[a] = me[a] + d[a];
+    if (at[a] < 0 || at[a] >= c->dims[a]) {
+      if (!c->periodic[a]) return -1;
+      at[a] = (at[a] + c->dims[a]) % c->dims[a];
+    }
+  }
+  int r = -1;
+  MPI_Cart_rank(c->comm, at, &r);
+  return r;
+}
+
+rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x) {
+  if (c->nreq < 2 * x->n) {
+    MPI_Request *r = realloc(c->req, sizeof(MPI_Request) * 2 * (size_t)x->n);
+    if (!r) return rc_error(RC_ENOMEM, "out of memory");
+    c->req = r;
+    c->nreq = 2 * x->n;
+  }
+  int k = 0, e = MPI_SUCCESS;
+  /* receives first, so no message waits in an unexpected queue */
+  for (int m = 0; m < x->n && e == MPI_SUCCESS; m++)
+    if (x->peer[m] >= 0)
+      e = MPI_Irecv(x->rbuf[m], (int)x->rcount[m], MPI_DOUBLE, x->peer[m], x->rtag[m], c->comm,
+                    &c->req[k++]);
+  for (int m = 0; m < x->n && e == MPI_SUCCESS; m++)
+    if (x->peer[m] >= 0)
+      e = MPI_Isend(x->sbuf[m], (int)x->scount[m], MPI_DOUBLE, x->peer[m], x->stag[m], c->comm,
+                    &c->req[k++]);
+  if (e != MPI_SUCCESS) return mpi_fail(e, "posting the halo exchange");
+  e = MPI_Waitall(k, c->req, MPI_STATUSES_IGNORE);
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Waitall of the halo exchange");
+}

@@ -1,0 +1,97 @@
+/* The lattice cut over MPI ranks (internal to lbm/).
+ *
+ * A rectilinear Cartesian grid of subdomains (lbm_mpi_decomp.c), each held
+ * with a ghost layer of width 1 on all six sides; the AA pattern keeps its
+ * in-place update: even steps touch only their own site, odd steps read
+ * from and write into the ghosts.  So after an even step the populations
+ * the neighbours' odd step will read are copied into their ghosts (forward
+ * exchange), and after an odd step what the odd step wrote into the ghosts
+ * goes back to the sites it belongs to (reverse exchange): 5 populations
+ * per face site, 1 per edge site, none at corners, 18 messages
+ * (lbm_mpi_halo.c).  Moving-wall bounce-back runs only on the ranks that
+ * hold the wall planes.
+ *
+ * Every site is updated by the same kernel arithmetic as in the serial
+ * lattice, and every reported sum is an exact fixed-point sum
+ * (lbm_mpi_reduce.c), so results are bitwise the same for any rank count
+ * and process grid. */
+#ifndef LBM_MPI_H
+#define LBM_MPI_H
+
+#include "lbm_impl.h"
+#include "rc_fixsum.h"
+#include "rc_par.h"
+
+/* Thinnest subdomain along a cut axis: the fluid alone needs 1 site, the
+ * immersed-boundary slice that follows needs the 2-point stencil's
+ * velocity halo (0, 1) to lie in one neighbour. */
+enum { LBM_MPI_MIN_EXTENT = 2 };
+
+enum { LBM_MPI_NDIR = 18 }; /* 6 faces + 12 edges */
+
+struct lbm_dist_s {
+  rc_cart_t *cart;
+  int nranks, rank;
+  int dims[3], coords[3];
+  int *cut[3];     /* dims[a] + 1 planes per axis, the same on every rank */
+  int lo[3], n[3]; /* this rank's interior [lo, lo + n) in global sites */
+  int a[3];        /* allocated extents n + 2 */
+  long nloc;       /* a[0] a[1] a[2] */
+  long stride;     /* doubles between two direction arrays */
+  double *mem;
+  double *f[Q];
+  int wall_lo, wall_hi; /* holds z = 0 / z = nz - 1 of a walled box */
+  rc_fixsum_t wall[2][3]; /* momentum to the bottom and top walls */
+  /* halo, one entry per direction that has a neighbour */
+  int nmsg;
+  int dir[LBM_MPI_NDIR], peer[LBM_MPI_NDIR], stag[LBM_MPI_NDIR], rtag[LBM_MPI_NDIR];
+  long count[LBM_MPI_NDIR];
+  long *inner[LBM_MPI_NDIR]; /* slots (q stride + site) of own sites toward d */
+  long *ghost[LBM_MPI_NDIR]; /* slots of ghost sites in region d */
+  double *sbuf[LBM_MPI_NDIR], *rbuf[LBM_MPI_NDIR];
+  long halo_doubles;         /* sent per exchange, all messages */
+};
+
+/* Local index of interior coordinates (x, y, z), -1 .. n allowed. */
+static inline long lbm_mpi_idx(const lbm_dist_t *d, int x, int y, int z) {
+  return (x + 1) + d->a[0] * ((long)(y + 1) + (long)d->a[1] * (z + 1));
+}
+
+/* lbm_mpi_decomp.c */
+/* The process grid for `nranks` over the box: `want` (all 0: the one with
+ * the least halo, z split first on ties) or checked as given.  RC_EINPUT,
+ * one line naming the smallest allowed subdomain, when a subdomain would be
+ * thinner than LBM_MPI_MIN_EXTENT. */
+rc_status lbm_mpi_choose_dims(const int box[3], int nranks, const int want[3], int dims[3]);
+/* cut[r] = floor(r n / d), r = 0 .. d. */
+void lbm_mpi_cuts(int n, int d, int *cut);
+
+/* lbm_mpi_halo.c */
+rc_status lbm_mpi_halo_create(lbm_t *lb);
+void lbm_mpi_halo_free(lbm_dist_t *d);
+/* after an even step: own sites -> neighbours' ghosts */
+rc_status lbm_mpi_halo_forward(lbm_t *lb);
+/* after an odd step: ghosts -> the neighbours' own sites */
+rc_status lbm_mpi_halo_reverse(lbm_t *lb);
+
+/* lbm_mpi_lattice.c */
+rc_status lbm_mpi_create(lbm_t *lb);
+void lbm_mpi_free(lbm_dist_t *d);
+rc_status lbm_mpi_init(lbm_t *lb, const double *rho, const double *u);
+rc_status lbm_mpi_step(lbm_t *lb, long n);
+int lbm_mpi_threads(const lbm_t *lb);
+/* populations of own site (x, y, z) (local coordinates) at the current time */
+void lbm_mpi_node_populations(const lbm_t *lb, int x, int y, int z, double f[Q]);
+rc_status lbm_mpi_state_get(const lbm_t *lb, double *buf);
+rc_status lbm_mpi_state_set(lbm_t *lb, const double *buf, long time);
+rc_status lbm_mpi_moments(const lbm_t *lb, double *rho, double *u);
+
+/* lbm_mpi_reduce.c: exact sums over all ranks (collective) */
+double lbm_mpi_mass(const lbm_t *lb);
+void lbm_mpi_momentum(const lbm_t *lb, double p[3]);
+void lbm_mpi_fluid_stress(const lbm_t *lb, double sigma[9]);
+rc_status lbm_mpi_profile_ux(const lbm_t *lb, double *prof);
+void lbm_mpi_wall_momentum(const lbm_t *lb, double top[3], double bottom[3]);
+void lbm_mpi_wall_reset(lbm_t *lb);
+
+#endif

@@ -1,0 +1,121 @@
+/* Sums over the decomposed lattice, exact and so independent of the rank
+ * count: every term is converted to fixed point where it is computed and
+ * the integers are added across ranks (rc_fixsum.h).  The terms are the
+ * serial lattice's; the serial lattice adds them in doubles, so the two
+ * builds agree to rounding, and all rank counts agree to the bit. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "lbm_mpi.h"
+
+double lbm_mpi_mass(const lbm_t *lb) {
+  const lbm_dist_t *d = lb->dist;
+  rc_fixsum_t m;
+  rc_fixsum_zero(&m);
+  for (int z = 0; z < d->n[2]; z++)
+    for (int y = 0; y < d->n[1]; y++)
+      for (int x = 0; x < d->n[0]; x++) {
+        double f[Q];
+        lbm_mpi_node_populations(lb, x, y, z, f);
+        for (int i = 0; i < Q; i++) rc_fixsum_add(&m, f[i]);
+      }
+  if (rc_par_sum_fix(&m, 1) != RC_OK) return NAN;
+  return rc_fixsum_value(&m);
+}
+
+void lbm_mpi_momentum(const lbm_t *lb, double p[3]) {
+  const lbm_dist_t *d = lb->dist;
+  rc_fixsum_t s[3];
+  for (int a = 0; a < 3; a++) rc_fixsum_zero(&s[a]);
+  for (int z = 0; z < d->n[2]; z++)
+    for (int y = 0; y < d->n[1]; y++)
+      for (int x = 0; x < d->n[0]; x++) {
+        double f[Q];
+        lbm_mpi_node_populations(lb, x, y, z, f);
+        for (int i = 0; i < Q; i++) {
+          if (CX[i]) rc_fixsum_add(&s[0], CX[i] * f[i]);
+          if (CY[i]) rc_fixsum_add(&s[1], CY[i] * f[i]);
+          if (CZ[i]) rc_fixsum_add(&s[2], CZ[i] * f[i]);
+        }
+      }
+  const int ok = rc_par_sum_fix(s, 3) == RC_OK;
+  for (int a = 0; a < 3; a++) p[a] = ok ? rc_fixsum_value(&s[a]) : NAN;
+}
+
+/* lbm_stress.c's per-node terms, each node's nine sums added exactly. */
+void lbm_mpi_fluid_stress(const lbm_t *lb, double sigma[9]) {
+  const lbm_dist_t *d = lb->dist;
+  const double pref = 1.0 - 0.5 * lb->omega_p;
+  const double *F = lb->p.force;
+  rc_fixsum_t acc[9];
+  for (int a = 0; a < 9; a++) rc_fixsum_zero(&acc[a]);
+  for (int z = 0; z < d->n[2]; z++)
+    for (int y = 0; y < d->n[1]; y++)
+      for (int x = 0; x < d->n[0]; x++) {
+        double f[Q], rho = 0, j[3] = {0, 0, 0}, s[9] = {0};
+        lbm_mpi_node_populations(lb, x, y, z, f);
+        for (int i = 0; i < Q; i++) {
+          rho += f[i];
+          j[0] += f[i] * CX[i];
+          j[1] += f[i] * CY[i];
+          j[2] += f[i] * CZ[i];
+        }
+        double u[3];
+        for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / rho;
+        const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+        for (int i = 0; i < Q; i++) {
+          const int c[3] = {CX[i], CY[i], CZ[i]};
+          const double cu = c[0] * u[0] + c[1] * u[1] + c[2] * u[2];
+          const double fneq = f[i] - W[i] * rho * (1 + 3 * cu + 4.5 * cu * cu - 1.5 * usq);
+          for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) s[3 * a + b] -= pref * fneq * c[a] * c[b];
+        }
+        for (int a = 0; a < 3; a++)
+          for (int b = 0; b < 3; b++) s[3 * a + b] -= 0.5 * pref * (F[a] * u[b] + u[a] * F[b]);
+        for (int a = 0; a < 9; a++) rc_fixsum_add(&acc[a], s[a]);
+      }
+  const int ok = rc_par_sum_fix(acc, 9) == RC_OK;
+  for (int a = 0; a < 9; a++) sigma[a] = ok ? rc_fixsum_value(&acc[a]) / (double)lb->n : NAN;
+  const double tr = (sigma[0] + sigma[4] + sigma[8]) / 3.0;
+  sigma[0] -= tr;
+  sigma[4] -= tr;
+  sigma[8] -= tr;
+}
+
+rc_status lbm_mpi_profile_ux(const lbm_t *lb, double *prof) {
+  const lbm_dist_t *d = lb->dist;
+  const int nz = lb->p.nz;
+  rc_fixsum_t *s = calloc((size_t)nz, sizeof *s);
+  if (!s) return rc_par_agree(rc_error(RC_ENOMEM, "profile: out of memory"));
+  RC_TRY(rc_par_agree(RC_OK));
+  for (int z = 0; z < d->n[2]; z++)
+    for (int y = 0; y < d->n[1]; y++)
+      for (int x = 0; x < d->n[0]; x++) {
+        double f[Q], rho, u[3];
+        lbm_mpi_node_populations(lb, x, y, z, f);
+        lbm_moments_of(f, lb->p.force, &rho, u);
+        rc_fixsum_add(&s[d->lo[2] + z], u[0]);
+      }
+  rc_status st = rc_par_sum_fix(s, nz);
+  for (int z = 0; z < nz; z++) prof[z] = rc_fixsum_value(&s[z]) / ((double)lb->p.nx * lb->p.ny);
+  free(s);
+  return st;
+}
+
+void lbm_mpi_wall_momentum(const lbm_t *lb, double top[3], double bottom[3]) {
+  rc_fixsum_t w[6];
+  for (int a = 0; a < 3; a++) {
+    w[a] = lb->dist->wall[0][a];
+    w[3 + a] = lb->dist->wall[1][a];
+  }
+  const int ok = rc_par_sum_fix(w, 6) == RC_OK;
+  for (int a = 0; a < 3; a++) {
+    bottom[a] = ok ? rc_fixsum_value(&w[a]) : NAN;
+    top[a] = ok ? rc_fixsum_value(&w[3 + a]) : NAN;
+  }
+}
+
+void lbm_mpi_wall_reset(lbm_t *lb) {
+  for (int s = 0; s < 2; s++)
+    for (int a = 0; a < 3; a++) rc_fixsum_zero(&lb->dist->wall[s][a]);
+}

@@ -1,0 +1,31 @@
+# The `mpi` label: only with the MPI build (RHEOCAP_MPI).  Every test runs
+# under mpirun on 1-4 ranks, oversubscribed (a 2-core machine runs 4) and
+# allowed as root (CI); -q keeps OpenMPI's banner out of the one-line
+# errors the tests read.
+if(NOT RHEOCAP_MPI)
+  return()
+endif()
+
+set(RC_MPIRUN ${MPIEXEC_EXECUTABLE} -q --oversubscribe --allow-run-as-root)
+
+add_executable(rc_mpi_same rc_mpi_same.c)
+target_include_directories(rc_mpi_same PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(rc_mpi_same PRIVATE rc_common)
+
+add_executable(mpi_lattice_check mpi_lattice_check.c)
+target_link_libraries(mpi_lattice_check PRIVATE ${RC_TEST_LIBS} m)
+
+foreach(np 1 2 3 4)
+  add_test(NAME mpi_lattice_np${np}
+           COMMAND ${RC_MPIRUN} ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:mpi_lattice_check>)
+  set_tests_properties(mpi_lattice_np${np} PROPERTIES LABELS mpi TIMEOUT 300)
+endforeach()
+
+foreach(mode shear periodic poiseuille restart refuse)
+  add_test(NAME mpi_scene_${mode}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_scenes.sh ${mode}
+                   ${CMAKE_BINARY_DIR}/rheocap $<TARGET_FILE:rc_mpi_same>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scenes ${CMAKE_CURRENT_BINARY_DIR}/out_${mode}
+                   ${RC_MPIRUN})
+  set_tests_properties(mpi_scene_${mode} PROPERTIES LABELS mpi TIMEOUT 600)
+endforeach()

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# mpi_scenes.sh MODE RHEOCAP SAME SCENES OUT MPIRUN...   (ctest label mpi)
+#   shear|periodic|poiseuille: the scene on 1-4 ranks and several process
+#     grids; summary.json, run.h5 and checkpoint.h5 must be bitwise those
+#     of one rank (rc_mpi_same)
+#   restart: 2 ranks stop at step 175 (odd), 3 and 1 ranks continue to
+#     300; both must be bitwise the uninterrupted run on 1 rank
+#   refuse: bad rank counts and grids, and cells on 2 ranks: exit 2 with
+#     one line; cells on 1 rank run
+set -uo pipefail
+mode=$1 rheocap=$2 same=$3 scenes=$4 out=$5
+shift 5
+mpirun=("$@")
+rm -rf "$out"
+mkdir -p "$out"
+fail=0
+run() { # NP DIR [args...]
+  local np=$1 dir=$2
+  shift 2
+  nice -n 10 "${mpirun[@]}" -np "$np" "$rheocap" run "$@" -o "$out/$dir" -q >"$out/$dir.log" 2>&1
+  local rc=$?
+  if ((rc != 0)); then
+    echo "FAIL: np=$np $* exited $rc:"; cat "$out/$dir.log"; fail=1
+  fi
+}
+compare() {
+  if ! "$same" "$out/$1" "$out/$2"; then fail=1; fi
+}
+identity() { # SCENE GRID...   (GRID = np:dims)
+  local scene=$scenes/$1.ini
+  shift
+  run 1 ref "$scene"
+  for g in "$@"; do
+    local np=${g%%:*} dims=${g#*:}
+    run "$np" "np${np}_${dims//,/}" "$scene" --set "parallel.dims=$dims"
+    compare ref "np${np}_${dims//,/}"
+  done
+}
+case "$mode" in
+  shear)
+    identity shear 1:1,1,1 2:2,1,1 2:1,1,2 3:3,1,1 3:1,1,3 4:2,2,1 4:1,2,2 4:4,1,1 2:auto 4:auto ;;
+  periodic)
+    identity periodic 2:1,2,1 3:1,1,3 4:2,1,2 4:1,4,1 ;;
+  poiseuille)
+    identity poiseuille 2:1,1,2 3:3,1,1 4:1,2,2 ;;
+  restart)
+    s=$scenes/shear.ini
+    run 1 whole "$s"
+    run 2 first "$s" --set run.steps=175 --set parallel.dims=1,1,2
+    run 3 cont3 "$s" --set parallel.dims=3,1,1 --restart "$out/first/checkpoint.h5"
+    run 1 cont1 "$s" --restart "$out/first/checkpoint.h5"
+    compare whole cont3
+    compare whole cont1 ;;
+  refuse)
+    s=$scenes/shear.ini
+    expect2() { # NAME NP WANT-IN-LINE ARGS...
+      local name=$1 np=$2 want=$3
+      shift 3
+      nice -n 10 "${mpirun[@]}" -np "$np" "$rheocap" run "$@" -o "$out/$name" -q >"$out/$name.log" 2>&1
+      local rc=$? lines
+      lines=$(wc -l <"$out/$name.log")
+      if ((rc != 2)) || ((lines != 1)) || ! grep -q -- "$want" "$out/$name.log"; then
+        echo "FAIL: $name: exit $rc (want 2), $lines lines (want 1), '$want' in:"
+        cat "$out/$name.log"; fail=1
+      else
+        echo "ok: $name: $(cat "$out/$name.log")"
+      fi
+    }
+    expect2 thin_auto 3 "smallest allowed" "$s" --set box.nx=4 --set box.ny=4 --set box.nz=4
+    expect2 thin_dims 2 "smallest allowed subdomain is 2" "$s" --set parallel.dims=1,1,2 --set box.nz=3
+    expect2 grid_product 2 "makes 3 subdomains" "$s" --set parallel.dims=3,1,1
+    expect2 bad_dims 1 "three positive integers" "$s" --set parallel.dims=2,0
+    expect2 cells_np2 2 "do not run on more than one MPI rank" "$scenes/cells.ini"
+    # on one rank the MPI build runs it as the serial build does
+    run 1 cells_np1 "$scenes/cells.ini"
+    ;;
+  *) echo "unknown mode $mode"; exit 2 ;;
+esac
+if ((fail)); then echo "mpi_scenes $mode: FAILED"; exit 1; fi
+echo "mpi_scenes $mode: passed"

@@ -1,0 +1,159 @@
+/* rc_mpi_same DIR_A DIR_B: exit 0 if two runs hold the same results to
+ * the bit: summary.json (every value but the timing, the command, the
+ * thread count and the process grid), and every dataset and attribute of
+ * run.h5 and checkpoint.h5 (but the command line).  Prints the first
+ * difference.  For the `mpi` tests: runs on any rank count must agree. */
+#include <hdf5.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rc_output.h"
+#include "rc_summary_cmp.h"
+
+static int differ = 0;
+static char what[1024];
+
+typedef struct {
+  hid_t other;
+  const char *file;
+} ctx_t;
+
+static int same_bytes(const void *a, const void *b, size_t n) { return !memcmp(a, b, n); }
+
+/* Attributes of object `name` in a against b's; "command" is skipped. */
+static herr_t attr_cb(hid_t loc, const char *name, const H5A_info_t *info, void *ud) {
+  (void)info;
+  const ctx_t *c = ud;
+  if (!strcmp(name, "command") || differ) return 0;
+  hid_t aa = H5Aopen(loc, name, H5P_DEFAULT);
+  char objname[512];
+  H5Iget_name(loc, objname, sizeof objname);
+  hid_t ob = H5Oopen(c->other, objname, H5P_DEFAULT);
+  hid_t ab = ob >= 0 && H5Aexists(ob, name) > 0 ? H5Aopen(ob, name, H5P_DEFAULT) : -1;
+  if (ab < 0) {
+    snprintf(what, sizeof what, "%s: attribute %s:%s only in the first", c->file, objname, name);
+    differ = 1;
+  } else {
+    hid_t ta = H5Aget_type(aa), tb = H5Aget_type(ab);
+    hid_t sa = H5Aget_space(aa), sb = H5Aget_space(ab);
+    size_t na = H5Tget_size(ta) * (size_t)H5Sget_simple_extent_npoints(sa);
+    size_t nb = H5Tget_size(tb) * (size_t)H5Sget_simple_extent_npoints(sb);
+    char *ba = malloc(na + 1), *bb = malloc(nb + 1);
+    if (na != nb || !ba || !bb || H5Aread(aa, ta, ba) < 0 || H5Aread(ab, tb, bb) < 0 ||
+        !same_bytes(ba, bb, na)) {
+      snprintf(what, sizeof what, "%s: attribute %s:%s differs", c->file, objname, name);
+      differ = 1;
+    }
+    free(ba);
+    free(bb);
+    H5Tclose(ta);
+    H5Tclose(tb);
+    H5Sclose(sa);
+    H5Sclose(sb);
+    H5Aclose(ab);
+  }
+  if (ob >= 0) H5Oclose(ob);
+  H5Aclose(aa);
+  return differ;
+}
+
+static herr_t obj_cb(hid_t root, const char *name, const H5O_info_t *info, void *ud) {
+  const ctx_t *c = ud;
+  if (differ) return 1;
+  hid_t oa = H5Oopen(root, name, H5P_DEFAULT);
+  H5Aiterate2(oa, H5_INDEX_NAME, H5_ITER_INC, NULL, attr_cb, ud);
+  H5Oclose(oa);
+  if (differ || info->type != H5O_TYPE_DATASET) return differ;
+  hid_t da = H5Dopen2(root, name, H5P_DEFAULT);
+  hid_t db = H5Lexists(c->other, name, H5P_DEFAULT) > 0 ? H5Dopen2(c->other, name, H5P_DEFAULT) : -1;
+  if (db < 0) {
+    snprintf(what, sizeof what, "%s: dataset %s only in the first", c->file, name);
+    differ = 1;
+  } else {
+    hid_t ta = H5Dget_type(da), tb = H5Dget_type(db);
+    hid_t sa = H5Dget_space(da), sb = H5Dget_space(db);
+    size_t na = H5Tget_size(ta) * (size_t)H5Sget_simple_extent_npoints(sa);
+    size_t nb = H5Tget_size(tb) * (size_t)H5Sget_simple_extent_npoints(sb);
+    char *ba = malloc(na + 1), *bb = malloc(nb + 1);
+    if (na != nb || !ba || !bb || H5Dread(da, ta, H5S_ALL, H5S_ALL, H5P_DEFAULT, ba) < 0 ||
+        H5Dread(db, tb, H5S_ALL, H5S_ALL, H5P_DEFAULT, bb) < 0 || !same_bytes(ba, bb, na)) {
+      snprintf(what, sizeof what, "%s: dataset %s differs (%zu vs %zu bytes)", c->file, name, na,
+               nb);
+      differ = 1;
+    }
+    free(ba);
+    free(bb);
+    H5Tclose(ta);
+    H5Tclose(tb);
+    H5Sclose(sa);
+    H5Sclose(sb);
+    H5Dclose(db);
+  }
+  H5Dclose(da);
+  return differ;
+}
+
+/* Both directions, so an object only in the second shows too. */
+static void compare_h5(const char *a, const char *b, const char *label) {
+  for (int dir = 0; dir < 2 && !differ; dir++) {
+    hid_t fa = H5Fopen(dir ? b : a, H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t fb = H5Fopen(dir ? a : b, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (fa < 0 || fb < 0) {
+      snprintf(what, sizeof what, "%s: cannot open %.400s or %.400s", label, a, b);
+      differ = 1;
+    } else {
+      ctx_t c = {fb, label};
+      H5Ovisit2(fa, H5_INDEX_NAME, H5_ITER_INC, obj_cb, &c, H5O_INFO_BASIC);
+    }
+    if (fa >= 0) H5Fclose(fa);
+    if (fb >= 0) H5Fclose(fb);
+  }
+}
+
+static void drop(cJSON *o) {
+  static const char *const extra[] = {"threads", "parallel", NULL};
+  for (int i = 0; extra[i]; i++) cJSON_DeleteItemFromObjectCaseSensitive(o, extra[i]);
+}
+
+int main(int argc, char **argv) {
+  if (argc != 3) {
+    fprintf(stderr, "usage: rc_mpi_same DIR_A DIR_B\n");
+    return 2;
+  }
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+  char pa[4200], pb[4200];
+  snprintf(pa, sizeof pa, "%s/summary.json", argv[1]);
+  snprintf(pb, sizeof pb, "%s/summary.json", argv[2]);
+  cJSON *ja = NULL, *jb = NULL;
+  if (rc_json_read_file(pa, &ja) != RC_OK || rc_json_read_file(pb, &jb) != RC_OK) {
+    fprintf(stderr, "rc_mpi_same: %s\n", rc_last_error());
+    return 1;
+  }
+  drop(ja);
+  drop(jb);
+  if (rc_summary_differ_json(ja, jb, "summary", what, sizeof what)) differ = 1;
+  cJSON_Delete(ja);
+  cJSON_Delete(jb);
+  static const char *const files[] = {"run.h5", "checkpoint.h5", NULL};
+  for (int i = 0; files[i] && !differ; i++) {
+    snprintf(pa, sizeof pa, "%s/%s", argv[1], files[i]);
+    snprintf(pb, sizeof pb, "%s/%s", argv[2], files[i]);
+    FILE *fa = fopen(pa, "rb"), *fb = fopen(pb, "rb");
+    if (fa) fclose(fa);
+    if (fb) fclose(fb);
+    if (!fa && !fb) continue;
+    if (!fa || !fb) {
+      snprintf(what, sizeof what, "%s: in one run only", files[i]);
+      differ = 1;
+      break;
+    }
+    compare_h5(pa, pb, files[i]);
+  }
+  if (differ) {
+    printf("DIFFER %s vs %s: %s\n", argv[1], argv[2], what);
+    return 1;
+  }
+  printf("same: %s and %s\n", argv[1], argv[2]);
+  return 0;
+}
