@@ -20,19 +20,24 @@
 #include "rc_clock.h"
 #include "rc_par.h"
 
-static int worker(int n, long steps) {
+/* Under mpirun: MLUPS of the walled box (the slowest rank's time), its
+ * grid and the largest halo of a rank; with halo_only no step is taken
+ * (the halo of the paper's box on many ranks, e.g. 64). */
+static int worker(const int box[3], long steps, int halo_only) {
   lbm_params_t p;
   lbm_params_default(&p);
-  p.nx = p.ny = p.nz = n;
+  p.nx = box[0];
+  p.ny = box[1];
+  p.nz = box[2];
   p.walls = 1;
   p.wall_velocity = 0.01;
   p.nthreads = 1;
   p.distributed = 1;
   lbm_t *lb = NULL;
   rc_status st = lbm_create(&p, &lb);
-  if (st == RC_OK) st = lbm_step(lb, 2); /* first touch */
+  if (st == RC_OK && !halo_only) st = lbm_step(lb, 2); /* first touch */
   double best = 1e300;
-  for (int r = 0; r < 3 && st == RC_OK; r++) {
+  for (int r = 0; r < 3 && st == RC_OK && !halo_only; r++) {
     int sync = 0;
     rc_par_max_int(&sync, 1);
     const double t0 = rc_wtime();
@@ -56,9 +61,17 @@ static int worker(int n, long steps) {
   long neg = -hmax;
   rc_par_min_long(&neg, 1);
   hmax = -neg;
+  long hmin = halo;
+  rc_par_min_long(&hmin, 1);
   int mmax = msgs;
   rc_par_max_int(&mmax, 1);
-  if (rc_par_is_root())
+  if (rc_par_is_root() && halo_only)
+    printf("worker_box %d %d %d on %d ranks\nworker_dims %d %d %d\n"
+           "worker_halo_doubles_min %ld\nworker_halo_doubles_max %ld\n"
+           "worker_halo_MB_max %.3f\nworker_messages_max %d\n",
+           box[0], box[1], box[2], rc_par_size(), dims[0], dims[1], dims[2], hmin, hmax,
+           8e-6 * hmax, mmax);
+  else if (rc_par_is_root())
     printf("worker_mlups %.3f\nworker_dims %d %d %d\nworker_halo_doubles_max %ld\n"
            "worker_messages_max %d\n",
            (double)steps * lbm_nodes(lb) / best / 1e6, dims[0], dims[1], dims[2], hmax, mmax);
@@ -103,7 +116,7 @@ static int launch(const char *mpiexec, int np, int n, long steps, result_t *r) {
 #endif
 
 int bench_mpi(int argc, char **argv) {
-  int n = 64, is_worker = 0;
+  int n = 64, is_worker = 0, halo_only = 0, box[3] = {0, 0, 0};
   long steps = 20;
   for (int i = 1; i < argc; i++) {
     if (!strcmp(argv[i], "--size") && i + 1 < argc) {
@@ -112,12 +125,18 @@ int bench_mpi(int argc, char **argv) {
       steps = atol(argv[++i]);
     } else if (!strcmp(argv[i], "--worker")) {
       is_worker = 1;
+    } else if (!strcmp(argv[i], "--halo-only")) {
+      halo_only = 1;
+    } else if (!strcmp(argv[i], "--box") && i + 3 < argc) {
+      for (int a = 0; a < 3; a++) box[a] = atoi(argv[++i]);
     } else {
       printf("usage: rheocap bench mpi [--size N (64)] [--steps S (20, even)]\n"
              "MLUPS of an N^3 box with moving walls: the OpenMP lattice on 1 and all\n"
              "threads, then the decomposed lattice under mpirun on 1 and 2 ranks (one\n"
              "thread each), halo doubles and messages per rank.  Needs the MPI build.\n"
-             "Last line: mpi_ratio <2 ranks / OpenMP on 2 threads>.\n");
+             "Last line: mpi_ratio <2 ranks / OpenMP on 2 threads>.\n"
+             "mpirun -np P rheocap bench mpi --worker --box NX NY NZ --halo-only: the\n"
+             "process grid and the largest halo per rank of that box, no steps.\n");
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -126,7 +145,8 @@ int bench_mpi(int argc, char **argv) {
     return 2;
   }
   steps += steps & 1;
-  if (is_worker) return worker(n, steps);
+  if (box[0] <= 0) box[0] = box[1] = box[2] = n;
+  if (is_worker) return worker(box, steps, halo_only);
 #ifndef RHEOCAP_MPIEXEC
   fprintf(stderr, "rheocap bench mpi: this build has no MPI (build it with scripts/build.sh "
           "--mpi and run build-mpi/rheocap bench mpi)\n");

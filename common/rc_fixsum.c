@@ -14,9 +14,14 @@ void rc_fixsum_add(rc_fixsum_t *a, double d) {
     a->bad = 1;
     return;
   }
-  /* nearbyint of a double below 2^125 is an integer the conversion keeps
-   * exactly; the rounding depends on d alone */
-  const rc_i128 t = (rc_i128)nearbyint(s);
+  /* nearbyint of a double below 2^125 is an integer, kept exactly as two
+   * int64 halves (h 2^62 + l, both exact in double) rather than through
+   * libgcc's slow double-to-__int128 conversion; the rounding depends on
+   * d alone */
+  const double q = nearbyint(s);
+  const double h = trunc(q * 0x1p-62);
+  const double l = q - h * 0x1p62;
+  const rc_i128 t = (rc_i128)(long long)h * ((rc_i128)1 << 62) + (long long)l;
   rc_i128 r;
   if (__builtin_add_overflow(a->v, t, &r)) {
     a->bad = 1;

@@ -29,13 +29,18 @@ enum { LBM_MPI_MIN_EXTENT = 2 };
 
 enum { LBM_MPI_NDIR = 18 }; /* 6 faces + 12 edges */
 
+/* x = 0 sits at this offset of a row and rows are whole cache lines, so
+ * the kernel's vector loads along x are aligned as in the serial lattice
+ * (x = -1 is the ghost just before it). */
+enum { LBM_MPI_X0 = 8 };
+
 struct lbm_dist_s {
   rc_cart_t *cart;
   int nranks, rank;
   int dims[3], coords[3];
   int *cut[3];     /* dims[a] + 1 planes per axis, the same on every rank */
   int lo[3], n[3]; /* this rank's interior [lo, lo + n) in global sites */
-  int a[3];        /* allocated extents n + 2 */
+  int a[3];        /* allocated extents: n + 2 in y and z, a padded row in x */
   long nloc;       /* a[0] a[1] a[2] */
   long stride;     /* doubles between two direction arrays */
   double *mem;
@@ -54,7 +59,7 @@ struct lbm_dist_s {
 
 /* Local index of interior coordinates (x, y, z), -1 .. n allowed. */
 static inline long lbm_mpi_idx(const lbm_dist_t *d, int x, int y, int z) {
-  return (x + 1) + d->a[0] * ((long)(y + 1) + (long)d->a[1] * (z + 1));
+  return (x + LBM_MPI_X0) + d->a[0] * ((long)(y + 1) + (long)d->a[1] * (z + 1));
 }
 
 /* lbm_mpi_decomp.c */

@@ -27,6 +27,7 @@ rc_status lbm_mpi_create(lbm_t *lb) {
     d->n[a] = d->cut[a][d->coords[a] + 1] - d->lo[a];
     d->a[a] = d->n[a] + 2;
   }
+  d->a[0] = (LBM_MPI_X0 + d->n[0] + 1 + 7) / 8 * 8;
   d->nloc = (long)d->a[0] * d->a[1] * d->a[2];
   /* the serial lattice's padding against cache-set aliasing */
   d->stride = ((d->nloc + 7) / 8) * 8 + 8 * 3;
@@ -236,7 +237,6 @@ static rc_status guard_trip(const lbm_t *lb) {
 }
 
 rc_status lbm_mpi_step(lbm_t *lb, long n) {
-  lbm_dist_t *d = lb->dist;
   const double u2 = lb->p.max_velocity * lb->p.max_velocity;
   for (long s = 0; s < n; s++) {
     const int odd = (int)(lb->t & 1);
@@ -247,18 +247,18 @@ rc_status lbm_mpi_step(lbm_t *lb, long n) {
     /* an even step leaves what the neighbours' odd step reads in our own
      * sites; an odd step leaves theirs in our ghosts */
     rc_status st = odd ? lbm_mpi_halo_reverse(lb) : lbm_mpi_halo_forward(lb);
-    st = rc_par_agree(st);
-    if (st != RC_OK) return st;
     lb->wall_steps++;
     lb->t++;
     lb->last = r;
     lb->vel_time = -1;
-    /* the stop is decided for all ranks at the same step */
+    /* one reduction a step decides for all ranks at the same step: a
+     * failed exchange (bit 1) or a tripped guard (bit 0) anywhere */
     int bad = !(isfinite(r.mass) && r.umax2 <= u2 && r.drhomax <= lb->p.max_density_dev);
+    bad |= (st != RC_OK) << 1;
     RC_TRY(rc_par_max_int(&bad, 1));
+    if (bad & 2) return rc_par_agree(st); /* the failed rank's line, on every rank */
     if (bad) return guard_trip(lb);
   }
-  (void)d;
   return RC_OK;
 }
 
