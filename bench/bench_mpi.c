@@ -171,7 +171,7 @@ int bench_mpi(int argc, char **argv) {
   printf("mpi_halo_doubles_per_rank_step_2ranks %ld\n", r2.halo);
   printf("mpi_halo_bytes_per_rank_step_2ranks %ld\n", 8 * r2.halo);
   printf("mpi_messages_per_rank_step_2ranks %d\n", r2.msgs);
-  printf("mpi_messages_per_rank_step_1rank %d (to itself)\n", r1.msgs);
+  printf("mpi_messages_per_rank_step_1rank_self %d\n", r1.msgs); /* periodic x, y: to itself */
   printf("mpi_1rank_vs_openmp_1t %.3f\n", r1.mlups / omp1);
   printf("mpi_strong_efficiency_2ranks %.3f\n", r2.mlups / (2 * r1.mlups));
   printf("mpi_ratio %.3f\n", r2.mlups / ompa);

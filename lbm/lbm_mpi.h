@@ -55,6 +55,14 @@ struct lbm_dist_s {
   long *ghost[LBM_MPI_NDIR]; /* slots of ghost sites in region d */
   double *sbuf[LBM_MPI_NDIR], *rbuf[LBM_MPI_NDIR];
   long halo_doubles;         /* sent per exchange, all messages */
+  /* a message to this rank itself (periodic axis of one rank) is a copy
+   * from the message whose send tag is its receive tag; the others go
+   * through MPI, compacted here */
+  int self_from[LBM_MPI_NDIR];
+  int nmpi, mpi_of[LBM_MPI_NDIR];
+  int mpeer[LBM_MPI_NDIR], mstag[LBM_MPI_NDIR], mrtag[LBM_MPI_NDIR];
+  long mcount[LBM_MPI_NDIR];
+  double *msbuf[LBM_MPI_NDIR], *mrbuf[LBM_MPI_NDIR];
 };
 
 /* Local index of interior coordinates (x, y, z), -1 .. n allowed. */

@@ -92,6 +92,26 @@ rc_status lbm_mpi_halo_create(lbm_t *lb) {
                       "of ghost links", d[0], d[1], d[2], c);
     dd->halo_doubles += c;
   }
+  dd->nmpi = 0;
+  for (int m = 0; m < dd->nmsg; m++) {
+    dd->self_from[m] = -1;
+    if (dd->peer[m] == dd->rank) {
+      for (int s = 0; s < dd->nmsg; s++)
+        if (dd->peer[s] == dd->rank && dd->stag[s] == dd->rtag[m]) dd->self_from[m] = s;
+      if (dd->self_from[m] < 0 || dd->count[dd->self_from[m]] != dd->count[m])
+        return rc_error(RC_EINTERNAL, "halo: message to itself with tag %d has no match",
+                        dd->rtag[m]);
+      continue;
+    }
+    const int k = dd->nmpi++;
+    dd->mpi_of[k] = m;
+    dd->mpeer[k] = dd->peer[m];
+    dd->mstag[k] = dd->stag[m];
+    dd->mrtag[k] = dd->rtag[m];
+    dd->mcount[k] = dd->count[m];
+    dd->msbuf[k] = dd->sbuf[m];
+    dd->mrbuf[k] = dd->rbuf[m];
+  }
   return RC_OK;
 }
 
@@ -105,18 +125,28 @@ void lbm_mpi_halo_free(lbm_dist_t *dd) {
   dd->nmsg = 0;
 }
 
-/* Packs `from` slots, exchanges, unpacks into `to` slots. */
+/* Packs `from` slots, exchanges, unpacks into `to` slots; messages to
+ * this rank itself are copied slot to slot (own sites and ghosts are
+ * disjoint, so the order of the copies does not matter). */
 static rc_status exchange(lbm_dist_t *dd, long *const *from, long *const *to) {
   double *const m0 = dd->mem;
-  for (int m = 0; m < dd->nmsg; m++) {
+  for (int k = 0; k < dd->nmpi; k++) {
+    const int m = dd->mpi_of[k];
     const long *s = from[m];
     double *b = dd->sbuf[m];
     for (long j = 0; j < dd->count[m]; j++) b[j] = m0[s[j]];
   }
-  const rc_exchange_t x = {dd->nmsg, dd->peer, dd->stag, dd->rtag,
-                           dd->sbuf, dd->rbuf, dd->count, dd->count};
-  RC_TRY(rc_cart_exchange(dd->cart, &x));
+  const rc_exchange_t x = {dd->nmpi, dd->mpeer, dd->mstag, dd->mrtag,
+                           dd->msbuf, dd->mrbuf, dd->mcount, dd->mcount};
+  rc_status st = dd->nmpi > 0 ? rc_cart_exchange(dd->cart, &x) : RC_OK;
   for (int m = 0; m < dd->nmsg; m++) {
+    if (dd->self_from[m] < 0) continue;
+    const long *t = to[m], *s = from[dd->self_from[m]];
+    for (long j = 0; j < dd->count[m]; j++) m0[t[j]] = m0[s[j]];
+  }
+  if (st != RC_OK) return st;
+  for (int k = 0; k < dd->nmpi; k++) {
+    const int m = dd->mpi_of[k];
     const long *t = to[m];
     const double *b = dd->rbuf[m];
     for (long j = 0; j < dd->count[m]; j++) m0[t[j]] = b[j];

@@ -153,17 +153,25 @@ static void wall_pass(lbm_t *lb, int add, int count) {
     for (int i = 1; i < Q; i++) {
       if (CZ[i] != cz) continue;
       const double dl = delta[i];
+      /* one exact sum per direction, then +-1 times it per component: the
+       * same integers as converting c_a t term by term (rounding is
+       * symmetric), at one conversion per link */
+      rc_fixsum_t sum;
+      rc_fixsum_zero(&sum);
       for (int y = 0; y < d->n[1]; y++) {
         double *slot = d->f[lbm_opp(i)] + lbm_mpi_idx(d, 0, y, z);
         for (int x = 0; x < d->n[0]; x++) {
-          if (count) {
-            const double t = 2.0 * slot[x] + dl;
-            if (CX[i]) rc_fixsum_add(&d->wall[side][0], CX[i] * t);
-            if (CY[i]) rc_fixsum_add(&d->wall[side][1], CY[i] * t);
-            rc_fixsum_add(&d->wall[side][2], CZ[i] * t);
-          }
+          if (count) rc_fixsum_add(&sum, 2.0 * slot[x] + dl);
           if (add) slot[x] += dl;
         }
+      }
+      if (!count) continue;
+      const int c[3] = {CX[i], CY[i], CZ[i]};
+      for (int a = 0; a < 3; a++) {
+        if (!c[a]) continue;
+        rc_fixsum_t v = sum;
+        if (c[a] < 0) v.v = -v.v;
+        rc_fixsum_merge(&d->wall[side][a], &v);
       }
     }
   }

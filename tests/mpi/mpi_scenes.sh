@@ -3,6 +3,7 @@
 #   shear|periodic|poiseuille: the scene on 1-4 ranks and several process
 #     grids; summary.json, run.h5 and checkpoint.h5 must be bitwise those
 #     of one rank (rc_mpi_same)
+#   hybrid: 2 ranks x 2 OpenMP threads against 1 rank x 1 thread
 #   restart: 2 ranks stop at step 175 (odd), 3 and 1 ranks continue to
 #     300; both must be bitwise the uninterrupted run on 1 rank
 #   refuse: bad rank counts and grids, and cells on 2 ranks: exit 2 with
@@ -43,6 +44,15 @@ case "$mode" in
     identity periodic 2:1,2,1 3:1,1,3 4:2,1,2 4:1,4,1 ;;
   poiseuille)
     identity poiseuille 2:1,1,2 3:3,1,1 4:1,2,2 ;;
+  hybrid)
+    # threads inside ranks: 32^3 gives each of 2 ranks 16 384 sites, where
+    # the lattice starts threading (2 per rank here)
+    s=$scenes/shear.ini
+    big=(--set box.nx=32 --set box.ny=32 --set box.nz=32 --set run.steps=200)
+    OMP_NUM_THREADS=1 run 1 t1 "$s" "${big[@]}"
+    OMP_NUM_THREADS=2 run 2 t2x2 "$s" "${big[@]}" --set parallel.dims=1,2,1
+    grep -q '"threads":.*2' "$out/t2x2/summary.json" || { echo "FAIL: t2x2 ran without threads"; fail=1; }
+    compare t1 t2x2 ;;
   restart)
     s=$scenes/shear.ini
     run 1 whole "$s"
