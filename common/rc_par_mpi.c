@@ -22,7 +22,17 @@ static rc_status mpi_fail(int err, const char *what) {
   return rc_error(RC_EINTERNAL, "MPI: %s failed: %.*s", what, len, text);
 }
 
+/* Started by mpirun (OpenMPI, or another launcher's PMI)?  Without one the
+ * process stays a plain process: no singleton MPI_Init, whose PMIx
+ * server and orted would change signal delivery and need /tmp space
+ * (a run under a file-size limit could not even start), and every
+ * function below acts as for one rank. */
+static int launched(void) {
+  return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMIX_RANK") || getenv("PMI_RANK");
+}
+
 rc_status rc_par_init(int *argc, char ***argv) {
+  if (!launched()) return RC_OK;
   int provided = 0;
   if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS)
     return rc_error(RC_EINTERNAL, "MPI_Init_thread failed");
@@ -54,6 +64,7 @@ int rc_par_size(void) { return g_size; }
 enum { MSG = 1024 };
 
 rc_status rc_par_bcast_status(rc_status st, int root) {
+  if (!g_init) return st;
   char msg[MSG];
   int code = (int)st;
   snprintf(msg, sizeof msg, "%s", rc_last_error());
@@ -76,11 +87,13 @@ rc_status rc_par_agree(rc_status st) {
 }
 
 rc_status rc_par_max_int(int *v, int n) {
+  if (!g_init) return RC_OK;
   int e = MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
   return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allreduce(MAX)");
 }
 
 rc_status rc_par_min_long(long *v, int n) {
+  if (!g_init) return RC_OK;
   int e = MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
   return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allreduce(MIN)");
 }
@@ -113,11 +126,16 @@ rc_status rc_par_sum_fix(rc_fixsum_t *v, int n) {
 }
 
 rc_status rc_par_bcast(void *buf, size_t bytes, int root) {
+  if (!g_init) return RC_OK;
   int e = MPI_Bcast(buf, (int)bytes, MPI_BYTE, root, MPI_COMM_WORLD);
   return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Bcast");
 }
 
 rc_status rc_par_gather_double(const double *send, long n, double *recv, const long *counts) {
+  if (!g_init) {
+    if (n > 0 && recv != send) memmove(recv, send, sizeof(double) * (size_t)n);
+    return RC_OK;
+  }
   int *rc = NULL, *displ = NULL;
   if (g_rank == 0) {
     rc = malloc(sizeof(int) * (size_t)g_size);
@@ -155,6 +173,11 @@ rc_status rc_cart_create(const int dims[3], const int periodic[3], rc_cart_t **o
     c->dims[a] = dims[a];
     c->periodic[a] = periodic[a];
   }
+  if (!g_init) { /* one plain process: a grid of 1 x 1 x 1, no communicator */
+    c->comm = MPI_COMM_NULL;
+    *out = c;
+    return RC_OK;
+  }
   int e = MPI_Cart_create(MPI_COMM_WORLD, 3, c->dims, c->periodic, 0, &c->comm);
   if (e != MPI_SUCCESS) {
     free(c);
@@ -167,18 +190,22 @@ rc_status rc_cart_create(const int dims[3], const int periodic[3], rc_cart_t **o
 
 void rc_cart_free(rc_cart_t *c) {
   if (!c) return;
-  MPI_Comm_free(&c->comm);
+  if (c->comm != MPI_COMM_NULL) MPI_Comm_free(&c->comm);
   free(c->req);
   free(c);
 }
 
 void rc_cart_coords(const rc_cart_t *c, int rank, int coords[3]) {
+  if (c->comm == MPI_COMM_NULL) {
+    coords[0] = coords[1] = coords[2] = 0;
+    return;
+  }
   MPI_Cart_coords(c->comm, rank, 3, coords);
 }
 
 int rc_cart_neighbour(const rc_cart_t *c, const int d[3]) {
   int me[3], at[3];
-  MPI_Cart_coords(c->comm, g_rank, 3, me);
+  rc_cart_coords(c, g_rank, me);
   for (int a = 0; a < 3; a++) {
     at[a] = me[a] + d[a];
     if (at[a] < 0 || at[a] >= c->dims[a]) {
@@ -186,12 +213,24 @@ int rc_cart_neighbour(const rc_cart_t *c, const int d[3]) {
       at[a] = (at[a] + c->dims[a]) % c->dims[a];
     }
   }
-  int r = -1;
-  MPI_Cart_rank(c->comm, at, &r);
+  int r = 0;
+  if (c->comm != MPI_COMM_NULL) MPI_Cart_rank(c->comm, at, &r);
   return r;
 }
 
 rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x) {
+  if (c->comm == MPI_COMM_NULL) { /* one process: every message is to itself */
+    for (int m = 0; m < x->n; m++) {
+      if (x->peer[m] < 0) continue;
+      int r = 0;
+      while (r < x->n && !(x->peer[r] >= 0 && x->rtag[r] == x->stag[m])) r++;
+      if (r == x->n || x->rcount[r] != x->scount[m])
+        return rc_error(RC_EINTERNAL, "self exchange: message with tag %d has no matching "
+                        "receive", x->stag[m]);
+      memcpy(x->rbuf[r], x->sbuf[m], sizeof(double) * (size_t)x->scount[m]);
+    }
+    return RC_OK;
+  }
   if (c->nreq < 2 * x->n) {
     MPI_Request *r = realloc(c->req, sizeof(MPI_Request) * 2 * (size_t)x->n);
     if (!r) return rc_error(RC_ENOMEM, "out of memory");

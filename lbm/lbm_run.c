@@ -482,9 +482,9 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     if (o->restart && !o->quiet)
       printf("restarted from %s at step %ld\n", o->restart, lbm_time(lb));
   }
-  /* the drift is from step 0, also across restarts */
   /* set-up failed on one rank (rank 0's files): all stop before the steps */
   st = rc_par_agree(st);
+  /* the drift is from step 0, also across restarts */
   const double m0 = o->restart && st == RC_OK ? rinfo.mass0 : lbm_mass(lb);
   rc_progress_t prog;
   rc_progress_start(&prog, d.steps, o->quiet);

@@ -17,16 +17,21 @@ rc_status lbm_snapshot_write(const lbm_t *lb, rc_h5_t *h, int velocity,
                              int density) {
   const lbm_params_t *p = lbm_params(lb);
   const long n = lbm_nodes(lb);
-  double *rho = malloc(sizeof(double) * (size_t)n);
-  double *u = malloc(sizeof(double) * 3 * (size_t)n);
-  float *buf = malloc(sizeof(float) * 3 * (size_t)n);
-  if (!rho || !u || !buf) {
+  /* under MPI the fields are gathered to rank 0, which alone writes */
+  const int root = rc_par_is_root();
+  double *rho = root ? malloc(sizeof(double) * (size_t)n) : NULL;
+  double *u = root ? malloc(sizeof(double) * 3 * (size_t)n) : NULL;
+  float *buf = root ? malloc(sizeof(float) * 3 * (size_t)n) : NULL;
+  const rc_status sa = rc_par_agree(
+      root && (!rho || !u || !buf) ? rc_error(RC_ENOMEM, "snapshot: out of memory") : RC_OK);
+  if (sa != RC_OK) {
     free(rho);
     free(u);
     free(buf);
-    return rc_error(RC_ENOMEM, "snapshot: out of memory");
+    return sa;
   }
   lbm_moments(lb, rho, u);
+  if (!root) return RC_OK;
   char path[128];
   rc_status st = RC_OK;
   const size_t dims[4] = {(size_t)p->nz, (size_t)p->ny, (size_t)p->nx, 3};

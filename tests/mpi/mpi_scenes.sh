@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # mpi_scenes.sh MODE RHEOCAP SAME SCENES OUT MPIRUN...   (ctest label mpi)
 #   shear|periodic|poiseuille: the scene on 1-4 ranks and several process
-#     grids; summary.json, run.h5 and checkpoint.h5 must be bitwise those
-#     of one rank (rc_mpi_same)
+#     grids (shear also without mpirun); summary.json, run.h5 and
+#     checkpoint.h5 must be bitwise those of one rank (rc_mpi_same)
 #   hybrid: 2 ranks x 2 OpenMP threads against 1 rank x 1 thread
 #   restart: 2 ranks stop at step 175 (odd), 3 and 1 ranks continue to
 #     300; both must be bitwise the uninterrupted run on 1 rank
@@ -39,7 +39,12 @@ identity() { # SCENE GRID...   (GRID = np:dims)
 }
 case "$mode" in
   shear)
-    identity shear 1:1,1,1 2:2,1,1 2:1,1,2 3:3,1,1 3:1,1,3 4:2,2,1 4:1,2,2 4:4,1,1 2:auto 4:auto ;;
+    identity shear 1:1,1,1 2:2,1,1 2:1,1,2 3:3,1,1 3:1,1,3 4:2,2,1 4:1,2,2 4:4,1,1 2:auto 4:auto
+    # the MPI build started without mpirun: a plain process, one rank
+    if ! nice -n 10 "$rheocap" run "$scenes/shear.ini" -o "$out/plain" -q >"$out/plain.log" 2>&1; then
+      echo "FAIL: without mpirun:"; cat "$out/plain.log"; fail=1
+    fi
+    compare ref plain ;;
   periodic)
     identity periodic 2:1,2,1 3:1,1,3 4:2,1,2 4:1,4,1 ;;
   poiseuille)
