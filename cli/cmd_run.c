@@ -57,7 +57,10 @@ static size_t add_arg(char *buf, size_t n, size_t len, const char *arg) {
 /* The command that continues a stopped run: the same arguments, with
  * --restart CKPT in place of any earlier one and no --overwrite. */
 static void restart_command(const scene_args_t *a, const char *ckpt, char *buf, size_t n) {
-  size_t len = (size_t)snprintf(buf, n, "rheocap");
+  /* a run cut over ranks continues on ranks (any count: the checkpoint
+   * does not depend on it) */
+  size_t len = rc_par_size() > 1 ? (size_t)snprintf(buf, n, "mpirun -np %d rheocap", rc_par_size())
+                                 : (size_t)snprintf(buf, n, "rheocap");
   for (int i = 0; i < a->argc; i++) {
     if (!strcmp(a->argv[i], "--restart")) {
       i++;

@@ -21,7 +21,7 @@ foreach(np 1 2 3 4)
   set_tests_properties(mpi_lattice_np${np} PROPERTIES LABELS mpi TIMEOUT 300)
 endforeach()
 
-foreach(mode shear periodic poiseuille hybrid restart refuse)
+foreach(mode shear periodic poiseuille hybrid guard restart refuse)
   add_test(NAME mpi_scene_${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_scenes.sh ${mode}
                    ${CMAKE_BINARY_DIR}/rheocap $<TARGET_FILE:rc_mpi_same>

@@ -4,6 +4,8 @@
 #     grids (shear also without mpirun); summary.json, run.h5 and
 #     checkpoint.h5 must be bitwise those of one rank (rc_mpi_same)
 #   hybrid: 2 ranks x 2 OpenMP threads against 1 rank x 1 thread
+#   guard: an unstable scene on 1, 2, 4 ranks: exit 3 at the same step,
+#     the same line, the checkpoint kept
 #   restart: 2 ranks stop at step 175 (odd), 3 and 1 ranks continue to
 #     300; both must be bitwise the uninterrupted run on 1 rank
 #   refuse: bad rank counts and grids, and cells on 2 ranks: exit 2 with
@@ -58,6 +60,24 @@ case "$mode" in
     OMP_NUM_THREADS=2 run 2 t2x2 "$s" "${big[@]}" --set parallel.dims=1,2,1
     grep -q '"threads":.*2' "$out/t2x2/summary.json" || { echo "FAIL: t2x2 ran without threads"; fail=1; }
     compare t1 t2x2 ;;
+  guard)
+    # a tripped guard stops every rank at the same step, exit 3, with the
+    # line of one rank (the serial lattice's words) and the last checkpoint
+    s=$scenes/../../cli/scenes/unstable.ini
+    for np in 1 2 4; do
+      nice -n 10 "${mpirun[@]}" -np "$np" "$rheocap" run "$s" -o "$out/g$np" -q >"$out/g$np.log" 2>&1
+      rc=$?
+      grep '^rheocap:' "$out/g$np.log" | sed "s|$out/g$np/||" >"$out/g$np.line"
+      if ((rc != 3)) || [[ $(wc -l <"$out/g$np.line") != 1 ]] || [[ ! -f $out/g$np/checkpoint.h5 ]]; then
+        echo "FAIL: np=$np: exit $rc (want 3), one line and a checkpoint:"; cat "$out/g$np.log"; fail=1
+      fi
+    done
+    for np in 2 4; do
+      if ! cmp -s "$out/g1.line" "$out/g$np.line"; then
+        echo "FAIL: np=$np says another line:"; cat "$out/g1.line" "$out/g$np.line"; fail=1
+      fi
+    done
+    echo "stop line: $(cat "$out/g1.line")" ;;
   restart)
     s=$scenes/shear.ini
     run 1 whole "$s"
