@@ -167,7 +167,8 @@ static void slab(const lbm_glue_t *g, const double *x, double *zlo, double *zhi)
  * the forces before the glue's.  For a cell inside the slab this is its
  * stresslet S_xz (its forces sum to zero); unlike counting the free
  * cells' stresslets whole, it is exact for cells that straddle the slab's
- * edges.  Returns the slab's mean times H (a force). */
+ * edges.  Returns the slab's mean times A H, like a stresslet (divided,
+ * as S_bulk is, by the slab volume of the time-mean bounds). */
 static double slab_shear_force(const lbm_glue_t *g, const double *x, const double *f) {
   double zlo, zhi;
   slab(g, x, &zlo, &zhi);
@@ -176,7 +177,7 @@ static double slab_shear_force(const lbm_glue_t *g, const double *x, const doubl
   double sum = 0;
   for (int i = 0; i < g->off[g->ncell]; i++)
     sum -= f[3 * i] * fmin(fmax(x[3 * i + 2] - zlo, 0), H);
-  return sum / H;
+  return sum;
 }
 
 rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int compute) {
@@ -264,7 +265,7 @@ rc_status lbm_glue_sample(lbm_glue_t *g, const lbm_cells_t *cells, double area, 
   row[6] = S[4];
   row[7] = S[8];
   row[8] = S[2];
-  row[9] = g->nplane > 0 ? g->plane_xz / g->nplane * (zhi - zlo) : 0;
+  row[9] = g->nplane > 0 ? g->plane_xz / g->nplane : 0;
   g->plane_xz = 0;
   g->nplane = 0;
   memset(g->sum, 0, sizeof g->sum);

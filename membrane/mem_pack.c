@@ -499,12 +499,19 @@ static long fold_scan(const packer_t *P, const mem_mesh_t *m, int *first) {
   return n;
 }
 
+/* A copy of the current nodes: the last clean state to undo to. */
+static double *clean_copy(const packer_t *P, size_t *n3) {
+  *n3 = 3 * (size_t)P->ncell * (size_t)P->nper;
+  double *good = malloc(sizeof(double) * *n3);
+  if (good) memcpy(good, P->x, sizeof(double) * *n3);
+  return good;
+}
+
 static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r) {
   const mem_pack_params_t *p = P->p;
-  const size_t n3 = 3 * (size_t)P->ncell * (size_t)P->nper;
-  double *good = malloc(sizeof(double) * n3);
+  size_t n3;
+  double *good = clean_copy(P, &n3);
   if (!good) return rc_error(RC_ENOMEM, "out of memory");
-  memcpy(good, P->x, sizeof(double) * n3);
   const double s3_0 = p->s0 * p->s0 * p->s0;
   double s3 = s3_0, s3_good = s3_0, ds3 = (1 - s3_0) / p->stages;
   int since_check = 0;
@@ -588,10 +595,9 @@ static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r)
  * last clean state is kept and acceptance judges it. */
 static rc_status polish(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r) {
   const mem_pack_params_t *p = P->p;
-  const size_t n3 = 3 * (size_t)P->ncell * (size_t)P->nper;
-  double *good = malloc(sizeof(double) * n3);
+  size_t n3;
+  double *good = clean_copy(P, &n3);
   if (!good) return rc_error(RC_ENOMEM, "out of memory");
-  memcpy(good, P->x, sizeof(double) * n3);
   fire_state_t fs;
   fire_start(P, &fs);
   double cap = 0;

@@ -51,10 +51,10 @@ static void sim_free(sim_t *m) {
 }
 
 /* Builds scene base + extra; the fluid starts with the Couette profile. */
-static int sim_make(sim_t *m, const char *extra) {
+static int sim_make(sim_t *m, int nz, const char *extra) {
   memset(m, 0, sizeof *m);
   char text[4096];
-  int len = snprintf(text, sizeof text, box, 24);
+  int len = snprintf(text, sizeof text, box, nz);
   snprintf(text + len, sizeof text - (size_t)len, "%s%s", base, extra);
   int n;
   rc_status st = rc_scene_create(&m->s);
@@ -118,7 +118,7 @@ static void test_lag(void) {
   /* (1) the glued cell in Couette flow */
   sim_t m;
   lbm_glue_t *g = NULL;
-  CHECK(sim_make(&m, extra), "glued scene");
+  CHECK(sim_make(&m, 24, extra), "glued scene");
   lbm_glue_params_t gp = {2.0, K, {-m.p.wall_velocity, m.p.wall_velocity}};
   CHECK(lbm_glue_create(&gp, &m.p, m.cells, 0, &g) == RC_OK, "%s", rc_last_error());
   int nb = 0, nt = 0;
@@ -132,7 +132,7 @@ static void test_lag(void) {
   lbm_glue_free(g);
 
   /* (2) the free cell in the same flow: its drift velocity */
-  CHECK(sim_make(&m, extra), "free scene");
+  CHECK(sim_make(&m, 24, extra), "free scene");
   double c0[3] = {0, 0, 0}, c1[3], z0 = 0;
   for (long t = 0; t < t_end; t++) {
     if (t == t_on) {
@@ -152,7 +152,7 @@ static void test_lag(void) {
            "[walls]\nvelocity = 0\n[cells]\ncount = 1\nplacement = center\ncenter_z = %g\n"
            "kappa_wall = 0\n",
            zc);
-  CHECK(sim_make(&m, extra), "drag scene");
+  CHECK(sim_make(&m, 24, extra), "drag scene");
   lbm_glue_params_t gd = {2.0, K, {Vd, 0}};
   CHECK(lbm_glue_create(&gd, &m.p, m.cells, 0, &g) == RC_OK, "%s", rc_last_error());
   lbm_cells_set_glue(m.cells, g);
@@ -172,23 +172,35 @@ static void test_lag(void) {
   CHECK(fabs(Fa[1]) < 1e-3 * fabs(Fa[0]), "no lag across the flow (F_y %g)", Fa[1]);
 }
 
+/* Cells on a lattice in 24 x 24 x nz, glued within 3 l.u. of the walls
+ * (K_g 1); *g NULL if the scene or the glue failed (then m is freed). */
+static lbm_glue_t *glued_lattice(sim_t *m, int nz, int count, int *nb, int *nt) {
+  char extra[256];
+  snprintf(extra, sizeof extra, "[walls]\nshear_rate = 0.0005\n[cells]\ncount = %d\n"
+           "placement = lattice\nkappa_int = 0.01\nkappa_wall = 0\n", count);
+  lbm_glue_t *g = NULL;
+  if (!sim_make(m, nz, extra)) {
+    CHECK(0, "%d-cell scene", count);
+    return NULL;
+  }
+  lbm_glue_params_t gp = {3.0, 1.0, {-m->p.wall_velocity, m->p.wall_velocity}};
+  CHECK(lbm_glue_create(&gp, &m->p, m->cells, 0, &g) == RC_OK, "%s", rc_last_error());
+  if (!g) {
+    sim_free(m);
+    return NULL;
+  }
+  lbm_glue_counts(g, nb, nt);
+  lbm_cells_set_glue(m->cells, g);
+  return g;
+}
+
 /* (b) d/dt (fluid momentum) = bounce-back exchange + glue, per step. */
 static void test_momentum(void) {
   sim_t m;
-  CHECK(sim_make(&m, "[walls]\nshear_rate = 0.0005\n[cells]\ncount = 3\nplacement = lattice\n"
-                     "kappa_int = 0.01\nkappa_wall = 0\n"),
-        "three-cell scene");
-  lbm_glue_params_t gp = {3.0, 1.0, {-m.p.wall_velocity, m.p.wall_velocity}};
-  lbm_glue_t *g = NULL;
-  CHECK(lbm_glue_create(&gp, &m.p, m.cells, 0, &g) == RC_OK, "%s", rc_last_error());
-  if (!g) {
-    sim_free(&m);
-    return;
-  }
   int nb, nt;
-  lbm_glue_counts(g, &nb, &nt);
+  lbm_glue_t *g = glued_lattice(&m, 24, 3, &nb, &nt);
+  if (!g) return;
   CHECK(nb > 0 && nt > 0, "cells glued to both walls (%d, %d)", nb, nt);
-  lbm_cells_set_glue(m.cells, g);
   double worst = 0, gmax = 0;
   for (long t = 0; t < 400; t++) {
     double p0[3], p1[3], top[3], bot[3], gb0[3], gt0[3], gb1[3], gt1[3];
@@ -221,6 +233,33 @@ static void test_momentum(void) {
          worst, gmax);
   CHECK(gmax > 1e-4, "the glue carries a force (%g)", gmax);
   CHECK(worst < 1e-11, "d/dt P = F_bb,bot + F_bb,top + sum F_glue to round-off (%.3g)", worst);
+  sim_free(&m);
+  lbm_glue_free(g);
+}
+
+/* The slab's shear by planes (P_bulk_xz) against the free cells'
+ * stresslets (S_bulk_xz): 12 spheres on a lattice, the middle layer of 4
+ * free and apart from all others, so every free cell lies inside the slab
+ * with forces summing to zero, and the glued ones outside it: the two
+ * sums agree to round-off. */
+static void test_slab(void) {
+  sim_t m;
+  int nb, nt;
+  lbm_glue_t *g = glued_lattice(&m, 36, 12, &nb, &nt);
+  if (!g) return;
+  CHECK(nb == 4 && nt == 4, "a layer glued to each wall, one free (%d, %d of 12)", nb, nt);
+  for (long t = 0; t < 200; t++)
+    if (lbm_cells_step(m.cells, m.lb) != RC_OK) {
+      CHECK(0, "step %ld: %s", t, rc_last_error());
+      break;
+    }
+  double row[16];
+  CHECK(lbm_glue_ncolumns() == 10 && !strcmp(lbm_glue_column(9), "P_bulk_xz"), "glue columns");
+  CHECK(lbm_glue_sample(g, m.cells, (double)m.p.nx * m.p.ny, row) == RC_OK, "%s", rc_last_error());
+  printf("(c) slab shear over 200 steps: by planes %.10g, the free cells' stresslets %.10g\n",
+         row[9], row[8]);
+  CHECK(fabs(row[8]) > 1e-3 && fabs(row[9] - row[8]) < 1e-9 * fabs(row[8]),
+        "planes %.10g = stresslets %.10g of the free cells to round-off", row[9], row[8]);
   sim_free(&m);
   lbm_glue_free(g);
 }
@@ -349,6 +388,7 @@ static void test_cli(const char *dir) {
 int main(void) {
   test_lag();
   test_momentum();
+  test_slab();
   if (getenv("RHEOCAP")) {
     char dir[] = "/tmp/rheocap_glue_XXXXXX";
     CHECK(mkdtemp(dir) != NULL, "mkdtemp");
