@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Figures of docs/dense.md from the outputs of a dense packing and run.
 
-usage: scripts/dense_figures.py PACK_DIR [RUN_DIR]
+usage: scripts/dense_figures.py [--name NAME] PACK_DIR [RUN_DIR]
 
 PACK_DIR holds packing.h5 and summary.json of `rheocap pack` (or of a run
 that packed); RUN_DIR, if given, the summary.json and profile.csv of the
@@ -10,7 +10,8 @@ headless from packing.h5, cells coloured by height; a cut-away front half
 and a slice), docs/dense_phi_z.png (phi(z) in slabs of r/2) and, with
 RUN_DIR, docs/dense_profile.png (<u_x>(z), the fitted bulk rate and the
 glued layers).  Needs python3-matplotlib, python3-numpy, python3-h5py
-(scripts/setup.sh --plots).
+(scripts/setup.sh --plots).  --name NAME writes docs/NAME_packing.png,
+NAME_phi_z.png, NAME_profile.png instead (default NAME: dense).
 """
 import json
 import os
@@ -26,6 +27,7 @@ from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 DOCS = os.path.join(ROOT, "docs")
+NAME = "dense"
 
 
 def load_packing(d):
@@ -107,7 +109,7 @@ def packing_figure(d):
                   "%.3f" % phi_eff if phi_eff is not None else "-", p["intersections"],
                   p["min_gap"]), fontsize=10)
     fig.tight_layout()
-    out = os.path.join(DOCS, "dense_packing.png")
+    out = os.path.join(DOCS, f"{NAME}_packing.png")
     fig.savefig(out, dpi=110)
     plt.close(fig)
     print("wrote", out)
@@ -124,7 +126,7 @@ def packing_figure(d):
                  (p["orientation_order"]["S_x"], p["orientation_order"]["S_y"],
                   p["orientation_order"]["S_z"]), fontsize=9)
     fig.tight_layout()
-    out = os.path.join(DOCS, "dense_phi_z.png")
+    out = os.path.join(DOCS, f"{NAME}_phi_z.png")
     fig.savefig(out, dpi=110)
     plt.close(fig)
     print("wrote", out)
@@ -154,13 +156,17 @@ def profile_figure(d):
     ax.set_title("eta_rel (wall stress / nominal rate) %.2f, over the bulk rate %.2f" %
                  (s.get("eta_rel", float("nan")), s.get("eta_rel_bulk", float("nan"))), fontsize=9)
     fig.tight_layout()
-    out = os.path.join(DOCS, "dense_profile.png")
+    out = os.path.join(DOCS, f"{NAME}_profile.png")
     fig.savefig(out, dpi=110)
     plt.close(fig)
     print("wrote", out)
 
 
 def main():
+    global NAME
+    if len(sys.argv) > 2 and sys.argv[1] == "--name":
+        NAME = sys.argv[2]
+        del sys.argv[1:3]
     if len(sys.argv) < 2:
         print(__doc__)
         return 2
