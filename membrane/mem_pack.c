@@ -588,9 +588,13 @@ static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r)
 
 /* The polish at full size, without the growth's force cap, in chunks of
  * polish_chunk iterations along one FIRE trajectory.  A chunk that folds
- * a membrane is undone: the uncapped area and volume forces (kappa_A,
- * kappa_V ~ 1) can crease a soft (small kappa_s), squeezed cell in a few
- * iterations, and a fold, unlike a compressed cell, does not relax back.
+ * a membrane or makes cells intersect (the exact test) is undone: the
+ * uncapped area and volume forces (kappa_A, kappa_V ~ 1) can crease a
+ * soft (small kappa_s), squeezed cell in a few iterations, and uncapped
+ * stiff (pack_stiffen) membranes push nodes through their neighbours'
+ * triangles where no node-triangle repulsion stops them (r = 6, phi_bare
+ * 0.695: 17 079 intersecting pairs after 3000 iterations); neither relaxes
+ * back.
  * After the first fold the rest runs with the cap; after a second, the
  * last clean state is kept and acceptance judges it. */
 static rc_status polish(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r) {
@@ -609,16 +613,28 @@ static rc_status polish(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *
     if (st != RC_OK) break;
     left -= n;
     int cell;
-    if (fold_scan(P, tmpl, &cell) == 0) {
+    const long folds = fold_scan(P, tmpl, &cell);
+    const double t0 = rc_wtime();
+    mem_intersect_report_t q;
+    st = intersect(P, &q);
+    r->seconds_check += rc_wtime() - t0;
+    if (st != RC_OK) break;
+    if (folds == 0 && q.intersections == 0) {
       memcpy(good, P->x, sizeof(double) * n3);
       if (r->iterations - before < n) break; /* converged */
       continue;
     }
     memcpy(P->x, good, sizeof(double) * n3);
     r->polish_undos++;
-    if (!p->quiet && !rc_progress_quiet())
-      fprintf(stderr, "pack: polish folded cell %d; undone, %s\n", cell,
-              cap > 0 ? "the last clean state kept" : "the rest with the force cap");
+    if (!p->quiet && !rc_progress_quiet()) {
+      if (folds)
+        fprintf(stderr, "pack: polish folded cell %d; undone, %s\n", cell,
+                cap > 0 ? "the last clean state kept" : "the rest with the force cap");
+      else
+        fprintf(stderr, "pack: polish made %ld triangle pairs intersect (cells %d, %d); undone, %s\n",
+                q.intersections, q.tri_cell[0], q.tri_cell[1],
+                cap > 0 ? "the last clean state kept" : "the rest with the force cap");
+    }
     if (cap > 0) break;
     cap = p->force_cap * p->pack_kappa;
     fire_start(P, &fs);

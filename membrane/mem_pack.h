@@ -15,8 +15,8 @@
  *      a folded membrane is undone and
  *      the rest of the schedule refined (half the step in s^3);
  *   3. polish at full size, without the force cap (it starts near
- *      equilibrium), in chunks checked for folds (a chunk that folds a
- *      membrane is undone and the rest run capped), with the
+ *      equilibrium), in chunks checked for folds and intersections (a
+ *      chunk that fails is undone and the rest run capped), with the
  *      packing's repulsion (the production one,
  *      weaker, would let compressed cells push nodes through each
  *      other's triangles; the run then starts with gaps >= min_gap), then
@@ -48,8 +48,8 @@ typedef struct {
   int stages;          /* growth stages (40) */
   int stage_iter;      /* FIRE iterations per stage, at most (600) */
   int polish_iter;     /* FIRE iterations at full size, at most (3000) */
-  int polish_chunk;    /* ... checked for folds every this many (250); a chunk that
-                          folds a membrane is undone and the rest capped */
+  int polish_chunk;    /* ... checked for folds and intersections every this many
+                          (250); a chunk that fails is undone and the rest capped */
   double fold_deg;     /* a fold: normals across an edge more than this apart (150);
                           checked with the intersections while growing (undone
                           like them), in the polish and at acceptance */
@@ -88,7 +88,7 @@ typedef struct {
   long iterations;               /* FIRE iterations, all stages */
   int stages_done, refinements;
   int fold_undos;                /* of the refinements, those undoing a fold */
-  int polish_undos;              /* polish chunks undone for a fold (0-2) */
+  int polish_undos;              /* polish chunks undone for a fold or an intersection (0-2) */
   double max_force;              /* max |F_i| at the end */
   double vol_err_max, area_err_max; /* max |V/V0 - 1|, |A/A0 - 1| over cells */
   int vol_err_cell, area_err_cell;
