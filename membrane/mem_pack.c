@@ -572,10 +572,21 @@ static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r)
         st = rc_error(RC_EINPUT,
                       "pack: phi_bare %.4f cannot be reached: membranes still fold at scale "
                       "%.3f after %d refinements of the growth schedule (%ld cells, first cell "
-                      "%d); lower the volume fraction or stiffen the membrane (kappa_s)",
+                      "%d); lower the volume fraction or raise [cells] pack_stiffen",
                       P->ncell * mem_mesh_volume0(tmpl) / P->box_volume, s, p->max_refine, folds,
                       fold_cell);
       break;
+    }
+    if (!p->quiet && !rc_progress_quiet()) {
+      if (q.intersections > 0)
+        fprintf(stderr, "\npack: %ld triangle pairs intersect at scale %.3f (cells %d, %d); undone "
+                "to scale %.3f, the rest in half steps (refinement %d of %d)\n",
+                q.intersections, s, q.tri_cell[0], q.tri_cell[1], cbrt(s3_good), r->refinements,
+                p->max_refine);
+      else
+        fprintf(stderr, "\npack: %ld membranes folded at scale %.3f (first cell %d); undone to "
+                "scale %.3f, the rest in half steps (refinement %d of %d)\n",
+                folds, s, fold_cell, cbrt(s3_good), r->refinements, p->max_refine);
     }
     memcpy(P->x, good, sizeof(double) * n3);
     s3 = s3_good;
