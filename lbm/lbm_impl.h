@@ -43,6 +43,32 @@ static inline long lbm_idx(const lbm_t *lb, int x, int y, int z) {
   return x + (long)lb->p.nx * (y + (long)lb->p.ny * z);
 }
 
+/* One node's deviatoric-stress terms (lbm_stress.c), subtracted from s:
+ * pref sum_i f_i^neq c_ia c_ib + (pref/2)(F_a u_b + u_a F_b), with the
+ * Guo velocity; the serial sum and the ranks' exact sums share it. */
+static inline void lbm_node_stress_sub(const double f[Q], const double F[3], double pref,
+                                       double s[9]) {
+  double rho = 0, j[3] = {0, 0, 0};
+  for (int i = 0; i < Q; i++) {
+    rho += f[i];
+    j[0] += f[i] * CX[i];
+    j[1] += f[i] * CY[i];
+    j[2] += f[i] * CZ[i];
+  }
+  double u[3];
+  for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / rho;
+  const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+  for (int i = 0; i < Q; i++) {
+    const int c[3] = {CX[i], CY[i], CZ[i]};
+    const double cu = c[0] * u[0] + c[1] * u[1] + c[2] * u[2];
+    const double fneq = f[i] - W[i] * rho * (1 + 3 * cu + 4.5 * cu * cu - 1.5 * usq);
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) s[3 * a + b] -= pref * fneq * c[a] * c[b];
+  }
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) s[3 * a + b] -= 0.5 * pref * (F[a] * u[b] + u[a] * F[b]);
+}
+
 /* The kernel's collision parameters and one run of n nodes, read through
  * q[i] and written through q[opp(i)] (lbm_kernel.c), for the decomposed
  * lattice's own row loop (lbm_mpi_lattice.c). */

@@ -52,26 +52,9 @@ void lbm_mpi_fluid_stress(const lbm_t *lb, double sigma[9]) {
   for (int z = 0; z < d->n[2]; z++)
     for (int y = 0; y < d->n[1]; y++)
       for (int x = 0; x < d->n[0]; x++) {
-        double f[Q], rho = 0, j[3] = {0, 0, 0}, s[9] = {0};
+        double f[Q], s[9] = {0};
         lbm_mpi_node_populations(lb, x, y, z, f);
-        for (int i = 0; i < Q; i++) {
-          rho += f[i];
-          j[0] += f[i] * CX[i];
-          j[1] += f[i] * CY[i];
-          j[2] += f[i] * CZ[i];
-        }
-        double u[3];
-        for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / rho;
-        const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-        for (int i = 0; i < Q; i++) {
-          const int c[3] = {CX[i], CY[i], CZ[i]};
-          const double cu = c[0] * u[0] + c[1] * u[1] + c[2] * u[2];
-          const double fneq = f[i] - W[i] * rho * (1 + 3 * cu + 4.5 * cu * cu - 1.5 * usq);
-          for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) s[3 * a + b] -= pref * fneq * c[a] * c[b];
-        }
-        for (int a = 0; a < 3; a++)
-          for (int b = 0; b < 3; b++) s[3 * a + b] -= 0.5 * pref * (F[a] * u[b] + u[a] * F[b]);
+        lbm_node_stress_sub(f, F, pref, s);
         for (int a = 0; a < 9; a++) rc_fixsum_add(&acc[a], s[a]);
       }
   const int ok = rc_par_sum_fix(acc, 9) == RC_OK;

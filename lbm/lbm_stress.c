@@ -17,31 +17,12 @@ void lbm_fluid_stress(const lbm_t *lb, double sigma[9]) {
   for (int z = 0; z < lb->p.nz; z++)
     for (int y = 0; y < lb->p.ny; y++)
       for (int x = 0; x < lb->p.nx; x++) {
-        double f[Q], F[3], rho = 0, j[3] = {0, 0, 0};
+        double f[Q], F[3];
         const long k = lbm_idx(lb, x, y, z);
         lbm_node_populations(lb, x, y, z, f);
         for (int a = 0; a < 3; a++)
           F[a] = lb->p.force[a] + (lb->force[a] ? lb->force[a][k] : 0.0);
-        for (int i = 0; i < Q; i++) {
-          rho += f[i];
-          j[0] += f[i] * CX[i];
-          j[1] += f[i] * CY[i];
-          j[2] += f[i] * CZ[i];
-        }
-        double u[3];
-        for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / rho;
-        const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-        for (int i = 0; i < Q; i++) {
-          const int c[3] = {CX[i], CY[i], CZ[i]};
-          const double cu = c[0] * u[0] + c[1] * u[1] + c[2] * u[2];
-          const double fneq =
-              f[i] - W[i] * rho * (1 + 3 * cu + 4.5 * cu * cu - 1.5 * usq);
-          for (int a = 0; a < 3; a++)
-            for (int b = 0; b < 3; b++) s[3 * a + b] -= pref * fneq * c[a] * c[b];
-        }
-        for (int a = 0; a < 3; a++)
-          for (int b = 0; b < 3; b++)
-            s[3 * a + b] -= 0.5 * pref * (F[a] * u[b] + u[a] * F[b]);
+        lbm_node_stress_sub(f, F, pref, s);
       }
   for (int a = 0; a < 9; a++) sigma[a] = s[a] / (double)lb->n;
   /* deviatoric part */
