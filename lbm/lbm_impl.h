@@ -43,6 +43,14 @@ static inline long lbm_idx(const lbm_t *lb, int x, int y, int z) {
   return x + (long)lb->p.nx * (y + (long)lb->p.ny * z);
 }
 
+/* Second-order equilibrium of direction i (the lattice's initial state,
+ * serial and cut over ranks alike). */
+static inline double lbm_feq(int i, double rho, const double u[3]) {
+  const double cu = CX[i] * u[0] + CY[i] * u[1] + CZ[i] * u[2];
+  const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+  return W[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * usq);
+}
+
 /* One node's deviatoric-stress terms (lbm_stress.c), subtracted from s:
  * pref sum_i f_i^neq c_ia c_ib + (pref/2)(F_a u_b + u_a F_b), with the
  * Guo velocity; the serial sum and the ranks' exact sums share it. */

@@ -117,12 +117,6 @@ void lbm_free(lbm_t *lb) {
   free(lb);
 }
 
-static double feq(int i, double rho, const double u[3]) {
-  const double cu = CX[i] * u[0] + CY[i] * u[1] + CZ[i] * u[2];
-  const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-  return W[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * usq);
-}
-
 rc_status lbm_init(lbm_t *lb, const double *rho, const double *u) {
   if (lb->dist) return lbm_mpi_init(lb, rho, u);
   for (long k = 0; k < lb->n; k++) {
@@ -131,7 +125,7 @@ rc_status lbm_init(lbm_t *lb, const double *rho, const double *u) {
     if (!isfinite(r) || !(r > 0) || !isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]))
       return rc_error(RC_EINPUT, "initial state at node %ld: rho = %g, u = (%g, %g, %g) not allowed",
                       k, r, v[0], v[1], v[2]);
-    for (int i = 0; i < Q; i++) lb->f[i][k] = feq(i, r, v);
+    for (int i = 0; i < Q; i++) lb->f[i][k] = lbm_feq(i, r, v);
   }
   lb->t = 0;
   lb->vel_time = -1;

@@ -53,12 +53,6 @@ void lbm_mpi_free(lbm_dist_t *d) {
   free(d);
 }
 
-static double feq(int i, double rho, const double u[3]) {
-  const double cu = CX[i] * u[0] + CY[i] * u[1] + CZ[i] * u[2];
-  const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-  return W[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * usq);
-}
-
 static long global_idx(const lbm_t *lb, int x, int y, int z) {
   const lbm_dist_t *d = lb->dist;
   return (d->lo[0] + x) + (long)lb->p.nx * ((d->lo[1] + y) + (long)lb->p.ny * (d->lo[2] + z));
@@ -79,7 +73,7 @@ rc_status lbm_mpi_init(lbm_t *lb, const double *rho, const double *u) {
                         v[0], v[1], v[2]);
           break;
         }
-        for (int i = 0; i < Q; i++) d->f[i][l] = feq(i, r, v);
+        for (int i = 0; i < Q; i++) d->f[i][l] = lbm_feq(i, r, v);
       }
   st = rc_par_agree(st);
   lb->t = 0;
