@@ -38,6 +38,11 @@ rc_status rc_par_min_long(long *v, int n);
 /* Exact sums of fixed-point accumulators (element-wise, flags OR-ed). */
 rc_status rc_par_sum_fix(rc_fixsum_t *v, int n);
 rc_status rc_par_bcast(void *buf, size_t bytes, int root);
+/* Collective: v[0..n) where each element was computed by one rank and
+ * is +0.0 on every other: afterwards all ranks hold the computing rank's
+ * bits.  A bitwise OR of the 64-bit patterns, so exact (-0.0 and NaN
+ * kept), where MPI_SUM would be exact too but says less. */
+rc_status rc_par_merge_owned(double *v, long n);
 /* Root receives `counts[r]` doubles from each rank r, one after another,
  * into recv (counts and recv used on root only). */
 rc_status rc_par_gather_double(const double *send, long n, double *recv, const long *counts);
@@ -54,13 +59,15 @@ int rc_cart_neighbour(const rc_cart_t *c, const int d[3]);
 
 /* One neighbour exchange of n messages of doubles: message m goes to
  * peer[m] with tag stag[m] from sbuf[m] (scount[m] doubles) and is
- * received from peer[m] with tag rtag[m] into rbuf[m] (rcount[m]).  A peer
- * may be this rank itself (periodic axes of one rank). */
+ * received from rpeer[m] (NULL: from peer[m]) with tag rtag[m] into
+ * rbuf[m] (rcount[m]).  A peer may be this rank itself (periodic axes of
+ * one rank); a peer < 0 skips that send or receive (beyond a wall). */
 typedef struct {
   int n;
   const int *peer, *stag, *rtag;
   double *const *sbuf, *const *rbuf;
   const long *scount, *rcount;
+  const int *rpeer;
 } rc_exchange_t;
 rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x);
 

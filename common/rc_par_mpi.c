@@ -125,6 +125,18 @@ rc_status rc_par_sum_fix(rc_fixsum_t *v, int n) {
   return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allreduce of exact sums");
 }
 
+rc_status rc_par_merge_owned(double *v, long n) {
+  if (g_size == 1) return RC_OK; /* one rank computed all of it */
+  /* in pieces: a count is an int */
+  const long piece = 1L << 28;
+  for (long at = 0; at < n; at += piece) {
+    const int m = (int)(n - at < piece ? n - at : piece);
+    int e = MPI_Allreduce(MPI_IN_PLACE, v + at, m, MPI_UINT64_T, MPI_BOR, MPI_COMM_WORLD);
+    if (e != MPI_SUCCESS) return mpi_fail(e, "MPI_Allreduce(BOR) of the owned values");
+  }
+  return RC_OK;
+}
+
 rc_status rc_par_bcast(void *buf, size_t bytes, int root) {
   if (!g_init) return RC_OK;
   int e = MPI_Bcast(buf, (int)bytes, MPI_BYTE, root, MPI_COMM_WORLD);
@@ -219,11 +231,12 @@ int rc_cart_neighbour(const rc_cart_t *c, const int d[3]) {
 }
 
 rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x) {
+  const int *rpeer = x->rpeer ? x->rpeer : x->peer;
   if (c->comm == MPI_COMM_NULL) { /* one process: every message is to itself */
     for (int m = 0; m < x->n; m++) {
       if (x->peer[m] < 0) continue;
       int r = 0;
-      while (r < x->n && !(x->peer[r] >= 0 && x->rtag[r] == x->stag[m])) r++;
+      while (r < x->n && !(rpeer[r] >= 0 && x->rtag[r] == x->stag[m])) r++;
       if (r == x->n || x->rcount[r] != x->scount[m])
         return rc_error(RC_EINTERNAL, "self exchange: message with tag %d has no matching "
                         "receive", x->stag[m]);
@@ -240,8 +253,8 @@ rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x) {
   int k = 0, e = MPI_SUCCESS;
   /* receives first, so no message waits in an unexpected queue */
   for (int m = 0; m < x->n && e == MPI_SUCCESS; m++)
-    if (x->peer[m] >= 0)
-      e = MPI_Irecv(x->rbuf[m], (int)x->rcount[m], MPI_DOUBLE, x->peer[m], x->rtag[m], c->comm,
+    if (rpeer[m] >= 0)
+      e = MPI_Irecv(x->rbuf[m], (int)x->rcount[m], MPI_DOUBLE, rpeer[m], x->rtag[m], c->comm,
                     &c->req[k++]);
   for (int m = 0; m < x->n && e == MPI_SUCCESS; m++)
     if (x->peer[m] >= 0)

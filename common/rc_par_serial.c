@@ -36,6 +36,11 @@ rc_status rc_par_sum_fix(rc_fixsum_t *v, int n) {
   (void)n;
   return RC_OK;
 }
+rc_status rc_par_merge_owned(double *v, long n) {
+  (void)v;
+  (void)n;
+  return RC_OK;
+}
 rc_status rc_par_bcast(void *buf, size_t bytes, int root) {
   (void)buf;
   (void)bytes;
@@ -80,8 +85,9 @@ rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x) {
   (void)c;
   for (int m = 0; m < x->n; m++) {
     if (x->peer[m] < 0) continue;
+    const int *rpeer = x->rpeer ? x->rpeer : x->peer;
     int r = 0;
-    while (r < x->n && !(x->peer[r] >= 0 && x->rtag[r] == x->stag[m])) r++;
+    while (r < x->n && !(rpeer[r] >= 0 && x->rtag[r] == x->stag[m])) r++;
     if (r == x->n || x->rcount[r] != x->scount[m])
       return rc_error(RC_EINTERNAL, "self exchange: message with tag %d has no matching receive",
                       x->stag[m]);

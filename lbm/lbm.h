@@ -34,7 +34,7 @@ typedef struct {
   double max_density_dev;  /* guard: |rho - 1| above this stops it (0.05) */
   /* MPI build: 1 cuts the lattice over the ranks (a Cartesian grid, dims
    * 0 = chosen from the box), with results independent of the rank count
-   * (lbm_mpi.h).  No force field then: cells are not decomposed yet. */
+   * (lbm_mpi.h); with force_field, each rank's field covers its own sites. */
   int distributed;
   int dims[3];
 } lbm_params_t;

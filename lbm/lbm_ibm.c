@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lbm_ibm_impl.h"
 #include "lbm_impl.h"
 
 double lbm_ibm_kernel(lbm_stencil s, double r) {
@@ -51,12 +52,6 @@ static inline int wrap(int i, int n) {
   return i;
 }
 
-typedef struct {
-  int ix[4], iy[4], iz[4];
-  double wx[4], wy[4], wz[4];
-  int width;
-} stencil_t;
-
 static rc_status stencil_at(const lbm_t *lb, lbm_stencil s, const double *x,
                             long node, stencil_t *st) {
   const lbm_params_t *p = &lb->p;
@@ -88,6 +83,7 @@ static rc_status stencil_at(const lbm_t *lb, lbm_stencil s, const double *x,
 }
 
 rc_status lbm_ibm_clear(lbm_t *lb) {
+  if (lb->dist) return lbm_ibm_mpi_clear(lb);
   if (!lb->force[0])
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
   lb->vel_time = -1;
@@ -99,34 +95,6 @@ rc_status lbm_ibm_clear(lbm_t *lb) {
       memset(lb->force[a] + b, 0, sizeof(double) * (size_t)(b + chunk < n ? chunk : n - b));
   return RC_OK;
 }
-
-/* The 2-point stencil (the paper's, and the common case) in a compact
- * form: the four (y, z) row offsets with their weights, the two x nodes.
- * 88 bytes against 152 for the general stencil, and no index arithmetic
- * in the scatter and gather loops; the same products in the same order,
- * so the results are those of the general form bit for bit. */
-typedef struct {
-  long row[4];   /* lbm_idx(0, iy[b], iz[c]), q = 2c + b */
-  double wyz[4]; /* wy[b] wz[c] */
-  double wx[2];
-  int ix[2];
-} stencil2_t;
-
-struct lbm_ibm_plan_s {
-  lbm_stencil s;
-  long n, cap;
-  long first_bad; /* lowest point whose stencil failed in the last update, or -1 */
-  stencil_t *st;  /* general stencils (3 and 4 points) */
-  stencil2_t *s2; /* 2 points */
-  unsigned char *part; /* per point: PART_LOW, PART_HIGH or PART_SPLIT (z halves) */
-};
-
-/* The scatter runs the points whose stencil lies in the lower z half and
- * those in the upper half at once (they touch disjoint nodes), then the
- * few that straddle the middle (or the periodic wrap) one by one: every
- * node sums its contributions in the same order whatever the thread
- * count. */
-enum { PART_LOW = 0, PART_HIGH = 1, PART_SPLIT = 2 };
 
 static unsigned char part_of(const int *iz, int width, int nz) {
   const int h = nz / 2;
@@ -237,13 +205,6 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
 
 long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p) { return p->first_bad; }
 
-/* The stencils touch a good part of the lattice: whole-field passes (one
- * memset, one velocity-field sweep) beat point-by-point work. */
-static int covers_lattice(const lbm_ibm_plan_t *p, const lbm_t *lb) {
-  const double width = (double)p->s;
-  return (double)p->n * width * width * width > 0.25 * (double)lb->n;
-}
-
 /* F(node k) += w f; the field pointers are loaded once per spread (a
  * store through them could otherwise alias lb). */
 typedef struct {
@@ -279,7 +240,7 @@ static inline void spread_point2(field_t F, const stencil2_t *st, const double *
 static void mark_rows(lbm_t *lb, const lbm_ibm_plan_t *p) {
   unsigned char *fr = lb->frow;
   const long nx = lb->p.nx;
-  if (covers_lattice(p, lb)) { /* dense: few rows stay empty, and flagging costs a pass */
+  if (lbm_ibm_plan_covers(p, lb)) { /* dense: few rows stay empty, and flagging costs a pass */
     memset(fr, 1, (size_t)lb->p.ny * lb->p.nz);
     return;
   }
@@ -315,6 +276,7 @@ static inline __attribute__((always_inline)) void spread_one(const lbm_t *lb, fi
 }
 
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f) {
+  if (lb->dist) return lbm_ibm_mpi_spread(lb, p, f);
   if (!lb->force[0])
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
   lb->vel_time = -1; /* the field's F/2 term changes */
@@ -343,10 +305,11 @@ rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *
 }
 
 rc_status lbm_ibm_clear_plan(lbm_t *lb, const lbm_ibm_plan_t *p) {
+  if (lb->dist) return lbm_ibm_mpi_clear(lb);
   if (!lb->force[0])
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
   lb->vel_time = -1;
-  if (covers_lattice(p, lb)) return lbm_ibm_clear(lb);
+  if (lbm_ibm_plan_covers(p, lb)) return lbm_ibm_clear(lb);
   /* all that the last spread wrote is zeroed below: no row holds a force */
   memset(lb->frow, 0, (size_t)lb->p.ny * lb->p.nz);
   double *restrict F0 = lb->force[0], *restrict F1 = lb->force[1], *restrict F2 = lb->force[2];
@@ -445,6 +408,7 @@ static void interpolate_points(lbm_t *lb, const lbm_ibm_plan_t *p, int whole_fie
 }
 
 rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u) {
+  if (lb->dist) return lbm_ibm_mpi_interpolate(lb, p, u);
   for (int a = 0; a < 3; a++) {
     if (!lb->vel[a]) lb->vel[a] = malloc(sizeof(double) * (size_t)lb->n);
     if (!lb->vel[a]) return rc_error(RC_ENOMEM, "immersed boundary: out of memory");
@@ -453,7 +417,7 @@ rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u
    * gathering 19 populations for the stencil nodes. */
   /* From now on the lattice step computes that field in its own sweep
    * (lbm_step): the planes are still in cache there. */
-  if (covers_lattice(p, lb)) {
+  if (lbm_ibm_plan_covers(p, lb)) {
     lb->vel_fused = 1;
     if (lb->vel_time != lb->t) lbm_velocity_field(lb, lb->vel[0], lb->vel[1], lb->vel[2]);
     interpolate_points(lb, p, 1, u);
@@ -485,7 +449,7 @@ static rc_status one_shot(lbm_t *lb, lbm_stencil s, const double *x, long n, con
 }
 
 rc_status lbm_ibm_spread(lbm_t *lb, lbm_stencil s, const double *x, const double *f, long n) {
-  if (!lb->force[0])
+  if (!lb->force[0] && !lb->dist)
     return rc_error(RC_EINTERNAL, "immersed boundary needs a lattice with force_field = 1");
   return one_shot(lb, s, x, n, f, NULL);
 }

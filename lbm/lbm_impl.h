@@ -88,6 +88,22 @@ typedef struct {
 void lbm_kernel_setup(const lbm_t *lb, lbm_kparams_t *kp, int *fmode);
 void lbm_kernel_run(double *const *q, long n, const lbm_kparams_t *kp, int fmode,
                     lbm_reduce_t *r);
+/* The same run with a force field along it (F = uniform + field), as the
+ * serial kernel runs a row whose field is flagged. */
+void lbm_kernel_run_field(double *const *q, long n, const lbm_kparams_t *kp, const double *fx,
+                          const double *fy, const double *fz, lbm_reduce_t *r);
+/* lbm_velocity_field's arithmetic along a run of n nodes read through q
+ * (kernel addressing): F0 the uniform force, fx..fz the field or NULL,
+ * jx0, jy0 the moving-wall momentum of a wall row at odd time (see
+ * lbm_wall_momenta), written to ux..uz.  Its reciprocal and sums differ
+ * from lbm_moments_of in the last bits, so a decomposed lattice uses
+ * whichever the serial one would. */
+void lbm_velocity_run(const double *const *q, long n, const double *F0, const double *fx,
+                      const double *fy, const double *fz, double jx0, double jy0, double *ux,
+                      double *uy, double *uz);
+/* At odd time the momentum a wall row's crossed populations still lack:
+ * jbot for z = 0, jtop for z = nz - 1. */
+void lbm_wall_momenta(const lbm_t *lb, double jbot[3], double jtop[3]);
 /* rho and the Guo velocity from 19 populations and the force density. */
 void lbm_moments_of(const double f[Q], const double F[3], double *rho, double u[3]);
 /* RC_OK if the node's rho and u pass the guards, else the stop message

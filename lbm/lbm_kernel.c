@@ -137,6 +137,11 @@ void lbm_kernel_run(double *const *q, long n, const lbm_kparams_t *kp, int fmode
   run_mode(q, n, kp, fmode, NULL, NULL, NULL, r);
 }
 
+void lbm_kernel_run_field(double *const *q, long n, const lbm_kparams_t *kp, const double *fx,
+                          const double *fy, const double *fz, lbm_reduce_t *r) {
+  run_mode(q, n, kp, FORCE_FIELD, fx, fy, fz, r);
+}
+
 static inline int wrap(int a, int n) { return a < 0 ? a + n : (a >= n ? a - n : a); }
 
 /* Row pointers and x shifts of the 19 read pointers for row (y, z). */
@@ -309,10 +314,16 @@ static void vel_run(const double *const *q, long n, const double *F0, const doub
     vel_run_mode(0, q, n, F0, fx, fy, fz, jx0, jy0, ux, uy, uz);
 }
 
+void lbm_velocity_run(const double *const *q, long n, const double *F0, const double *fx,
+                      const double *fy, const double *fz, double jx0, double jy0, double *ux,
+                      double *uy, double *uz) {
+  vel_run(q, n, F0, fx, fy, fz, jx0, jy0, ux, uy, uz);
+}
+
 /* At odd time a population that crossed a wall still lacks its moving-wall
  * term (added by the next step): the same momentum for every node of a
  * wall row, jbot for z = 0 and jtop for z = nz - 1. */
-static void wall_momenta(const lbm_t *lb, double jbot[3], double jtop[3]) {
+void lbm_wall_momenta(const lbm_t *lb, double jbot[3], double jtop[3]) {
   for (int a = 0; a < 3; a++) jbot[a] = jtop[a] = 0;
   for (int i = 1; i < Q; i++) {
     const int o = lbm_opp(i);
@@ -373,7 +384,7 @@ void lbm_velocity_field(const lbm_t *lb, double *restrict ux, double *restrict u
   const int ny = lb->p.ny, nz = lb->p.nz;
   const int odd = (int)(lb->t & 1);
   double jbot[3], jtop[3];
-  wall_momenta(lb, jbot, jtop);
+  lbm_wall_momenta(lb, jbot, jtop);
   const long rows = (long)ny * nz;
   const int nt = lbm_threads(lb);
 #pragma omp parallel for schedule(static) num_threads(nt)
@@ -396,7 +407,7 @@ void lbm_kernel_step_velocity(lbm_t *lb, lbm_reduce_t *out, double *ux, double *
   const kparams_t kp = kernel_params(lb);
   const int fmode = kernel_fmode(lb);
   double jbot[3], jtop[3];
-  wall_momenta(lb, jbot, jtop);
+  lbm_wall_momenta(lb, jbot, jtop);
   double mass = 0, umax2 = 0, dmax = 0;
   const int nt = lbm_threads(lb);
 #pragma omp parallel num_threads(nt) reduction(+ : mass) reduction(max : umax2, dmax)
@@ -424,7 +435,7 @@ void lbm_kernel_step_velocity(lbm_t *lb, lbm_reduce_t *out, double *ux, double *
 void lbm_velocity_walls(const lbm_t *lb, double *ux, double *uy, double *uz) {
   if (!lb->p.walls) return;
   double jbot[3], jtop[3];
-  wall_momenta(lb, jbot, jtop);
+  lbm_wall_momenta(lb, jbot, jtop);
   const int odd = (int)(lb->t & 1);
   vel_plane(lb, odd, 0, jbot, jtop, ux, uy, uz);
   if (lb->p.nz > 1) vel_plane(lb, odd, lb->p.nz - 1, jbot, jtop, ux, uy, uz);

@@ -53,11 +53,6 @@ rc_status lbm_create(const lbm_params_t *p, lbm_t **out) {
   lb->p = *p;
   lb->n = (long)p->nx * p->ny * p->nz;
   if (p->distributed) {
-    if (p->force_field) {
-      free(lb);
-      return rc_error(RC_EINPUT, "a lattice cut over MPI ranks has no force field yet: scenes "
-                      "with [cells] run on one rank");
-    }
     lattice_rates(lb);
     rc_status st = lbm_mpi_create(lb);
     if (st == RC_OK) st = lbm_mpi_init(lb, NULL, NULL);

@@ -14,7 +14,11 @@
  * Every site is updated by the same kernel arithmetic as in the serial
  * lattice, and every reported sum is an exact fixed-point sum
  * (lbm_mpi_reduce.c), so results are bitwise the same for any rank count
- * and process grid. */
+ * and process grid.
+ *
+ * With cells (slice 2) each rank also holds a force field on its own sites
+ * and a velocity field with a high-side ghost layer (lbm_mpi_field.c), for
+ * the immersed boundary's decomposed passes (lbm_ibm_mpi.c). */
 #ifndef LBM_MPI_H
 #define LBM_MPI_H
 
@@ -63,11 +67,32 @@ struct lbm_dist_s {
   int mpeer[LBM_MPI_NDIR], mstag[LBM_MPI_NDIR], mrtag[LBM_MPI_NDIR];
   long mcount[LBM_MPI_NDIR];
   double *msbuf[LBM_MPI_NDIR], *mrbuf[LBM_MPI_NDIR];
+  /* immersed boundary (lbm_mpi_field.c): the force density the cells
+   * spread into own sites (the populations' layout, ghosts unused), with a
+   * flag per own row (y, z) where the serial lattice's frow would be set */
+  double *force[3];
+  unsigned char *frow;
+  /* the Guo velocity of own sites and of a ghost layer of width vw above
+   * them along each axis, the neighbours' own sites (vw = 0: not made yet) */
+  int vw, va[3];
+  double *vel[3];
+  int vmsg; /* one per direction with a high-side ghost: 7 */
+  int vpeer[7], vrpeer[7], vtag[7];
+  long vcount[7];
+  long *vsend[7], *vrecv[7]; /* site indices into vel */
+  double *vsbuf[7], *vrbuf[7];
 };
 
 /* Local index of interior coordinates (x, y, z), -1 .. n allowed. */
 static inline long lbm_mpi_idx(const lbm_dist_t *d, int x, int y, int z) {
   return (x + LBM_MPI_X0) + d->a[0] * ((long)(y + 1) + (long)d->a[1] * (z + 1));
+}
+
+/* Force density on own site l (local index): the uniform force plus the
+ * field, as the serial lattice's force_at. */
+static inline void lbm_mpi_site_force(const lbm_t *lb, long l, double F[3]) {
+  const lbm_dist_t *d = lb->dist;
+  for (int a = 0; a < 3; a++) F[a] = lb->p.force[a] + (d->force[a] ? d->force[a][l] : 0.0);
 }
 
 /* lbm_mpi_decomp.c */
@@ -98,6 +123,24 @@ void lbm_mpi_node_populations(const lbm_t *lb, int x, int y, int z, double f[Q])
 rc_status lbm_mpi_state_get(const lbm_t *lb, double *buf);
 rc_status lbm_mpi_state_set(lbm_t *lb, const double *buf, long time);
 rc_status lbm_mpi_moments(const lbm_t *lb, double *rho, double *u);
+
+/* The kernel's read pointers of own row (y, z) at parity `odd`. */
+void lbm_mpi_row_setup(const lbm_t *lb, int odd, int y, int z, double *q[Q]);
+
+/* lbm_mpi_field.c */
+rc_status lbm_mpi_field_create(lbm_t *lb);
+void lbm_mpi_field_free(lbm_dist_t *d);
+void lbm_mpi_force_clear(lbm_t *lb);
+/* Collective: the Guo velocity of own sites at the current time, by the
+ * serial lattice's whole-field arithmetic (dense = 1) or its per-node one
+ * (lbm_velocity_run vs lbm_moments_of), then the ghost layer of width
+ * `width` from the neighbours.  RC_EINPUT (on every rank) when a
+ * subdomain is thinner than the layer. */
+rc_status lbm_mpi_velocity(lbm_t *lb, int width, int dense);
+/* Index into vel[] of local coordinates (x, y, z), 0 .. n + vw - 1. */
+static inline long lbm_mpi_vidx(const lbm_dist_t *d, int x, int y, int z) {
+  return x + (long)d->va[0] * (y + (long)d->va[1] * z);
+}
 
 /* lbm_mpi_reduce.c: exact sums over all ranks (collective) */
 double lbm_mpi_mass(const lbm_t *lb);

@@ -137,7 +137,7 @@ static rc_status exchange(lbm_dist_t *dd, long *const *from, long *const *to) {
     for (long j = 0; j < dd->count[m]; j++) b[j] = m0[s[j]];
   }
   const rc_exchange_t x = {dd->nmpi, dd->mpeer, dd->mstag, dd->mrtag,
-                           dd->msbuf, dd->mrbuf, dd->mcount, dd->mcount};
+                           dd->msbuf, dd->mrbuf, dd->mcount, dd->mcount, NULL};
   rc_status st = dd->nmpi > 0 ? rc_cart_exchange(dd->cart, &x) : RC_OK;
   for (int m = 0; m < dd->nmsg; m++) {
     if (dd->self_from[m] < 0) continue;

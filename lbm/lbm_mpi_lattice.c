@@ -41,12 +41,14 @@ rc_status lbm_mpi_create(lbm_t *lb) {
   for (int i = 0; i < Q; i++) d->f[i] = d->mem + (long)i * d->stride;
   d->wall_lo = p->walls && d->lo[2] == 0;
   d->wall_hi = p->walls && d->lo[2] + d->n[2] == p->nz;
+  if (p->force_field) RC_TRY(lbm_mpi_field_create(lb));
   return lbm_mpi_halo_create(lb);
 }
 
 void lbm_mpi_free(lbm_dist_t *d) {
   if (!d) return;
   lbm_mpi_halo_free(d);
+  lbm_mpi_field_free(d);
   rc_cart_free(d->cart);
   for (int a = 0; a < 3; a++) free(d->cut[a]);
   free(d->mem);
@@ -92,7 +94,7 @@ int lbm_mpi_threads(const lbm_t *lb) {
 /* Read pointers of row (y, z): the serial kernel's addressing, with the
  * ghosts in place of the periodic wrap and bounce-back where the global
  * z leaves a walled box. */
-static void row_setup(const lbm_t *lb, int odd, int y, int z, double *q[Q]) {
+void lbm_mpi_row_setup(const lbm_t *lb, int odd, int y, int z, double *q[Q]) {
   const lbm_dist_t *d = lb->dist;
   const long row = lbm_mpi_idx(d, 0, y, z);
   const int gz = d->lo[2] + z, nz = lb->p.nz;
@@ -124,8 +126,16 @@ static void kernel(lbm_t *lb, lbm_reduce_t *out) {
   for (long rz = 0; rz < rows; rz++) {
     lbm_reduce_t r = {0, 0, 0};
     double *q[Q];
-    row_setup(lb, odd, (int)(rz % d->n[1]), (int)(rz / d->n[1]), q);
-    lbm_kernel_run(q, d->n[0], &kp, fmode, &r);
+    const int y = (int)(rz % d->n[1]), z = (int)(rz / d->n[1]);
+    lbm_mpi_row_setup(lb, odd, y, z, q);
+    /* a row the cells' forces reach takes the field, as in the serial kernel */
+    if (d->force[0] && d->frow[rz]) {
+      const long row = lbm_mpi_idx(d, 0, y, z);
+      lbm_kernel_run_field(q, d->n[0], &kp, d->force[0] + row, d->force[1] + row,
+                           d->force[2] + row, &r);
+    } else {
+      lbm_kernel_run(q, d->n[0], &kp, fmode, &r);
+    }
     mass += r.mass;
     umax2 = r.umax2 > umax2 ? r.umax2 : umax2;
     dmax = r.drhomax > dmax ? r.drhomax : dmax;
@@ -191,9 +201,10 @@ void lbm_mpi_node_populations(const lbm_t *lb, int x, int y, int z, double f[Q])
 }
 
 static void node_moments(const lbm_t *lb, int x, int y, int z, double *rho, double u[3]) {
-  double f[Q];
+  double f[Q], F[3];
   lbm_mpi_node_populations(lb, x, y, z, f);
-  lbm_moments_of(f, lb->p.force, rho, u);
+  lbm_mpi_site_force(lb, lbm_mpi_idx(lb->dist, x, y, z), F);
+  lbm_moments_of(f, F, rho, u);
 }
 
 /* The first node of the lattice (global x fastest) that fails a guard

@@ -46,14 +46,14 @@ void lbm_mpi_momentum(const lbm_t *lb, double p[3]) {
 void lbm_mpi_fluid_stress(const lbm_t *lb, double sigma[9]) {
   const lbm_dist_t *d = lb->dist;
   const double pref = 1.0 - 0.5 * lb->omega_p;
-  const double *F = lb->p.force;
   rc_fixsum_t acc[9];
   for (int a = 0; a < 9; a++) rc_fixsum_zero(&acc[a]);
   for (int z = 0; z < d->n[2]; z++)
     for (int y = 0; y < d->n[1]; y++)
       for (int x = 0; x < d->n[0]; x++) {
-        double f[Q], s[9] = {0};
+        double f[Q], F[3], s[9] = {0};
         lbm_mpi_node_populations(lb, x, y, z, f);
+        lbm_mpi_site_force(lb, lbm_mpi_idx(d, x, y, z), F);
         lbm_node_stress_sub(f, F, pref, s);
         for (int a = 0; a < 9; a++) rc_fixsum_add(&acc[a], s[a]);
       }
@@ -74,9 +74,10 @@ rc_status lbm_mpi_profile_ux(const lbm_t *lb, double *prof) {
   for (int z = 0; z < d->n[2]; z++)
     for (int y = 0; y < d->n[1]; y++)
       for (int x = 0; x < d->n[0]; x++) {
-        double f[Q], rho, u[3];
+        double f[Q], F[3], rho, u[3];
         lbm_mpi_node_populations(lb, x, y, z, f);
-        lbm_moments_of(f, lb->p.force, &rho, u);
+        lbm_mpi_site_force(lb, lbm_mpi_idx(d, x, y, z), F);
+        lbm_moments_of(f, F, &rho, u);
         rc_fixsum_add(&s[d->lo[2] + z], u[0]);
       }
   rc_status st = rc_par_sum_fix(s, nz);

@@ -378,22 +378,15 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   if (glue) lbm_cells_set_glue(cells, glue);
   p.force_field = cells != NULL;
   /* the MPI build cuts the fluid over the ranks (also on one rank, so that
-   * one rank and many give the same bits); cells are not decomposed yet */
-  p.distributed = rc_par_available() && !cells;
-  if (cells && rc_par_size() > 1) {
-    lbm_cells_free(cells);
-    lbm_glue_free(glue);
-    return rc_error(RC_EINPUT, "%s: scenes with [cells] do not run on more than one MPI rank yet "
-                    "(only the fluid is decomposed, issue 12); run it with mpirun -np 1 or the "
-                    "serial build", rc_scene_source(s));
-  }
+   * one rank and many give the same bits); the cells' state is replicated
+   * on every rank, which spreads into and interpolates from its own sites
+   * only (lbm_ibm_mpi.c) */
+  p.distributed = rc_par_available();
   if (!p.distributed && p.dims[0] * p.dims[1] * p.dims[2] > 1) {
     lbm_cells_free(cells);
     lbm_glue_free(glue);
-    return rc_scene_key_error(s, "parallel", "dims", "asks for %d ranks, but %s",
-                              p.dims[0] * p.dims[1] * p.dims[2],
-                              rc_par_available() ? "scenes with [cells] run on one rank"
-                                                 : "this build has no MPI (scripts/build.sh --mpi)");
+    return rc_scene_key_error(s, "parallel", "dims", "asks for %d ranks, but this build has no "
+                              "MPI (scripts/build.sh --mpi)", p.dims[0] * p.dims[1] * p.dims[2]);
   }
   /* Held forces: every sample, the end of the transient and of the run
    * (and so every checkpoint) fall on steps where the forces are computed,

@@ -11,6 +11,19 @@
 #include <lapacke.h>
 #include <math.h>
 #include <stddef.h>
+#include <threads.h>
+
+/* OpenBLAS threads the level-2 kernels inside dsyev even for a 3 x 3
+ * tensor, and the split changes the last bits of the axes with its thread
+ * count (OMP_NUM_THREADS, or the core mpirun binds a rank to): one thread
+ * makes the shape a function of the positions alone, the same in the
+ * serial build and on any number of ranks.  Weak: another LAPACK has no
+ * such call and no such threads. */
+extern void openblas_set_num_threads(int) __attribute__((weak));
+static once_flag blas_once = ONCE_FLAG_INIT;
+static void blas_one_thread(void) {
+  if (openblas_set_num_threads) openblas_set_num_threads(1);
+}
 
 static inline double mimage(double d, const double *box, const int *per,
                             int a) {
@@ -157,6 +170,7 @@ rc_status mem_shape_compute(int n, const double *x, int m, const int *tri,
 
   double evec[9], w[3];
   for (int q = 0; q < 9; q++) evec[q] = J[q];
+  call_once(&blas_once, blas_one_thread);
   lapack_int info = LAPACKE_dsyev(LAPACK_ROW_MAJOR, 'V', 'U', 3, evec, 3, w);
   if (info != 0)
     return rc_error(RC_ESOLVER,

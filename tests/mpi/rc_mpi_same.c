@@ -1,8 +1,12 @@
-/* rc_mpi_same DIR_A DIR_B: exit 0 if two runs hold the same results to
- * the bit: summary.json (every value but the timing, the command, the
- * thread count and the process grid), and every dataset and attribute of
- * run.h5 and checkpoint.h5 (but the command line).  Prints the first
- * difference.  For the `mpi` tests: runs on any rank count must agree. */
+/* rc_mpi_same [--only PREFIX]... DIR_A DIR_B: exit 0 if two runs hold the
+ * same results to the bit: summary.json (every value but the timing, the
+ * command, the thread count and the process grid), and every dataset and
+ * attribute of run.h5 and checkpoint.h5 (but the command line).  Prints
+ * the first difference.  For the `mpi` tests: runs on any rank count must
+ * agree.  With --only, just the datasets whose path starts with one of the
+ * prefixes (e.g. lattice/populations, cells/), in both files, and no
+ * summary: the MPI build against the serial one, whose reported lattice
+ * sums are rounded double sums where the MPI build's are exact. */
 #include <hdf5.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,6 +17,17 @@
 
 static int differ = 0;
 static char what[1024];
+static int nonly = 0;
+static const char *only[16];
+static long ncompared = 0; /* datasets compared, so that --only is never vacuous */
+
+/* 1 if dataset `name` is compared (no --only: all are). */
+static int wanted(const char *name) {
+  if (!nonly) return 1;
+  for (int i = 0; i < nonly; i++)
+    if (!strncmp(name, only[i], strlen(only[i]))) return 1;
+  return 0;
+}
 
 typedef struct {
   hid_t other;
@@ -61,10 +76,12 @@ static herr_t attr_cb(hid_t loc, const char *name, const H5A_info_t *info, void 
 static herr_t obj_cb(hid_t root, const char *name, const H5O_info_t *info, void *ud) {
   const ctx_t *c = ud;
   if (differ) return 1;
+  if (!wanted(name)) return 0;
   hid_t oa = H5Oopen(root, name, H5P_DEFAULT);
   H5Aiterate2(oa, H5_INDEX_NAME, H5_ITER_INC, NULL, attr_cb, ud);
   H5Oclose(oa);
   if (differ || info->type != H5O_TYPE_DATASET) return differ;
+  ncompared++;
   hid_t da = H5Dopen2(root, name, H5P_DEFAULT);
   hid_t db = H5Lexists(c->other, name, H5P_DEFAULT) > 0 ? H5Dopen2(c->other, name, H5P_DEFAULT) : -1;
   if (db < 0) {
@@ -117,8 +134,13 @@ static void drop(cJSON *o) {
 }
 
 int main(int argc, char **argv) {
+  while (argc > 3 && !strcmp(argv[1], "--only") && nonly < 16) {
+    only[nonly++] = argv[2];
+    argv += 2;
+    argc -= 2;
+  }
   if (argc != 3) {
-    fprintf(stderr, "usage: rc_mpi_same DIR_A DIR_B\n");
+    fprintf(stderr, "usage: rc_mpi_same [--only PREFIX]... DIR_A DIR_B\n");
     return 2;
   }
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
@@ -132,7 +154,7 @@ int main(int argc, char **argv) {
   }
   drop(ja);
   drop(jb);
-  if (rc_summary_differ_json(ja, jb, "summary", what, sizeof what)) differ = 1;
+  if (!nonly && rc_summary_differ_json(ja, jb, "summary", what, sizeof what)) differ = 1;
   cJSON_Delete(ja);
   cJSON_Delete(jb);
   static const char *const files[] = {"run.h5", "checkpoint.h5", NULL};
@@ -149,6 +171,10 @@ int main(int argc, char **argv) {
       break;
     }
     compare_h5(pa, pb, files[i]);
+  }
+  if (!differ && nonly && ncompared == 0) {
+    snprintf(what, sizeof what, "no dataset matches the --only prefixes");
+    differ = 1;
   }
   if (differ) {
     printf("DIFFER %s vs %s: %s\n", argv[1], argv[2], what);
