@@ -139,8 +139,13 @@ rc_status rc_par_merge_owned(double *v, long n) {
 
 rc_status rc_par_bcast(void *buf, size_t bytes, int root) {
   if (!g_init) return RC_OK;
-  int e = MPI_Bcast(buf, (int)bytes, MPI_BYTE, root, MPI_COMM_WORLD);
-  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Bcast");
+  const size_t piece = (size_t)1 << 30; /* a count is an int */
+  for (size_t at = 0; at < bytes; at += piece) {
+    const int m = (int)(bytes - at < piece ? bytes - at : piece);
+    int e = MPI_Bcast((char *)buf + at, m, MPI_BYTE, root, MPI_COMM_WORLD);
+    if (e != MPI_SUCCESS) return mpi_fail(e, "MPI_Bcast");
+  }
+  return RC_OK;
 }
 
 rc_status rc_par_gather_double(const double *send, long n, double *recv, const long *counts) {

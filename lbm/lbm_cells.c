@@ -25,6 +25,7 @@
 #include "mem_stresslet.h"
 #include "mem_wall.h"
 #include "rc_output.h"
+#include "rc_par.h"
 #include "rc_provenance.h"
 #include "rc_clock.h"
 #include "rc_stats.h"
@@ -207,14 +208,19 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   if (st == RC_OK) st = lbm_ibm_plan_create(c->stencil, &c->plan);
   if (st == RC_OK) {
     memcpy(c->x, xp, sizeof(double) * 3 * (size_t)c->nnode);
+    /* every MPI rank holds every cell and moves it by the same arithmetic:
+     * they start from rank 0's placement, whatever the packer's threads */
+    st = rc_par_bcast(c->x, sizeof(double) * 3 * (size_t)c->nnode, 0);
+  }
+  if (st == RC_OK) {
     /* a node near the y axis through the centre has no well-defined angle
      * about it (an RBC's pole when its axis is y): mark the node of cell 0
      * farthest from that axis */
     double mean[3] = {0, 0, 0}, far = -1;
     for (int i = 0; i < c->nper; i++)
-      for (int a = 0; a < 3; a++) mean[a] += xp[3 * i + a] / c->nper;
+      for (int a = 0; a < 3; a++) mean[a] += c->x[3 * i + a] / c->nper;
     for (int i = 0; i < c->nper; i++) {
-      const double dx = xp[3 * i] - mean[0], dz = xp[3 * i + 2] - mean[2];
+      const double dx = c->x[3 * i] - mean[0], dz = c->x[3 * i + 2] - mean[2];
       if (dx * dx + dz * dz > far) {
         far = dx * dx + dz * dz;
         c->marked = i;
@@ -357,6 +363,10 @@ static rc_status batch_forces(lbm_cells_t *c, int b) {
     for (int m = 0; m < MEM_NTERMS; m++)
       if (c->use_term[m]) RC_TRY(mem_stress_add_tensor(&c->acc[k0 + j], term_mech[m], s[j][m]));
   return RC_OK;
+}
+
+rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb) {
+  return lbm_ibm_prepare(lb, c->stencil);
 }
 
 rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {

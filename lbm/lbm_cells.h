@@ -52,6 +52,9 @@ void lbm_cells_print(const lbm_cells_t *c);
 int lbm_cells_ncolumns(const lbm_cells_t *c);
 const char *lbm_cells_column(const lbm_cells_t *c, int i);
 
+/* Readies lattice lb for the cells' stencil (lbm_ibm_prepare): call once,
+ * before the first step. */
+rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb);
 /* One coupled step: membrane (+ pair) forces at x(t), spread, one lattice
  * step, interpolate the velocity, move the nodes; guards for node jumps,
  * NaN and (every check_every steps) collapsed or folded triangles. */
@@ -98,6 +101,9 @@ rc_status lbm_cells_snapshot(const lbm_cells_t *c, rc_h5_t *h, long step);
 /* XDMF temporal collection of the cell snapshots. */
 rc_status lbm_cells_xdmf(const lbm_cells_t *c, const char *path, const char *h5_name,
                          const long *steps, int n);
+/* Under MPI every rank holds every cell (lbm_cells_par.c); collective:
+ * RC_EINTERNAL on every rank if their copies of the positions differ. */
+rc_status lbm_cells_replicas_check(const lbm_cells_t *c, long step);
 /* Checkpoint state: positions and marked-node phases. */
 rc_status lbm_cells_state_write(const lbm_cells_t *c, rc_h5_t *h);
 rc_status lbm_cells_state_read(lbm_cells_t *c, rc_h5_t *h);

@@ -17,6 +17,10 @@ typedef enum { LBM_STENCIL_2 = 2, LBM_STENCIL_3 = 3, LBM_STENCIL_4 = 4 } lbm_ste
 /* The 1D kernel phi(r) of a stencil (for tests and documentation). */
 double lbm_ibm_kernel(lbm_stencil s, double r);
 
+/* Readies lattice lb for stencil s before the first step: on a lattice
+ * cut over MPI ranks, the velocity halo the stencil reaches (collective;
+ * RC_EINPUT naming the axis where a subdomain is thinner than it). */
+rc_status lbm_ibm_prepare(lbm_t *lb, lbm_stencil s);
 /* Zeroes the lattice force field (needs force_field = 1). */
 rc_status lbm_ibm_clear(lbm_t *lb);
 /* Adds the forces f[3n] at positions x[3n] to the force field. */

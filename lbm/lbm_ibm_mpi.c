@@ -176,6 +176,11 @@ static int interpolate_one(const lbm_t *lb, const lbm_ibm_plan_t *p, long m, dou
   return 0;
 }
 
+rc_status lbm_ibm_prepare(lbm_t *lb, lbm_stencil s) {
+  if (!lb->dist) return RC_OK;
+  return lbm_mpi_velocity(lb, (int)s - 1, 0);
+}
+
 rc_status lbm_ibm_mpi_interpolate(lbm_t *lb, const lbm_ibm_plan_t *p, double *u) {
   RC_TRY(lbm_mpi_velocity(lb, (int)p->s - 1, lbm_ibm_plan_covers(p, lb)));
   long bad = -1;

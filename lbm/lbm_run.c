@@ -417,6 +417,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   lbm_bulk_t *bulk = NULL;
   if (st == RC_OK) st = lbm_create(&p, &lb);
   if (st == RC_OK) st = lbm_bulk_create(&p, &bulk);
+  if (st == RC_OK && cells) st = lbm_cells_prepare(cells, lb);
   /* with glue the fluid starts with the wall-driven linear profile: from
    * rest the glued cells would be dragged through still fluid at the wall
    * speed, a lag of about 6 pi eta0 r u / K_g */
@@ -495,6 +496,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
       for (long k = 0; st == RC_OK && k < chunk; k++) st = lbm_cells_step(cells, lb);
     else
       st = lbm_step(lb, chunk);
+    if (st == RC_OK && cells) st = lbm_cells_replicas_check(cells, lbm_time(lb));
     if (st != RC_OK) break;
     double top[3], bot[3];
     long n;
@@ -565,6 +567,10 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   d.steps_run = lbm_time(lb) - t_start;
   /* a run that fails half way says what it leaves to restart from */
   if (st != RC_OK && st != RC_ESTOPPED && st != RC_EINPUT) {
+    /* every rank found it, at the same step (the guards' decisions are
+     * global): one line says so */
+    if (rc_par_size() > 1)
+      rc_error(st, "%s; all %d ranks stopped at this step", rc_last_error(), rc_par_size());
     if (ckpt_step >= 0)
       rc_error(st, "%s; last good checkpoint: %s (step %ld)", rc_last_error(), out.ckpt, ckpt_step);
     else

@@ -21,11 +21,17 @@ foreach(np 1 2 3 4)
   set_tests_properties(mpi_lattice_np${np} PROPERTIES LABELS mpi TIMEOUT 300)
 endforeach()
 
-foreach(mode shear periodic poiseuille hybrid guard restart refuse)
+# cells: the serial build's binary, for the trajectory comparison (CI
+# builds it first in build/; skipped with a line when it is not there)
+set(RHEOCAP_SERIAL_BINARY "${CMAKE_SOURCE_DIR}/build/rheocap" CACHE FILEPATH
+    "serial rheocap the mpi cell tests compare trajectories against")
+foreach(mode shear periodic poiseuille hybrid guard restart refuse cells multi cells_restart
+        cells_guard)
   add_test(NAME mpi_scene_${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_scenes.sh ${mode}
                    ${CMAKE_BINARY_DIR}/rheocap $<TARGET_FILE:rc_mpi_same>
                    ${CMAKE_CURRENT_SOURCE_DIR}/scenes ${CMAKE_CURRENT_BINARY_DIR}/out_${mode}
                    ${RC_MPIRUN})
-  set_tests_properties(mpi_scene_${mode} PROPERTIES LABELS mpi TIMEOUT 600)
+  set_tests_properties(mpi_scene_${mode} PROPERTIES LABELS mpi TIMEOUT 600
+                       ENVIRONMENT "RHEOCAP_SERIAL=${RHEOCAP_SERIAL_BINARY}")
 endforeach()

@@ -8,8 +8,18 @@
 #     the same line, the checkpoint kept
 #   restart: 2 ranks stop at step 175 (odd), 3 and 1 ranks continue to
 #     300; both must be bitwise the uninterrupted run on 1 rank
-#   refuse: bad rank counts and grids, and cells on 2 ranks: exit 2 with
-#     one line; cells on 1 rank run
+#   refuse: bad rank counts and grids, squeeze on 2 ranks, a 4-point
+#     stencil reaching past a thin subdomain: exit 2 with one line
+#   cells: one RBC across the cuts and the periodic wrap on 1-4 ranks and
+#     grids (2-, 3- and 4-point stencils), bitwise those of one rank, and
+#     its trajectory bitwise that of the serial build ($RHEOCAP_SERIAL)
+#   multi: twelve capsules with pair and wall repulsion and glued layers,
+#     the same
+#   cells_restart: a cell scene stopped on P ranks continues on others,
+#     bitwise the uninterrupted run
+#   cells_guard: a cell scene's guards (the glue lag, the fluid's velocity
+#     check with cells) stop 1, 2 and 4 ranks at the same step, exit 3,
+#     one line, the checkpoint kept
 set -uo pipefail
 mode=$1 rheocap=$2 same=$3 scenes=$4 out=$5
 shift 5
@@ -28,6 +38,54 @@ run() { # NP DIR [args...]
 }
 compare() {
   if ! "$same" "$out/$1" "$out/$2"; then fail=1; fi
+}
+# The serial build against the MPI one: the trajectory (populations, the
+# cells, every time-series column the cells make) must be the same bits;
+# the lattice sums (wall stress, profiles, mass) are exact sums under MPI
+# and rounded double sums in the serial build, so they may differ in the
+# last bits and are left out.
+serial_same() { # SCENE ARGS...
+  local scene=$scenes/$1.ini
+  shift
+  local serial=${RHEOCAP_SERIAL:-}
+  if [[ -z $serial || ! -x $serial ]]; then
+    echo "serial comparison skipped: no serial binary (RHEOCAP_SERIAL='$serial')"
+    return
+  fi
+  if ! nice -n 10 "$serial" run "$scene" "$@" -o "$out/serial" -q >"$out/serial.log" 2>&1; then
+    echo "FAIL: the serial build:"; cat "$out/serial.log"; fail=1; return
+  fi
+  local only=() p
+  for p in lattice/populations cells/ timeseries/step timeseries/strain timeseries/sp_ \
+           timeseries/taylor timeseries/incl timeseries/phase timeseries/max_node \
+           timeseries/volume timeseries/glue; do
+    only+=(--only "$p")
+  done
+  if ! "$same" "${only[@]}" "$out/ref" "$out/serial"; then fail=1; fi
+}
+# A guard trip: exit 3 on every rank count, one line, a checkpoint; the
+# same line (so the same step) once the rank count is taken out of it.
+guard_same() { # NAME SCENE ARGS...
+  local name=$1 scene=$2 np rc
+  shift 2
+  for np in 1 2 4; do
+    local d=$out/$name$np
+    nice -n 10 "${mpirun[@]}" -np "$np" "$rheocap" run "$scene" "$@" -o "$d" -q >"$d.log" 2>&1
+    rc=$?
+    grep '^rheocap:' "$d.log" | sed -e "s|$d/||" -e 's/; all [0-9]* ranks stopped at this step//' >"$d.line"
+    if ((rc != 3)) || [[ $(wc -l <"$d.line") != 1 ]] || [[ ! -f $d/checkpoint.h5 ]]; then
+      echo "FAIL: $name np=$np: exit $rc (want 3), one line and a checkpoint:"; cat "$d.log"; fail=1
+    fi
+    if ((np > 1)) && ! grep -q "all $np ranks stopped" "$d.log"; then
+      echo "FAIL: $name np=$np: the line does not say that all ranks stopped:"; cat "$d.log"; fail=1
+    fi
+  done
+  for np in 2 4; do
+    if ! cmp -s "$out/${name}1.line" "$out/$name$np.line"; then
+      echo "FAIL: $name np=$np says another line:"; cat "$out/${name}1.line" "$out/$name$np.line"; fail=1
+    fi
+  done
+  echo "$name stop line: $(cat "$out/${name}1.line")"
 }
 identity() { # SCENE GRID...   (GRID = np:dims)
   local scene=$scenes/$1.ini
@@ -105,10 +163,48 @@ case "$mode" in
     expect2 thin_dims 2 "smallest allowed subdomain is 2" "$s" --set parallel.dims=1,1,2 --set box.nz=3
     expect2 grid_product 2 "makes 3 subdomains" "$s" --set parallel.dims=3,1,1
     expect2 bad_dims 1 "three positive integers" "$s" --set parallel.dims=2,0
-    expect2 cells_np2 2 "do not run on more than one MPI rank" "$scenes/cells.ini"
-    # on one rank the MPI build runs it as the serial build does
-    run 1 cells_np1 "$scenes/cells.ini"
+    expect2 squeeze_np2 2 "do not run on more than one MPI rank" "$scenes/../../../data/scenes/squeeze.ini"
+    # a 4-point stencil reaches 3 sites past the first one: 2-site subdomains are too thin
+    expect2 stencil4_thin 4 "reaches 3 sites past a subdomain" "$scenes/cells.ini" \
+      --set ibm.stencil=4 --set box.nx=8 --set parallel.dims=4,1,1
     ;;
+  cells)
+    identity rbc_cross 1:1,1,1 2:2,1,1 2:1,1,2 3:3,1,1 3:1,1,3 4:2,2,1 4:1,2,2 4:4,1,1
+    serial_same rbc_cross
+    # the general stencils (3 and 4 points: a wider velocity halo), and the
+    # per-node velocity a few points ask for (cells.ini) rather than the field
+    for st in 3 4; do
+      run 1 "ref_s$st" "$scenes/rbc_cross.ini" --set ibm.stencil=$st --set run.steps=60
+      run 3 "np3_s$st" "$scenes/rbc_cross.ini" --set ibm.stencil=$st --set run.steps=60 \
+        --set parallel.dims=1,3,1
+      compare "ref_s$st" "np3_s$st"
+    done
+    run 1 sparse1 "$scenes/cells.ini"
+    run 4 sparse4 "$scenes/cells.ini" --set parallel.dims=2,1,2
+    compare sparse1 sparse4 ;;
+  multi)
+    identity multi 1:1,1,1 2:1,1,2 3:1,1,3 4:2,1,2 4:1,4,1
+    serial_same multi ;;
+  cells_restart)
+    # odd step (75), the single RBC; even step (60) with glue, repulsion
+    s=$scenes/rbc_cross.ini
+    run 1 whole "$s"
+    run 2 first "$s" --set run.steps=75 --set parallel.dims=2,1,1
+    run 3 cont3 "$s" --set parallel.dims=1,1,3 --restart "$out/first/checkpoint.h5"
+    compare whole cont3
+    m=$scenes/multi.ini
+    run 1 mwhole "$m"
+    run 3 mfirst "$m" --set run.steps=60 --set parallel.dims=1,3,1
+    run 2 mcont2 "$m" --set parallel.dims=1,1,2 --restart "$out/mfirst/checkpoint.h5"
+    run 1 mcont1 "$m" --restart "$out/mfirst/checkpoint.h5"
+    compare mwhole mcont2
+    compare mwhole mcont1 ;;
+  cells_guard)
+    # glued cells lag their wall too far (a guard on the replicated cells)
+    guard_same glue "$scenes/multi.ini" --set walls.glue_stiffness=1.5 --set output.checkpoint_every=10
+    # a membrane far too soft: the fluid's velocity check, with the cells' advice
+    guard_same soft "$scenes/rbc_cross.ini" --set membrane.capillary_number=500 \
+      --set walls.shear_rate=0.009 --set run.steps=600 --set output.checkpoint_every=50 ;;
   *) echo "unknown mode $mode"; exit 2 ;;
 esac
 if ((fail)); then echo "mpi_scenes $mode: FAILED"; exit 1; fi
