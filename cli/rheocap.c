@@ -77,7 +77,7 @@ static int run_command(int argc, char **argv) {
   if (rc_par_size() > 1 && argc >= 2 && strcmp(argv[1], "run") &&
       !(argc >= 4 && !strcmp(argv[1], "bench") && !strcmp(argv[3], "--worker"))) {
     fprintf(stderr, "rheocap: '%s' does not run on more than one MPI rank (%d started); only "
-            "`rheocap run` of a fluid scene is decomposed: run it without mpirun\n",
+            "`rheocap run` is decomposed: run it without mpirun\n",
             argv[1], rc_par_size());
     return 2;
   }

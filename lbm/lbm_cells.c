@@ -379,17 +379,27 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   if (c->steps % c->force_every == 0) {
     const int nb = c->nbatch, batched = nb * MEM_BATCH < c->ncell ? nb * MEM_BATCH : c->ncell;
     const int items = nb + (c->ncell - batched);
+    /* Under MPI each rank computes its block of the items (the same
+     * batches and single cells as one rank, so the same bits); the others'
+     * forces stay +0.0 here and arrive in one exact merge, and so do
+     * their stresslet sums (lbm_cells_replicas_sync).  Everything after
+     * the merge runs on every rank on the whole state. */
+    const int nr = rc_par_size(), r = rc_par_rank();
+    const int i0 = (int)((long)items * r / nr), i1 = (int)((long)items * (r + 1) / nr);
+    if (nr > 1) memset(c->f, 0, sizeof(double) * 3 * (size_t)c->nnode);
 /* threads only pay off for many nodes: a parallel region per step costs
  * tens of microseconds, and far more on a loaded machine */
-#pragma omp parallel for schedule(dynamic) if (c->nnode >= 16384 && items > 1)
-    for (int it = 0; it < items; it++) {
+#pragma omp parallel for schedule(dynamic) if (c->nnode >= 16384 && i1 - i0 > 1)
+    for (int it = i0; it < i1; it++) {
       rc_status sk = it < nb ? batch_forces(c, it) : cell_forces(c, batched + it - nb);
       if (sk != RC_OK) {
 #pragma omp critical
         st = sk;
       }
     }
+    st = rc_par_agree(st); /* a cell's failure is found on its rank only */
     if (st != RC_OK) return st;
+    RC_TRY(rc_par_merge_owned(c->f, 3 * (long)c->nnode));
     PHASE(LBM_CELLS_MEMBRANE);
     if (c->pairs || c->use_wall) {
       memset(c->s_int, 0, sizeof(double) * 9 * (size_t)c->ncell);
@@ -498,6 +508,10 @@ const char *lbm_cells_phase_name(int phase) {
 }
 
 int lbm_cells_count(const lbm_cells_t *c) { return c->ncell; }
+double *lbm_cells_stress_sums(lbm_cells_t *c, long *n) {
+  *n = (long)c->ncell * (long)(sizeof(mem_stress_t) / sizeof(double));
+  return &c->acc[0].s[0][0];
+}
 void lbm_cells_set_glue(lbm_cells_t *c, lbm_glue_t *g) { c->glue = g; }
 const double *lbm_cells_positions(const lbm_cells_t *c) { return c->x; }
 const int *lbm_cells_offsets(const lbm_cells_t *c) { return c->off; }

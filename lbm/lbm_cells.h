@@ -101,9 +101,14 @@ rc_status lbm_cells_snapshot(const lbm_cells_t *c, rc_h5_t *h, long step);
 /* XDMF temporal collection of the cell snapshots. */
 rc_status lbm_cells_xdmf(const lbm_cells_t *c, const char *path, const char *h5_name,
                          const long *steps, int n);
-/* Under MPI every rank holds every cell (lbm_cells_par.c); collective:
- * RC_EINTERNAL on every rank if their copies of the positions differ. */
-rc_status lbm_cells_replicas_check(const lbm_cells_t *c, long step);
+/* Under MPI every rank holds every cell (lbm_cells_par.c) and computes
+ * the membrane forces of its block of them.  Collective, after the steps
+ * and before a sample (lbm_cells_stresslet, lbm_cells_sample): hands every
+ * rank the stresslet sums of the others' cells, then RC_EINTERNAL on
+ * every rank if their copies of the positions differ. */
+rc_status lbm_cells_replicas_sync(lbm_cells_t *c, long step);
+/* The stresslet sums of all cells as n doubles (for the merge). */
+double *lbm_cells_stress_sums(lbm_cells_t *c, long *n);
 /* Checkpoint state: positions and marked-node phases. */
 rc_status lbm_cells_state_write(const lbm_cells_t *c, rc_h5_t *h);
 rc_status lbm_cells_state_read(lbm_cells_t *c, rc_h5_t *h);

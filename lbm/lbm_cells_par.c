@@ -1,10 +1,17 @@
 /* The cells' replicas under MPI (see lbm_cells.h).  Every rank holds every
- * cell and advances it by the same arithmetic on the same data: membrane
- * forces, repulsion, glue, the move and the guards are computed in full on
- * each rank, and each node's velocity comes from exactly one rank
- * (lbm_ibm_mpi.c).  The copies therefore stay bitwise one; this check
- * makes a broken promise (a thread-count dependence, a missed message) a
- * loud stop instead of ranks that silently simulate different cells. */
+ * cell and advances it by the same arithmetic on the same data.  The
+ * membrane forces of a cell are computed by one rank and merged exactly
+ * (lbm_cells.c), each node's velocity comes from exactly one rank
+ * (lbm_ibm_mpi.c), and repulsion, glue, the move and the guards run on
+ * every rank on the whole state.  The copies therefore stay bitwise one;
+ * the check here makes a broken promise (a thread-count dependence, a
+ * missed message) a loud stop instead of ranks that silently simulate
+ * different cells.
+ *
+ * A cell's stresslet sums per mechanism are either its owner's alone (the
+ * membrane terms: +0.0 on the other ranks, which never touch them) or the
+ * same bits on every rank (repulsion): a bitwise OR of the patterns
+ * therefore gives every rank the one-rank sums. */
 #include <stdint.h>
 #include <string.h>
 
@@ -23,8 +30,11 @@ static uint64_t positions_hash(const lbm_cells_t *c) {
   return h;
 }
 
-rc_status lbm_cells_replicas_check(const lbm_cells_t *c, long step) {
+rc_status lbm_cells_replicas_sync(lbm_cells_t *c, long step) {
   if (rc_par_size() == 1) return RC_OK;
+  long n;
+  double *sums = lbm_cells_stress_sums(c, &n);
+  RC_TRY(rc_par_merge_owned(sums, n));
   const uint64_t h = positions_hash(c);
   /* the minima of h and of ~h are both ours only if every rank has h */
   long v[2], mine[2];

@@ -496,7 +496,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
       for (long k = 0; st == RC_OK && k < chunk; k++) st = lbm_cells_step(cells, lb);
     else
       st = lbm_step(lb, chunk);
-    if (st == RC_OK && cells) st = lbm_cells_replicas_check(cells, lbm_time(lb));
+    if (st == RC_OK && cells) st = lbm_cells_replicas_sync(cells, lbm_time(lb));
     if (st != RC_OK) break;
     double top[3], bot[3];
     long n;
