@@ -27,8 +27,9 @@
 #include "rc_par.h"
 
 /* Thinnest subdomain along a cut axis: the fluid alone needs 1 site, the
- * immersed-boundary slice that follows needs the 2-point stencil's
- * velocity halo (0, 1) to lie in one neighbour. */
+ * 2-point stencil's velocity halo (0, 1) needs it to lie in one
+ * neighbour (wider stencils are checked against their own halo,
+ * lbm_mpi_field.c). */
 enum { LBM_MPI_MIN_EXTENT = 2 };
 
 enum { LBM_MPI_NDIR = 18 }; /* 6 faces + 12 edges */

@@ -121,21 +121,7 @@ case "$mode" in
   guard)
     # a tripped guard stops every rank at the same step, exit 3, with the
     # line of one rank (the serial lattice's words) and the last checkpoint
-    s=$scenes/../../cli/scenes/unstable.ini
-    for np in 1 2 4; do
-      nice -n 10 "${mpirun[@]}" -np "$np" "$rheocap" run "$s" -o "$out/g$np" -q >"$out/g$np.log" 2>&1
-      rc=$?
-      grep '^rheocap:' "$out/g$np.log" | sed "s|$out/g$np/||" >"$out/g$np.line"
-      if ((rc != 3)) || [[ $(wc -l <"$out/g$np.line") != 1 ]] || [[ ! -f $out/g$np/checkpoint.h5 ]]; then
-        echo "FAIL: np=$np: exit $rc (want 3), one line and a checkpoint:"; cat "$out/g$np.log"; fail=1
-      fi
-    done
-    for np in 2 4; do
-      if ! cmp -s "$out/g1.line" "$out/g$np.line"; then
-        echo "FAIL: np=$np says another line:"; cat "$out/g1.line" "$out/g$np.line"; fail=1
-      fi
-    done
-    echo "stop line: $(cat "$out/g1.line")" ;;
+    guard_same g "$scenes/../../cli/scenes/unstable.ini" ;;
   restart)
     s=$scenes/shear.ini
     run 1 whole "$s"
