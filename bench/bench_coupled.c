@@ -40,7 +40,8 @@ static void fluid_fn(void *ud) {
  * step of the same box (text NULL: the scene file `source`; sets: --set
  * style overrides); every line starts with `name`. */
 int bench_coupled_scene(const char *name, const char *source, const char *text,
-                        const char *const *sets, int nsets, long steps) {
+                        const char *const *sets, int nsets, long steps, int distributed,
+                        double *ms) {
   rc_scene_t *s = NULL;
   rc_status st = rc_scene_create(&s);
   int nk;
@@ -55,6 +56,7 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   lbm_params_t p;
   double rate = 0;
   if (st == RC_OK) st = lbm_params_from_scene(s, &p, &rate);
+  p.distributed = distributed;
   lbm_cells_t *cells = NULL;
   if (st == RC_OK) st = lbm_cells_create(s, &p, rate, (p.tau - 0.5) / 3, &cells);
   fluid_run_t fr = {.steps = steps};
@@ -93,6 +95,7 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
     printf("%s_%s_ms_per_step %.3f\n", name, lbm_cells_phase_name(ph),
            1e3 * (after[ph] - before[ph]) / (double)steps);
   printf("%s_ms_per_step %.3f\n", name, 1e3 * tc);
+  if (ms) *ms = 1e3 * tc;
   printf("%s_ratio %.3f\n", name, tc / tf);
   lbm_cells_free(cells);
   lbm_free(coupled);
@@ -123,5 +126,5 @@ int bench_coupled(int argc, char **argv) {
   }
   char text[2048];
   snprintf(text, sizeof text, scene_fmt, n, n, n, radius, phi, force_every);
-  return bench_coupled_scene("coupled", "bench coupled", text, NULL, 0, steps);
+  return bench_coupled_scene("coupled", "bench coupled", text, NULL, 0, steps, 0, NULL);
 }

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "bench.h"
+#include "bench_util.h"
 
 #ifndef RHEOCAP_DATA_DIR
 #define RHEOCAP_DATA_DIR "data"
@@ -37,23 +38,10 @@ int bench_dense(int argc, char **argv) {
   }
   char file_set[1200];
   snprintf(file_set, sizeof file_set, "cells.file=%s", packing ? packing : "");
-  /* the scene without its [run] and [output] sections: the bench sets the steps */
-  FILE *fp = fopen(scene, "r");
-  if (!fp) {
-    fprintf(stderr, "rheocap bench dense: cannot read %s\n", scene);
-    return 2;
-  }
   static char text[65536];
-  size_t len = 0;
-  char line[1024];
-  int skip = 0;
-  while (fgets(line, sizeof line, fp) && len + sizeof line < sizeof text) {
-    if (line[0] == '[') skip = !strncmp(line, "[run]", 5) || !strncmp(line, "[output]", 8);
-    if (!skip) len += (size_t)snprintf(text + len, sizeof text - len, "%s", line);
-  }
-  fclose(fp);
+  if (bench_scene_text("dense", scene, text, sizeof text)) return 2;
   sets[1] = file_set;
   /* without a packing the scene packs its own cells: no file keys */
   return bench_coupled_scene("dense", scene, text, packing ? sets : sets + 2,
-                             packing ? nsets : nsets - 2, steps);
+                             packing ? nsets : nsets - 2, steps, 0, NULL);
 }

@@ -7,7 +7,13 @@
  * which print their MLUPS and halo.  Last line: mpi_ratio = MLUPS of 2
  * ranks over the OpenMP lattice on 2 threads.  Palabos, the peer the issue
  * names, is not installable here (no Debian package, no network beyond
- * Debian's mirror), so it is not run: see docs/scaling.md. */
+ * Debian's mirror), so it is not run: see docs/scaling.md.
+ *
+ * With --scene FILE (a scene with [cells]): bench coupled's per-phase
+ * step timing of that scene, in this process on the OpenMP lattice, then
+ * under mpirun on 1 and 2 ranks (rank 0's phases; the cells replicated,
+ * their membrane forces split).  Last line: mpi_cells_ratio = ms per step
+ * of the OpenMP run over that of 2 ranks. */
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -80,6 +86,35 @@ static int worker(const int box[3], long steps, int halo_only) {
 }
 
 #ifdef RHEOCAP_MPIEXEC
+/* Runs `bench mpi --worker --scene` on np ranks, forwards its lines with
+ * the prefix npN_ and reads its ms per step. */
+static int launch_scene(const char *mpiexec, int np, const char *scene, const char *const *sets,
+                        int nsets, long steps, double *ms) {
+  char self[4096];
+  const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (len <= 0) return 1;
+  self[len] = '\0';
+  char cmd[16384];
+  int at = snprintf(cmd, sizeof cmd,
+                    "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                    "'%s' -q --oversubscribe -np %d '%s' bench mpi --worker --scene '%s' "
+                    "--steps %ld",
+                    mpiexec, np, self, scene, steps);
+  for (int i = 0; i < nsets && at < (int)sizeof cmd; i++)
+    at += snprintf(cmd + at, sizeof cmd - (size_t)at, " --set '%s'", sets[i]);
+  if (at >= (int)sizeof cmd) return 1;
+  FILE *fp = popen(cmd, "r");
+  if (!fp) return 1;
+  char line[512];
+  *ms = 0;
+  while (fgets(line, sizeof line, fp)) {
+    printf("np%d_%s", np, line);
+    sscanf(line, "cells_ms_per_step %lf", ms);
+  }
+  const int rc = pclose(fp);
+  return rc != 0 || *ms <= 0;
+}
+
 typedef struct {
   double mlups;
   int dims[3];
@@ -116,10 +151,15 @@ static int launch(const char *mpiexec, int np, int n, long steps, result_t *r) {
 #endif
 
 int bench_mpi(int argc, char **argv) {
-  int n = 64, is_worker = 0, halo_only = 0, box[3] = {0, 0, 0};
+  int n = 64, is_worker = 0, halo_only = 0, box[3] = {0, 0, 0}, nsets = 0;
   long steps = 20;
+  const char *scene = NULL, *sets[32];
   for (int i = 1; i < argc; i++) {
-    if (!strcmp(argv[i], "--size") && i + 1 < argc) {
+    if (!strcmp(argv[i], "--scene") && i + 1 < argc) {
+      scene = argv[++i];
+    } else if (!strcmp(argv[i], "--set") && i + 1 < argc && nsets < 32) {
+      sets[nsets++] = argv[++i];
+    } else if (!strcmp(argv[i], "--size") && i + 1 < argc) {
       n = atoi(argv[++i]);
     } else if (!strcmp(argv[i], "--steps") && i + 1 < argc) {
       steps = atol(argv[++i]);
@@ -136,7 +176,10 @@ int bench_mpi(int argc, char **argv) {
              "thread each), halo doubles and messages per rank.  Needs the MPI build.\n"
              "Last line: mpi_ratio <2 ranks / OpenMP on 2 threads>.\n"
              "mpirun -np P rheocap bench mpi --worker --box NX NY NZ --halo-only: the\n"
-             "process grid and the largest halo per rank of that box, no steps.\n");
+             "process grid and the largest halo per rank of that box, no steps.\n"
+             "rheocap bench mpi --scene FILE [--set SECTION.KEY=VALUE]... [--steps S]: a\n"
+             "scene with [cells], bench coupled's phases on the OpenMP lattice and on 1\n"
+             "and 2 ranks; last line: mpi_cells_ratio <OpenMP ms / 2 ranks ms per step>.\n");
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
@@ -146,6 +189,10 @@ int bench_mpi(int argc, char **argv) {
   }
   steps += steps & 1;
   if (box[0] <= 0) box[0] = box[1] = box[2] = n;
+  static char text[65536];
+  if (scene && bench_scene_text("mpi", scene, text, sizeof text)) return 2;
+  if (is_worker && scene)
+    return bench_coupled_scene("cells", scene, text, sets, nsets, steps, 1, NULL);
   if (is_worker) return worker(box, steps, halo_only);
 #ifndef RHEOCAP_MPIEXEC
   fprintf(stderr, "rheocap bench mpi: this build has no MPI (build it with scripts/build.sh "
@@ -153,6 +200,25 @@ int bench_mpi(int argc, char **argv) {
   return 2;
 #else
   const char *mpiexec = getenv("RHEOCAP_MPIEXEC") ? getenv("RHEOCAP_MPIEXEC") : RHEOCAP_MPIEXEC;
+  if (scene) {
+    printf("mpi_scene %s\n", scene);
+    fflush(stdout);
+    /* rank 0's timing lines name the run "cells": the OpenMP one likewise */
+    double ms0 = 0, ms1 = 0, ms2 = 0;
+    const int rc = bench_coupled_scene("cells", scene, text, sets, nsets, steps, 0, &ms0);
+    fflush(stdout);
+    if (rc != 0) return rc;
+    if (launch_scene(mpiexec, 1, scene, sets, nsets, steps, &ms1) ||
+        launch_scene(mpiexec, 2, scene, sets, nsets, steps, &ms2)) {
+      fprintf(stderr, "rheocap bench mpi: the mpirun of the worker failed (%s)\n", mpiexec);
+      return 1;
+    }
+    printf("mpi_cells_ms_per_step_1rank %.3f\n", ms1);
+    printf("mpi_cells_ms_per_step_2ranks %.3f\n", ms2);
+    printf("mpi_cells_strong_efficiency_2ranks %.3f\n", ms1 / (2 * ms2));
+    printf("mpi_cells_ratio %.3f\n", ms0 / ms2);
+    return 0;
+  }
   const int all = omp_get_max_threads();
   printf("mpi_box %d (moving walls)\n", n);
   printf("mpi_steps %ld\n", steps);

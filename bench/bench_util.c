@@ -1,7 +1,9 @@
 #include "bench_util.h"
 
 #include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "lbm.h"
 #include "rc_clock.h"
@@ -76,4 +78,22 @@ double bench_lbm_mlups(int n, int walls, int threads, long steps, int reps) {
   const double m = r.st == RC_OK ? (double)steps * lbm_nodes(r.lb) / t / 1e6 : 0;
   lbm_free(r.lb);
   return m;
+}
+
+int bench_scene_text(const char *bench, const char *path, char *text, size_t cap) {
+  FILE *fp = fopen(path, "r");
+  if (!fp) {
+    fprintf(stderr, "rheocap bench %s: cannot read %s\n", bench, path);
+    return 1;
+  }
+  size_t len = 0;
+  char line[1024];
+  int skip = 0;
+  text[0] = '\0';
+  while (fgets(line, sizeof line, fp) && len + sizeof line < cap) {
+    if (line[0] == '[') skip = !strncmp(line, "[run]", 5) || !strncmp(line, "[output]", 8);
+    if (!skip) len += (size_t)snprintf(text + len, cap - len, "%s", line);
+  }
+  fclose(fp);
+  return 0;
 }

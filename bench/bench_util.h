@@ -2,6 +2,8 @@
 #ifndef BENCH_UTIL_H
 #define BENCH_UTIL_H
 
+#include <stddef.h>
+
 /* Memory bandwidth in bytes/s from a STREAM-like triad a = b + s c on
  * arrays far larger than the caches, counting write-allocate traffic
  * (4 x 8 bytes per element: two reads, the read-for-ownership of a, the
@@ -14,6 +16,11 @@ double bench_best_time(void (*fn)(void *), void *ud, int reps);
 /* MLUPS of the fluid kernel on an n^3 box (periodic, or with moving
  * walls), best of `reps` runs of `steps` steps; 0 on failure. */
 double bench_lbm_mlups(int n, int walls, int threads, long steps, int reps);
+
+/* The scene file `path` without its [run] and [output] sections (a bench
+ * sets the steps itself) into text[cap]; 0, or 1 with a line on stderr
+ * naming `bench` when the file cannot be read. */
+int bench_scene_text(const char *bench, const char *path, char *text, size_t cap);
 
 /* The least traffic of one double-precision D3Q19 update: 19 populations
  * read once and written once. */

@@ -397,10 +397,11 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
         st = sk;
       }
     }
+    PHASE(LBM_CELLS_MEMBRANE);
     st = rc_par_agree(st); /* a cell's failure is found on its rank only */
     if (st != RC_OK) return st;
     RC_TRY(rc_par_merge_owned(c->f, 3 * (long)c->nnode));
-    PHASE(LBM_CELLS_MEMBRANE);
+    PHASE(LBM_CELLS_EXCHANGE);
     if (c->pairs || c->use_wall) {
       memset(c->s_int, 0, sizeof(double) * 9 * (size_t)c->ncell);
       if (c->pairs) {
@@ -503,7 +504,7 @@ void lbm_cells_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
 
 const char *lbm_cells_phase_name(int phase) {
   static const char *names[LBM_CELLS_NPHASES] = {"membrane", "pairs", "spread", "fluid",
-                                                 "interpolate", "move"};
+                                                 "interpolate", "move", "exchange"};
   return phase >= 0 && phase < LBM_CELLS_NPHASES ? names[phase] : "?";
 }
 

@@ -28,6 +28,7 @@ enum {
   LBM_CELLS_FLUID,        /* the lattice step (dense scenes: with the velocity field) */
   LBM_CELLS_INTERPOLATE,  /* velocity at the nodes (gather) */
   LBM_CELLS_MOVE,         /* advect nodes, guards */
+  LBM_CELLS_EXCHANGE,     /* MPI: the membrane forces' merge (and the wait for it) */
   LBM_CELLS_NPHASES
 };
 
