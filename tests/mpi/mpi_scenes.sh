@@ -13,10 +13,11 @@
 #   cells: one RBC across the cuts and the periodic wrap on 1-4 ranks and
 #     grids (2-, 3- and 4-point stencils), bitwise those of one rank, and
 #     its trajectory bitwise that of the serial build ($RHEOCAP_SERIAL)
-#   multi: twelve capsules with pair and wall repulsion and glued layers,
-#     the same
+#   multi: eighteen capsules with pair and wall repulsion and glued
+#     layers, the same, and threaded on one rank
 #   cells_restart: a cell scene stopped on P ranks continues on others,
-#     bitwise the uninterrupted run
+#     bitwise the uninterrupted run; a serial build's checkpoint continues
+#     on 3 ranks with the serial trajectory
 #   cells_guard: a cell scene's guards (the glue lag, the fluid's velocity
 #     check with cells) stop 1, 2 and 4 ranks at the same step, exit 3,
 #     one line, the checkpoint kept
@@ -55,13 +56,16 @@ serial_same() { # SCENE ARGS...
   if ! nice -n 10 "$serial" run "$scene" "$@" -o "$out/serial" -q >"$out/serial.log" 2>&1; then
     echo "FAIL: the serial build:"; cat "$out/serial.log"; fail=1; return
   fi
+  trajectory_same ref serial
+}
+trajectory_same() { # DIR_A DIR_B
   local only=() p
   for p in lattice/populations cells/ timeseries/step timeseries/strain timeseries/sp_ \
            timeseries/taylor timeseries/incl timeseries/phase timeseries/max_node \
            timeseries/volume timeseries/glue; do
     only+=(--only "$p")
   done
-  if ! "$same" "${only[@]}" "$out/ref" "$out/serial"; then fail=1; fi
+  if ! "$same" "${only[@]}" "$out/$1" "$out/$2"; then fail=1; fi
 }
 # A guard trip: exit 3 on every rank count, one line, a checkpoint; the
 # same line (so the same step) once the rank count is taken out of it.
@@ -170,7 +174,11 @@ case "$mode" in
     compare sparse1 sparse4 ;;
   multi)
     identity multi 1:1,1,1 2:1,1,2 3:1,1,3 4:2,1,2 4:1,4,1
-    serial_same multi ;;
+    serial_same multi
+    # 19 800 sites on one rank: the lattice and the velocity field threaded
+    OMP_NUM_THREADS=2 run 1 omp2 "$scenes/multi.ini"
+    grep -q '"threads":.*2' "$out/omp2/summary.json" || { echo "FAIL: omp2 ran without threads"; fail=1; }
+    compare ref omp2 ;;
   cells_restart)
     # odd step (75), the single RBC; even step (60) with glue, repulsion
     s=$scenes/rbc_cross.ini
@@ -184,7 +192,20 @@ case "$mode" in
     run 2 mcont2 "$m" --set parallel.dims=1,1,2 --restart "$out/mfirst/checkpoint.h5"
     run 1 mcont1 "$m" --restart "$out/mfirst/checkpoint.h5"
     compare mwhole mcont2
-    compare mwhole mcont1 ;;
+    compare mwhole mcont1
+    # a checkpoint of the serial build continues on 3 ranks with its trajectory
+    serial=${RHEOCAP_SERIAL:-}
+    if [[ -n $serial && -x $serial ]]; then
+      for d in swhole sfirst; do
+        a=(); [[ $d == sfirst ]] && a=(--set run.steps=60)
+        nice -n 10 "$serial" run "$m" "${a[@]}" -o "$out/$d" -q >"$out/$d.log" 2>&1 ||
+          { echo "FAIL: the serial build ($d):"; cat "$out/$d.log"; fail=1; }
+      done
+      run 3 scont3 "$m" --set parallel.dims=3,1,1 --restart "$out/sfirst/checkpoint.h5"
+      trajectory_same swhole scont3
+    else
+      echo "serial restart skipped: no serial binary (RHEOCAP_SERIAL='$serial')"
+    fi ;;
   cells_guard)
     # glued cells lag their wall too far (a guard on the replicated cells)
     guard_same glue "$scenes/multi.ini" --set walls.glue_stiffness=1.5 --set output.checkpoint_every=10
