@@ -47,11 +47,17 @@ void lbm_mpi_field_free(lbm_dist_t *d) {
   free(d->frow);
 }
 
+/* Only flagged rows hold a force (spreading flags every row it writes). */
 void lbm_mpi_force_clear(lbm_t *lb) {
   lbm_dist_t *d = lb->dist;
   if (!d->force[0]) return;
-  for (int a = 0; a < 3; a++) memset(d->force[a], 0, sizeof(double) * (size_t)d->nloc);
-  memset(d->frow, 0, (size_t)d->n[1] * d->n[2]);
+  const long rows = (long)d->n[1] * d->n[2];
+  for (long rz = 0; rz < rows; rz++) {
+    if (!d->frow[rz]) continue;
+    const long row = lbm_mpi_idx(d, 0, (int)(rz % d->n[1]), (int)(rz / d->n[1]));
+    for (int a = 0; a < 3; a++) memset(d->force[a] + row, 0, sizeof(double) * (size_t)d->n[0]);
+  }
+  memset(d->frow, 0, (size_t)rows);
 }
 
 /* The sites of the block [lo, hi) (local coordinates) into out, z, y, x
@@ -165,8 +171,12 @@ rc_status lbm_mpi_velocity(lbm_t *lb, int width, int dense) {
   lbm_wall_momenta(lb, jbot, jtop);
   const long rows = (long)d->n[1] * d->n[2];
   const int nt = lbm_mpi_threads(lb);
+  /* a point's stencil rows are flagged where they are own sites (all rows
+   * when the stencils cover the lattice), and the rank interpolating it
+   * reads only those, its own or through the halo: the others are skipped */
 #pragma omp parallel for schedule(static) num_threads(nt)
   for (long rz = 0; rz < rows; rz++) {
+    if (d->frow && !d->frow[rz]) continue;
     const int y = (int)(rz % d->n[1]), z = (int)(rz / d->n[1]);
     if (dense) row_dense(lb, odd, y, z, jbot, jtop);
     else row_sparse(lb, y, z);
