@@ -60,7 +60,7 @@ serial_same() { # SCENE ARGS...
 }
 trajectory_same() { # DIR_A DIR_B
   local only=() p
-  for p in lattice/populations cells/ timeseries/step timeseries/strain timeseries/sp_ \
+  for p in lattice/populations cells/ snapshots/ timeseries/step timeseries/strain timeseries/sp_ \
            timeseries/taylor timeseries/incl timeseries/phase timeseries/max_node \
            timeseries/volume timeseries/glue; do
     only+=(--only "$p")
@@ -193,6 +193,10 @@ case "$mode" in
     run 1 mcont1 "$m" --restart "$out/mfirst/checkpoint.h5"
     compare mwhole mcont2
     compare mwhole mcont1
+    # forces held for 2 steps, on 3 ranks
+    run 1 held1 "$m" --set cells.force_every=2
+    run 3 held3 "$m" --set cells.force_every=2 --set parallel.dims=3,1,1
+    compare held1 held3
     # a checkpoint of the serial build continues on 3 ranks with its trajectory
     serial=${RHEOCAP_SERIAL:-}
     if [[ -n $serial && -x $serial ]]; then
