@@ -12,7 +12,8 @@
 #     stencil reaching past a thin subdomain: exit 2 with one line
 #   cells: one RBC across the cuts and the periodic wrap on 1-4 ranks and
 #     grids (2-, 3- and 4-point stencils), bitwise those of one rank, and
-#     its trajectory bitwise that of the serial build ($RHEOCAP_SERIAL)
+#     its trajectory bitwise that of the serial build ($RHEOCAP_SERIAL);
+#     a capsule across the x and z wraps of a periodic box
 #   multi: eighteen capsules with pair and wall repulsion and glued
 #     layers, the same, and threaded on one rank
 #   cells_restart: a cell scene stopped on P ranks continues on others,
@@ -45,18 +46,17 @@ compare() {
 # the lattice sums (wall stress, profiles, mass) are exact sums under MPI
 # and rounded double sums in the serial build, so they may differ in the
 # last bits and are left out.
-serial_same() { # SCENE ARGS...
-  local scene=$scenes/$1.ini
-  shift
+serial_same() { # SCENE [REF]   (REF: the 1-rank run, default ref)
+  local scene=$scenes/$1.ini ref=${2:-ref}
   local serial=${RHEOCAP_SERIAL:-}
   if [[ -z $serial || ! -x $serial ]]; then
     echo "serial comparison skipped: no serial binary (RHEOCAP_SERIAL='$serial')"
     return
   fi
-  if ! nice -n 10 "$serial" run "$scene" "$@" -o "$out/serial" -q >"$out/serial.log" 2>&1; then
-    echo "FAIL: the serial build:"; cat "$out/serial.log"; fail=1; return
+  if ! nice -n 10 "$serial" run "$scene" -o "$out/serial_$ref" -q >"$out/serial_$ref.log" 2>&1; then
+    echo "FAIL: the serial build:"; cat "$out/serial_$ref.log"; fail=1; return
   fi
-  trajectory_same ref serial
+  trajectory_same "$ref" "serial_$ref"
 }
 trajectory_same() { # DIR_A DIR_B
   local only=() p
@@ -171,7 +171,14 @@ case "$mode" in
     done
     run 1 sparse1 "$scenes/cells.ini"
     run 4 sparse4 "$scenes/cells.ini" --set parallel.dims=2,1,2
-    compare sparse1 sparse4 ;;
+    compare sparse1 sparse4
+    # no walls: the cell across the periodic z wrap and the z cuts there
+    run 1 per1 "$scenes/cell_periodic.ini"
+    for g in 1,1,4 2,1,2; do
+      run 4 "per_${g//,/}" "$scenes/cell_periodic.ini" --set parallel.dims=$g
+      compare per1 "per_${g//,/}"
+    done
+    serial_same cell_periodic per1 ;;
   multi)
     identity multi 1:1,1,1 2:1,1,2 3:1,1,3 4:2,1,2 4:1,4,1
     serial_same multi
