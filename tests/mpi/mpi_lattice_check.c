@@ -4,13 +4,18 @@
  * chunk of steps (odd and even parity, walls, TRT, body force, uneven
  * cuts) must be bitwise the serial ones; the exact sums must match the
  * serial double sums to rounding; a tripped guard must stop both at the
- * same step with the same line. */
+ * same step with the same line.  With immersed-boundary points (2-, 3-
+ * and 4-point stencils, few points and many, some on integer coordinates,
+ * across the periodic wraps and next to the walls): the populations after
+ * spreading and stepping, and the interpolated velocities every rank gets,
+ * must be bitwise the serial ones (mpi.md test U4). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "lbm.h"
+#include "lbm_ibm.h"
 #include "rc_par.h"
 
 static int fails = 0;
@@ -136,6 +141,88 @@ out:
   free(bd);
 }
 
+/* Points spread over the box (a golden-ratio sequence), every 7th on an
+ * integer coordinate, z within the walls' half cells. */
+static void points(const lbm_params_t *p, long n, double *x, double *f) {
+  for (long k = 0; k < n; k++) {
+    const double g = 0.6180339887498949 * (double)(k + 1);
+    x[3 * k] = p->nx * (g - floor(g)) - 0.5;
+    x[3 * k + 1] = p->ny * (3 * g - floor(3 * g));
+    x[3 * k + 2] = (p->nz - 0.02) * (7 * g - floor(7 * g)) - 0.49;
+    if (k % 7 == 0) x[3 * k] = floor(x[3 * k]);
+    f[3 * k] = 1e-4 * sin(1.3 * (double)k);
+    f[3 * k + 1] = 1e-4 * cos(0.7 * (double)k);
+    f[3 * k + 2] = -5e-5 * sin(0.3 * (double)k);
+  }
+}
+
+static void ibm(const lbm_params_t *base, const int dims[3], lbm_stencil sten, long npts) {
+  lbm_params_t ps = *base, pd = *base;
+  ps.force_field = pd.force_field = 1;
+  pd.distributed = 1;
+  for (int a = 0; a < 3; a++) pd.dims[a] = dims[a];
+  const long n = (long)ps.nx * ps.ny * ps.nz;
+  lbm_t *s = NULL, *d = NULL;
+  lbm_ibm_plan_t *qs = NULL, *qd = NULL;
+  double *x = malloc(sizeof(double) * 3 * npts), *f = malloc(sizeof(double) * 3 * npts);
+  double *us = malloc(sizeof(double) * 3 * npts), *ud = malloc(sizeof(double) * 3 * npts);
+  double *rho = malloc(sizeof(double) * n), *u = malloc(sizeof(double) * 3 * n);
+  double *bs = malloc(sizeof(double) * 19 * n), *bd = malloc(sizeof(double) * 19 * n);
+  char what[512];
+  state(&ps, rho, u);
+  points(&ps, npts, x, f);
+  rc_status st = lbm_create(&ps, &s);
+  if (st == RC_OK) st = lbm_create(&pd, &d);
+  if (st == RC_OK) st = lbm_ibm_plan_create(sten, &qs);
+  if (st == RC_OK) st = lbm_ibm_plan_create(sten, &qd);
+  if (st == RC_OK) st = lbm_ibm_prepare(d, sten);
+  snprintf(what, sizeof what, "ibm %d points, stencil %d: create (%s)", (int)npts, (int)sten,
+           rc_last_error());
+  check(st == RC_OK, what, dims);
+  if (st == RC_OK) {
+    lbm_init(s, rho, u);
+    lbm_init(d, rho, u);
+  }
+  for (int step = 0; step < 5 && st == RC_OK; step++) {
+    /* the last spread's sites cleared, then the new stencils (lbm_cells_step) */
+    rc_status a = step ? lbm_ibm_clear_plan(s, qs) : lbm_ibm_clear(s);
+    rc_status b = step ? lbm_ibm_clear_plan(d, qd) : lbm_ibm_clear(d);
+    if (a == RC_OK) a = lbm_ibm_plan_update(qs, s, x, npts);
+    if (b == RC_OK) b = lbm_ibm_plan_update(qd, d, x, npts);
+    if (a == RC_OK) a = lbm_ibm_spread_plan(s, qs, f);
+    if (b == RC_OK) b = lbm_ibm_spread_plan(d, qd, f);
+    if (a == RC_OK) a = lbm_step(s, 1);
+    if (b == RC_OK) b = lbm_step(d, 1);
+    if (a == RC_OK) a = lbm_ibm_interpolate_plan(s, qs, us);
+    if (b == RC_OK) b = lbm_ibm_interpolate_plan(d, qd, ud);
+    snprintf(what, sizeof what, "ibm %d points, stencil %d, step %d: status %d vs %d (%s)",
+             (int)npts, (int)sten, step, a, b, rc_last_error());
+    check(a == RC_OK && b == RC_OK, what, dims);
+    if (a != RC_OK || b != RC_OK) break;
+    lbm_state_get(s, bs);
+    lbm_state_get(d, bd);
+    snprintf(what, sizeof what, "ibm %d points, stencil %d: populations at step %ld", (int)npts,
+             (int)sten, lbm_time(d));
+    check(!rc_par_is_root() || !memcmp(bs, bd, sizeof(double) * 19 * n), what, dims);
+    snprintf(what, sizeof what, "ibm %d points, stencil %d: velocities at step %ld on every rank",
+             (int)npts, (int)sten, lbm_time(d));
+    check(!memcmp(us, ud, sizeof(double) * 3 * npts), what, dims);
+    for (long k = 0; k < 3 * npts; k++) x[k] += 200 * us[k]; /* move them across sites */
+  }
+  lbm_ibm_plan_free(qs);
+  lbm_ibm_plan_free(qd);
+  lbm_free(s);
+  lbm_free(d);
+  free(x);
+  free(f);
+  free(us);
+  free(ud);
+  free(rho);
+  free(u);
+  free(bs);
+  free(bd);
+}
+
 int main(int argc, char **argv) {
   if (rc_par_init(&argc, &argv) != RC_OK) return 1;
   const int P = rc_par_size();
@@ -177,6 +264,34 @@ int main(int argc, char **argv) {
       }
     const int zero[3] = {0, 0, 0};
     one(&p, zero, cases[c].name, cases[c].trips); /* the chosen grid */
+  }
+  /* immersed-boundary points on the walled and the periodic box, every
+   * grid the stencil's halo allows; 5 points use the per-node velocity,
+   * 600 the whole field (lbm_ibm.c's switch) */
+  for (int c = 0; c < 2; c++) {
+    lbm_params_t p;
+    lbm_params_default(&p);
+    p.nx = 12;
+    p.ny = 10;
+    p.nz = 12;
+    p.walls = c == 0;
+    p.wall_velocity = c == 0 ? 0.02 : 0;
+    p.force[0] = c == 0 ? 0 : 1e-5;
+    p.tau = 0.8;
+    static const lbm_stencil stens[] = {LBM_STENCIL_2, LBM_STENCIL_3, LBM_STENCIL_4};
+    for (int k = 0; k < 3; k++)
+      for (int dx = 1; dx <= P; dx++)
+        for (int dy = 1; dy <= P / dx; dy++) {
+          if (P % (dx * dy)) continue;
+          const int dims[3] = {dx, dy, P / dx / dy};
+          const int w = (int)stens[k] - 1 > 2 ? (int)stens[k] - 1 : 2;
+          if ((dims[0] > 1 && p.nx / dims[0] < w) || (dims[1] > 1 && p.ny / dims[1] < w) ||
+              (dims[2] > 1 && p.nz / dims[2] < w))
+            continue;
+          ibm(&p, dims, stens[k], 5);
+          ibm(&p, dims, stens[k], 600);
+          grids += 2;
+        }
   }
   if (rc_par_is_root())
     printf("%d cases x grids on %d rank%s: %s (%d failed)\n", grids, P, P > 1 ? "s" : "",
