@@ -386,6 +386,9 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
      * the merge runs on every rank on the whole state. */
     const int nr = rc_par_size(), r = rc_par_rank();
     const int i0 = (int)((long)items * r / nr), i1 = (int)((long)items * (r + 1) / nr);
+    /* the cells of those items, a contiguous range */
+    const int own_lo = i0 < nb ? i0 * MEM_BATCH : batched + (i0 - nb);
+    const int own_hi = i1 < nb ? i1 * MEM_BATCH : batched + (i1 - nb);
     if (nr > 1) memset(c->f, 0, sizeof(double) * 3 * (size_t)c->nnode);
 /* threads only pay off for many nodes: a parallel region per step costs
  * tens of microseconds, and far more on a loaded machine */
@@ -419,7 +422,12 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
                           "[walls] shear_rate", rc_last_error(), t);
         }
       }
-      RC_TRY(mem_stress_add_tensors(c->acc, MEM_MECH_INT, c->ncell, c->s_int));
+      /* every rank has every cell's pair stresslet, but only the owner
+       * sums it: each stresslet sum then has one rank's bits to merge,
+       * even where the pair loop's threads differ between ranks */
+      if (own_hi > own_lo)
+        RC_TRY(mem_stress_add_tensors(c->acc + own_lo, MEM_MECH_INT, own_hi - own_lo,
+                                      c->s_int + 9 * (size_t)own_lo));
     }
     c->nacc++;
   }

@@ -8,10 +8,9 @@
  * missed message) a loud stop instead of ranks that silently simulate
  * different cells.
  *
- * A cell's stresslet sums per mechanism are either its owner's alone (the
- * membrane terms: +0.0 on the other ranks, which never touch them) or the
- * same bits on every rank (repulsion): a bitwise OR of the patterns
- * therefore gives every rank the one-rank sums. */
+ * A cell's stresslet sums are its owner's alone (the rank that computes
+ * its membrane forces; +0.0 on the others, which never touch them): a
+ * bitwise OR of the patterns gives every rank the one-rank sums. */
 #include <stdint.h>
 #include <string.h>
 
