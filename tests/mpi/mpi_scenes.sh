@@ -161,6 +161,11 @@ case "$mode" in
   cells)
     identity rbc_cross 1:1,1,1 2:2,1,1 2:1,1,2 3:3,1,1 3:1,1,3 4:2,2,1 4:1,2,2 4:4,1,1
     serial_same rbc_cross
+    # the MPI build without mpirun: one rank, the same bits
+    if ! nice -n 10 "$rheocap" run "$scenes/rbc_cross.ini" -o "$out/plain" -q >"$out/plain.log" 2>&1; then
+      echo "FAIL: without mpirun:"; cat "$out/plain.log"; fail=1
+    fi
+    compare ref plain
     # the general stencils (3 and 4 points: a wider velocity halo), and the
     # per-node velocity a few points ask for (cells.ini) rather than the field
     for st in 3 4; do
