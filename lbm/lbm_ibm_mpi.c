@@ -117,9 +117,9 @@ static inline int vlocal(const lbm_dist_t *d, int a, int g, int n) {
   return l;
 }
 
-/* interpolate_point2 / interpolate_point of lbm_ibm.c from our block, or
- * 0 when the first stencil site is not ours; -1 when a site lies outside
- * the block (a bug, never the input). */
+/* interpolate_point2 / interpolate_point of lbm_ibm.c from our block: 1;
+ * 0 (and u = +0.0) when the first stencil site is not ours; -1 when a site
+ * lies outside the block (a bug, never the input). */
 static int interpolate_one(const lbm_t *lb, const lbm_ibm_plan_t *p, long m, double *u) {
   const lbm_dist_t *d = lb->dist;
   const int N[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
@@ -173,7 +173,7 @@ static int interpolate_one(const lbm_t *lb, const lbm_ibm_plan_t *p, long m, dou
   u[0] = v[0];
   u[1] = v[1];
   u[2] = v[2];
-  return 0;
+  return 1;
 }
 
 rc_status lbm_ibm_prepare(lbm_t *lb, lbm_stencil s) {
@@ -183,12 +183,24 @@ rc_status lbm_ibm_prepare(lbm_t *lb, lbm_stencil s) {
 
 rc_status lbm_ibm_mpi_interpolate(lbm_t *lb, const lbm_ibm_plan_t *p, double *u) {
   RC_TRY(lbm_mpi_velocity(lb, (int)p->s - 1, lbm_ibm_plan_covers(p, lb)));
-  long bad = -1;
-  for (long m = 0; m < p->n && bad < 0; m++)
-    if (interpolate_one(lb, p, m, u + 3 * m) < 0) bad = m;
-  rc_status st = bad < 0 ? RC_OK
-                         : rc_error(RC_EINTERNAL, "interpolation: point %ld reaches past rank "
-                                    "%d's velocity halo", bad, lb->dist->rank);
-  RC_TRY(rc_par_agree(st));
+  long mine = 0, bad = 0;
+  for (long m = 0; m < p->n; m++) {
+    const int r = interpolate_one(lb, p, m, u + 3 * m);
+    mine += r > 0;
+    bad += r < 0;
+  }
+  /* every point has exactly one owner (the cuts tile the box): one exact
+   * sum checks it, and tells every rank of a failure at once */
+  rc_fixsum_t t[2];
+  rc_fixsum_zero(&t[0]);
+  rc_fixsum_zero(&t[1]);
+  rc_fixsum_add(&t[0], (double)mine);
+  rc_fixsum_add(&t[1], (double)bad);
+  RC_TRY(rc_par_sum_fix(t, 2));
+  const double owned = rc_fixsum_value(&t[0]), past = rc_fixsum_value(&t[1]);
+  if (past > 0 || owned != (double)p->n)
+    return rc_error(RC_EINTERNAL, "interpolation at step %ld: %.0f of %ld points found the rank "
+                    "owning their first stencil site, %.0f reached past its velocity halo (a "
+                    "bug: please report it with the scene)", lb->t, owned, p->n, past);
   return rc_par_merge_owned(u, 3 * p->n);
 }
