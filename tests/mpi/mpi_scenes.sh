@@ -91,6 +91,19 @@ guard_same() { # NAME SCENE ARGS...
   done
   echo "$name stop line: $(cat "$out/${name}1.line")"
 }
+# A run stopped at step STOP on one grid, continued on others: each
+# continuation bitwise the uninterrupted 1-rank run.
+restart_same() { # NAME SCENE STOP FIRST CONT...   (np:dims each)
+  local name=$1 scene=$scenes/$2.ini stop=$3 first=$4 g
+  shift 4
+  run 1 "${name}whole" "$scene"
+  run "${first%%:*}" "${name}first" "$scene" --set run.steps="$stop" --set parallel.dims="${first#*:}"
+  for g in "$@"; do
+    run "${g%%:*}" "${name}cont${g%%:*}" "$scene" --set parallel.dims="${g#*:}" \
+      --restart "$out/${name}first/checkpoint.h5"
+    compare "${name}whole" "${name}cont${g%%:*}"
+  done
+}
 identity() { # SCENE GRID...   (GRID = np:dims)
   local scene=$scenes/$1.ini
   shift
@@ -127,13 +140,7 @@ case "$mode" in
     # line of one rank (the serial lattice's words) and the last checkpoint
     guard_same g "$scenes/../../cli/scenes/unstable.ini" ;;
   restart)
-    s=$scenes/shear.ini
-    run 1 whole "$s"
-    run 2 first "$s" --set run.steps=175 --set parallel.dims=1,1,2
-    run 3 cont3 "$s" --set parallel.dims=3,1,1 --restart "$out/first/checkpoint.h5"
-    run 1 cont1 "$s" --restart "$out/first/checkpoint.h5"
-    compare whole cont3
-    compare whole cont1 ;;
+    restart_same "" shear 175 2:1,1,2 3:3,1,1 1:1,1,1 ;;
   refuse)
     s=$scenes/shear.ini
     expect2() { # NAME NP WANT-IN-LINE ARGS...
@@ -193,18 +200,9 @@ case "$mode" in
     compare ref omp2 ;;
   cells_restart)
     # odd step (75), the single RBC; even step (60) with glue, repulsion
-    s=$scenes/rbc_cross.ini
-    run 1 whole "$s"
-    run 2 first "$s" --set run.steps=75 --set parallel.dims=2,1,1
-    run 3 cont3 "$s" --set parallel.dims=1,1,3 --restart "$out/first/checkpoint.h5"
-    compare whole cont3
+    restart_same r rbc_cross 75 2:2,1,1 3:1,1,3
+    restart_same m multi 60 3:1,3,1 2:1,1,2 1:1,1,1
     m=$scenes/multi.ini
-    run 1 mwhole "$m"
-    run 3 mfirst "$m" --set run.steps=60 --set parallel.dims=1,3,1
-    run 2 mcont2 "$m" --set parallel.dims=1,1,2 --restart "$out/mfirst/checkpoint.h5"
-    run 1 mcont1 "$m" --restart "$out/mfirst/checkpoint.h5"
-    compare mwhole mcont2
-    compare mwhole mcont1
     # forces held for 2 steps, on 3 ranks
     run 1 held1 "$m" --set cells.force_every=2
     run 3 held3 "$m" --set cells.force_every=2 --set parallel.dims=3,1,1
