@@ -83,17 +83,24 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   const double tf = bench_best_time(fluid_fn, &fr, 3) / (double)steps;
   for (int i = 0; i < 2 && st == RC_OK; i++) st = lbm_cells_step(cells, coupled); /* warm-up */
   double before[LBM_CELLS_NPHASES], after[LBM_CELLS_NPHASES];
+  double cbefore[LBM_CELLS_NPHASES], cafter[LBM_CELLS_NPHASES];
   lbm_cells_timings(cells, before);
+  lbm_cells_cpu_timings(cells, cbefore);
   const double t0 = rc_wtime();
   for (long i = 0; i < steps && st == RC_OK; i++) st = lbm_cells_step(cells, coupled);
   const double tc = (rc_wtime() - t0) / (double)steps;
   lbm_cells_timings(cells, after);
+  lbm_cells_cpu_timings(cells, cafter);
   if (st != RC_OK) fprintf(stderr, "rheocap bench %s: %s\n", name, rc_last_error());
   printf("fluid_only_ms_per_step %.3f\n", 1e3 * tf);
   printf("fluid_only_mlups %.1f\n", (double)lbm_nodes(fr.lb) / tf / 1e6);
   for (int ph = 0; ph < LBM_CELLS_NPHASES; ph++)
     printf("%s_%s_ms_per_step %.3f\n", name, lbm_cells_phase_name(ph),
            1e3 * (after[ph] - before[ph]) / (double)steps);
+  /* CPU time: the work a phase does, whatever else holds the cores */
+  for (int ph = 0; ph < LBM_CELLS_NPHASES; ph++)
+    printf("%s_%s_cpu_ms_per_step %.3f\n", name, lbm_cells_phase_name(ph),
+           1e3 * (cafter[ph] - cbefore[ph]) / (double)steps);
   printf("%s_ms_per_step %.3f\n", name, 1e3 * tc);
   if (ms) *ms = 1e3 * tc;
   printf("%s_ratio %.3f\n", name, tc / tf);

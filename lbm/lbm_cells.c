@@ -90,6 +90,7 @@ struct lbm_cells_s {
   double radius, cell_volume, box_volume, phi, ca;
   int ncol, ncell_cols;
   double timing[LBM_CELLS_NPHASES]; /* wall seconds per phase, summed */
+  double cpu[LBM_CELLS_NPHASES];    /* the process's CPU seconds per phase */
   lbm_placement_t placed;            /* how the cells were placed, the packer's report */
   char (*colnames)[32];
   lbm_glue_t *glue; /* not owned: glued wall layers (lbm_glue.c), or NULL */
@@ -372,8 +373,10 @@ rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb) {
 rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   rc_status st = RC_OK;
   const long t = lbm_time(lb);
-  double t0 = rc_wtime(), t1;
-#define PHASE(ph) (t1 = rc_wtime(), c->timing[ph] += t1 - t0, t0 = t1)
+  double t0 = rc_wtime(), t1, u0 = rc_cputime(), u1;
+#define PHASE(ph)                                                                        \
+  (t1 = rc_wtime(), u1 = rc_cputime(), c->timing[ph] += t1 - t0, c->cpu[ph] += u1 - u0, \
+   t0 = t1, u0 = u1)
   /* forces held for force_every steps: the stresslets are sampled when
    * they are computed (nacc counts those steps) */
   if (c->steps % c->force_every == 0) {
@@ -508,6 +511,10 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
 
 void lbm_cells_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
   for (int i = 0; i < LBM_CELLS_NPHASES; i++) t[i] = c->timing[i];
+}
+
+void lbm_cells_cpu_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
+  for (int i = 0; i < LBM_CELLS_NPHASES; i++) t[i] = c->cpu[i];
 }
 
 const char *lbm_cells_phase_name(int phase) {

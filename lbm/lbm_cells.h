@@ -62,6 +62,9 @@ rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb);
 rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb);
 /* Wall seconds spent in each phase since creation. */
 void lbm_cells_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]);
+/* The process's CPU seconds in each phase (threads summed; under MPI a
+ * rank's busy wait in a collective counts too). */
+void lbm_cells_cpu_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]);
 const char *lbm_cells_phase_name(int phase);
 int lbm_cells_count(const lbm_cells_t *c);
 /* Glued wall layers: the step adds g's spring forces to the node forces
