@@ -404,7 +404,9 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
       }
     }
     PHASE(LBM_CELLS_MEMBRANE);
-    st = rc_par_agree(st); /* a cell's failure is found on its rank only */
+    /* a cell's failure is found on its rank only: the line names it */
+    if (st != RC_OK && nr > 1) st = rc_error(st, "rank %d: %s", r, rc_last_error());
+    st = rc_par_agree(st);
     if (st != RC_OK) return st;
     RC_TRY(rc_par_merge_owned(c->f, 3 * (long)c->nnode));
     PHASE(LBM_CELLS_EXCHANGE);
