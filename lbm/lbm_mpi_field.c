@@ -3,13 +3,14 @@
  * Guo velocity of own sites plus a ghost layer above them along each axis.
  *
  * A point's velocity is interpolated by the rank that owns the first site
- * of its stencil (lbm_ibm_mpi.c); the stencil reaches width - 1 sites
- * beyond it, so that rank needs the velocity of the layer of that width
- * above its own sites, which the neighbours at +x, +y, +z and their edges
- * and corner hold: 7 messages, each of whole sites (3 doubles).  The
- * velocity is the serial lattice's, with the same arithmetic: the
- * whole-field sweep when the stencils cover much of the lattice, the
- * per-node moments otherwise (lbm_ibm.c chooses the same way). */
+ * of its stencil (lbm_ibm_mpi.c); a w-point stencil reaches w - 1 sites
+ * beyond it, so that rank needs the velocity of a layer of w - 1 sites
+ * above its own, which the neighbours at +x, +y, +z and their edges and
+ * corner hold: 7 messages, each of whole sites (3 doubles).  The velocity
+ * is the serial lattice's, with the same arithmetic: the whole-field sweep
+ * when the stencils cover much of the lattice, the per-node moments
+ * otherwise (lbm_ibm.c chooses the same way), on the rows the spreading
+ * flagged (all of them in the first case). */
 #include <stdlib.h>
 #include <string.h>
 
