@@ -36,6 +36,42 @@ typedef struct {
 
 static int same_bytes(const void *a, const void *b, size_t n) { return !memcmp(a, b, n); }
 
+/* HDF5 has one set of calls for attributes and another for datasets; the
+ * comparison is the same for both, so it takes the set to use. */
+typedef struct {
+  hid_t (*type)(hid_t);
+  hid_t (*space)(hid_t);
+  herr_t (*read)(hid_t obj, hid_t type, void *buf);
+} reader_t;
+
+static herr_t dataset_read(hid_t d, hid_t type, void *buf) {
+  return H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+}
+
+static const reader_t attr_reader = {H5Aget_type, H5Aget_space, H5Aread};
+static const reader_t dataset_reader = {H5Dget_type, H5Dget_space, dataset_read};
+
+/* 1 if a and b (two attributes or two datasets) hold the same bytes in
+ * their file types; their sizes in bytes in *na and *nb, for the message.
+ * Each side is read in its own type, so a type change shows as a
+ * difference of size or of bytes. */
+static int same_contents(hid_t a, hid_t b, const reader_t *r, size_t *na, size_t *nb) {
+  hid_t ta = r->type(a), tb = r->type(b);
+  hid_t sa = r->space(a), sb = r->space(b);
+  *na = H5Tget_size(ta) * (size_t)H5Sget_simple_extent_npoints(sa);
+  *nb = H5Tget_size(tb) * (size_t)H5Sget_simple_extent_npoints(sb);
+  char *ba = malloc(*na + 1), *bb = malloc(*nb + 1);
+  const int same = *na == *nb && ba && bb && r->read(a, ta, ba) >= 0 && r->read(b, tb, bb) >= 0 &&
+                   same_bytes(ba, bb, *na);
+  free(ba);
+  free(bb);
+  H5Tclose(ta);
+  H5Tclose(tb);
+  H5Sclose(sa);
+  H5Sclose(sb);
+  return same;
+}
+
 /* Attributes of object `name` in a against b's; "command" is skipped. */
 static herr_t attr_cb(hid_t loc, const char *name, const H5A_info_t *info, void *ud) {
   (void)info;
@@ -50,22 +86,11 @@ static herr_t attr_cb(hid_t loc, const char *name, const H5A_info_t *info, void 
     snprintf(what, sizeof what, "%s: attribute %s:%s only in the first", c->file, objname, name);
     differ = 1;
   } else {
-    hid_t ta = H5Aget_type(aa), tb = H5Aget_type(ab);
-    hid_t sa = H5Aget_space(aa), sb = H5Aget_space(ab);
-    size_t na = H5Tget_size(ta) * (size_t)H5Sget_simple_extent_npoints(sa);
-    size_t nb = H5Tget_size(tb) * (size_t)H5Sget_simple_extent_npoints(sb);
-    char *ba = malloc(na + 1), *bb = malloc(nb + 1);
-    if (na != nb || !ba || !bb || H5Aread(aa, ta, ba) < 0 || H5Aread(ab, tb, bb) < 0 ||
-        !same_bytes(ba, bb, na)) {
+    size_t na, nb;
+    if (!same_contents(aa, ab, &attr_reader, &na, &nb)) {
       snprintf(what, sizeof what, "%s: attribute %s:%s differs", c->file, objname, name);
       differ = 1;
     }
-    free(ba);
-    free(bb);
-    H5Tclose(ta);
-    H5Tclose(tb);
-    H5Sclose(sa);
-    H5Sclose(sb);
     H5Aclose(ab);
   }
   if (ob >= 0) H5Oclose(ob);
@@ -88,23 +113,12 @@ static herr_t obj_cb(hid_t root, const char *name, const H5O_info_t *info, void 
     snprintf(what, sizeof what, "%s: dataset %s only in the first", c->file, name);
     differ = 1;
   } else {
-    hid_t ta = H5Dget_type(da), tb = H5Dget_type(db);
-    hid_t sa = H5Dget_space(da), sb = H5Dget_space(db);
-    size_t na = H5Tget_size(ta) * (size_t)H5Sget_simple_extent_npoints(sa);
-    size_t nb = H5Tget_size(tb) * (size_t)H5Sget_simple_extent_npoints(sb);
-    char *ba = malloc(na + 1), *bb = malloc(nb + 1);
-    if (na != nb || !ba || !bb || H5Dread(da, ta, H5S_ALL, H5S_ALL, H5P_DEFAULT, ba) < 0 ||
-        H5Dread(db, tb, H5S_ALL, H5S_ALL, H5P_DEFAULT, bb) < 0 || !same_bytes(ba, bb, na)) {
+    size_t na, nb;
+    if (!same_contents(da, db, &dataset_reader, &na, &nb)) {
       snprintf(what, sizeof what, "%s: dataset %s differs (%zu vs %zu bytes)", c->file, name, na,
                nb);
       differ = 1;
     }
-    free(ba);
-    free(bb);
-    H5Tclose(ta);
-    H5Tclose(tb);
-    H5Sclose(sa);
-    H5Sclose(sb);
     H5Dclose(db);
   }
   H5Dclose(da);
