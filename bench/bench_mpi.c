@@ -86,14 +86,21 @@ static int worker(const int box[3], long steps, int halo_only) {
 }
 
 #ifdef RHEOCAP_MPIEXEC
+/* This executable's path into self[cap], for mpirun to start it again as
+ * the worker; 0, or 1 when /proc does not say. */
+static int self_exe(char *self, size_t cap) {
+  const ssize_t len = readlink("/proc/self/exe", self, cap - 1);
+  if (len <= 0) return 1;
+  self[len] = '\0';
+  return 0;
+}
+
 /* Runs `bench mpi --worker --scene` on np ranks, forwards its lines with
  * the prefix npN_ and reads its ms per step. */
 static int launch_scene(const char *mpiexec, int np, const char *scene, const char *const *sets,
                         int nsets, long steps, double *ms) {
   char self[4096];
-  const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (len <= 0) return 1;
-  self[len] = '\0';
+  if (self_exe(self, sizeof self)) return 1;
   char cmd[16384];
   int at = snprintf(cmd, sizeof cmd,
                     "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
@@ -125,9 +132,7 @@ typedef struct {
 /* Runs the worker under mpirun on np ranks and reads its lines. */
 static int launch(const char *mpiexec, int np, int n, long steps, result_t *r) {
   char self[4096];
-  const ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (len <= 0) return 1;
-  self[len] = '\0';
+  if (self_exe(self, sizeof self)) return 1;
   char cmd[8400];
   /* one thread per rank: 2 ranks fill the 2 cores the OpenMP run uses */
   snprintf(cmd, sizeof cmd,
