@@ -30,11 +30,7 @@ int bench_lbm(int argc, char **argv) {
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
-  if (n < 8 || steps < 2) {
-    fprintf(stderr, "rheocap bench lbm: --size >= 8 and --steps >= 2\n");
-    return 2;
-  }
-  steps += steps & 1;
+  if (bench_size_steps("lbm", n, &steps)) return 2;
   const int all = omp_get_max_threads();
   const double bytes = BENCH_D3Q19_BYTES;
   printf("lbm_box %d\n", n);

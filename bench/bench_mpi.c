@@ -188,11 +188,7 @@ int bench_mpi(int argc, char **argv) {
       return strcmp(argv[i], "--help") ? 2 : 0;
     }
   }
-  if (n < 8 || steps < 2) {
-    fprintf(stderr, "rheocap bench mpi: --size >= 8 and --steps >= 2\n");
-    return 2;
-  }
-  steps += steps & 1;
+  if (bench_size_steps("mpi", n, &steps)) return 2;
   if (box[0] <= 0) box[0] = box[1] = box[2] = n;
   static char text[65536];
   if (scene && bench_scene_text("mpi", scene, text, sizeof text)) return 2;

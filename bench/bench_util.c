@@ -80,6 +80,15 @@ double bench_lbm_mlups(int n, int walls, int threads, long steps, int reps) {
   return m;
 }
 
+int bench_size_steps(const char *bench, int n, long *steps) {
+  if (n < 8 || *steps < 2) {
+    fprintf(stderr, "rheocap bench %s: --size >= 8 and --steps >= 2\n", bench);
+    return 2;
+  }
+  *steps += *steps & 1;
+  return 0;
+}
+
 int bench_scene_text(const char *bench, const char *path, char *text, size_t cap) {
   FILE *fp = fopen(path, "r");
   if (!fp) {

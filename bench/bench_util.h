@@ -17,6 +17,12 @@ double bench_best_time(void (*fn)(void *), void *ud, int reps);
  * walls), best of `reps` runs of `steps` steps; 0 on failure. */
 double bench_lbm_mlups(int n, int walls, int threads, long steps, int reps);
 
+/* The bounds of --size N and --steps S (bench lbm, bench mpi): 0, or 2
+ * with a line on stderr naming `bench`.  S is rounded up to even, so that
+ * every timed repetition starts on an even step like the first: the AA
+ * pattern's odd and even steps take other row pointers. */
+int bench_size_steps(const char *bench, int n, long *steps);
+
 /* The scene file `path` without its [run] and [output] sections (a bench
  * sets the steps itself) into text[cap]; 0, or 1 with a line on stderr
  * naming `bench` when the file cannot be read. */
