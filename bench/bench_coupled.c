@@ -25,17 +25,6 @@ static const char *scene_fmt =
     "[cells]\nvolume_fraction = %g\nplacement = lattice\naxis = z\nkappa_int = 0.001\n"
     "force_every = %ld\n";
 
-typedef struct {
-  lbm_t *lb;
-  long steps;
-  rc_status st;
-} fluid_run_t;
-
-static void fluid_fn(void *ud) {
-  fluid_run_t *r = ud;
-  if (r->st == RC_OK) r->st = lbm_step(r->lb, r->steps);
-}
-
 /* Times `steps` coupled steps of the scene `text` against the fluid-only
  * step of the same box (text NULL: the scene file `source`; sets: --set
  * style overrides); every line starts with `name`. */
@@ -59,15 +48,15 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   p.distributed = distributed;
   lbm_cells_t *cells = NULL;
   if (st == RC_OK) st = lbm_cells_create(s, &p, rate, (p.tau - 0.5) / 3, &cells);
-  fluid_run_t fr = {.steps = steps};
+  lbm_t *fluid = NULL;
   lbm_t *coupled = NULL;
-  if (st == RC_OK) st = lbm_create(&p, &fr.lb); /* fluid only: no force field */
+  if (st == RC_OK) st = lbm_create(&p, &fluid); /* fluid only: no force field */
   p.force_field = 1;
   if (st == RC_OK) st = lbm_create(&p, &coupled);
   if (st != RC_OK) {
     fprintf(stderr, "rheocap bench %s: %s\n", name, rc_last_error());
     lbm_cells_free(cells);
-    lbm_free(fr.lb);
+    lbm_free(fluid);
     rc_scene_free(s);
     return rc_status_exit_code(st);
   }
@@ -77,10 +66,7 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   printf("%s_cells %d\n", name, lbm_cells_count(cells));
   printf("%s_membrane_nodes %d\n", name, lbm_cells_nodes(cells));
   printf("%s_volume_fraction %.4f\n", name, lbm_cells_volume_fraction(cells));
-  fr.steps = 2;
-  fluid_fn(&fr);
-  fr.steps = steps;
-  const double tf = bench_best_time(fluid_fn, &fr, 3) / (double)steps;
+  const double tf = bench_fluid_time(fluid, steps, 3, NULL) / (double)steps;
   for (int i = 0; i < 2 && st == RC_OK; i++) st = lbm_cells_step(cells, coupled); /* warm-up */
   double before[LBM_CELLS_NPHASES], after[LBM_CELLS_NPHASES];
   double cbefore[LBM_CELLS_NPHASES], cafter[LBM_CELLS_NPHASES];
@@ -93,7 +79,7 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   lbm_cells_cpu_timings(cells, cafter);
   if (st != RC_OK) fprintf(stderr, "rheocap bench %s: %s\n", name, rc_last_error());
   printf("fluid_only_ms_per_step %.3f\n", 1e3 * tf);
-  printf("fluid_only_mlups %.1f\n", (double)lbm_nodes(fr.lb) / tf / 1e6);
+  printf("fluid_only_mlups %.1f\n", (double)lbm_nodes(fluid) / tf / 1e6);
   for (int ph = 0; ph < LBM_CELLS_NPHASES; ph++)
     printf("%s_%s_ms_per_step %.3f\n", name, lbm_cells_phase_name(ph),
            1e3 * (after[ph] - before[ph]) / (double)steps);
@@ -106,7 +92,7 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   printf("%s_ratio %.3f\n", name, tc / tf);
   lbm_cells_free(cells);
   lbm_free(coupled);
-  lbm_free(fr.lb);
+  lbm_free(fluid);
   rc_scene_free(s);
   return st == RC_OK ? 0 : rc_status_exit_code(st);
 }

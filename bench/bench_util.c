@@ -63,6 +63,15 @@ static void lbm_steps_fn(void *ud) {
   if (r->st == RC_OK) r->st = lbm_step(r->lb, r->steps);
 }
 
+double bench_fluid_time(lbm_t *lb, long steps, int reps, rc_status *st) {
+  lbm_run_t r = {.lb = lb, .steps = 2}; /* first touch and warm-up */
+  lbm_steps_fn(&r);
+  r.steps = steps;
+  const double t = bench_best_time(lbm_steps_fn, &r, reps);
+  if (st) *st = r.st;
+  return t;
+}
+
 double bench_lbm_mlups(int n, int walls, int threads, long steps, int reps) {
   lbm_params_t p;
   lbm_params_default(&p);
@@ -70,13 +79,12 @@ double bench_lbm_mlups(int n, int walls, int threads, long steps, int reps) {
   p.walls = walls;
   p.wall_velocity = walls ? 0.01 : 0;
   p.nthreads = threads;
-  lbm_run_t r = {.steps = 2}; /* first touch and warm-up */
-  if (lbm_create(&p, &r.lb) != RC_OK) return 0;
-  lbm_steps_fn(&r);
-  r.steps = steps;
-  const double t = bench_best_time(lbm_steps_fn, &r, reps);
-  const double m = r.st == RC_OK ? (double)steps * lbm_nodes(r.lb) / t / 1e6 : 0;
-  lbm_free(r.lb);
+  lbm_t *lb;
+  if (lbm_create(&p, &lb) != RC_OK) return 0;
+  rc_status st;
+  const double t = bench_fluid_time(lb, steps, reps, &st);
+  const double m = st == RC_OK ? (double)steps * lbm_nodes(lb) / t / 1e6 : 0;
+  lbm_free(lb);
   return m;
 }
 

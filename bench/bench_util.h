@@ -4,6 +4,8 @@
 
 #include <stddef.h>
 
+#include "lbm.h"
+
 /* Memory bandwidth in bytes/s from a STREAM-like triad a = b + s c on
  * arrays far larger than the caches, counting write-allocate traffic
  * (4 x 8 bytes per element: two reads, the read-for-ownership of a, the
@@ -12,6 +14,11 @@ double bench_triad_bandwidth(int nthreads);
 
 /* Best-of-`reps` wall seconds of fn(ud). */
 double bench_best_time(void (*fn)(void *), void *ud, int reps);
+
+/* Best-of-`reps` wall seconds of `steps` steps of lb, after two untimed
+ * steps (first touch of the pages, warm caches); the first failed step's
+ * status in *st unless st is NULL (the steps after it are not taken). */
+double bench_fluid_time(lbm_t *lb, long steps, int reps, rc_status *st);
 
 /* MLUPS of the fluid kernel on an n^3 box (periodic, or with moving
  * walls), best of `reps` runs of `steps` steps; 0 on failure. */
