@@ -234,6 +234,17 @@ void jam_fit_fill(jam_fit *res, const jam_nlsol *sol, int np,
                 "(GSL multifit_nlinear covariance)";
 }
 
+rc_status jam_fit_points(const jam_nlproblem *pb, int nstarts, const double *starts,
+                         jam_pts *pts, jam_fit *res) {
+  jam_nlsol sol;
+  const rc_status st = jam_nlfit_run(pb, nstarts, starts, &sol);
+  jam_pts_free(pts);
+  RC_TRY(st);
+  jam_fit_fill(res, &sol, (int)pb->p, pb->par);
+  res->starts = nstarts;
+  return RC_OK;
+}
+
 void jam_fit_extra(jam_fit *res, const char *name, double v) {
   if (res->nextra >= JAM_MAX_EXTRA) return;
   res->extra_name[res->nextra] = name;

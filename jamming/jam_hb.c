@@ -64,11 +64,5 @@ rc_status jam_fit_hb(const jam_data *d, const jam_fit_opts *o, jam_fit *out) {
   snprintf(what, sizeof what, "%s: hb fit", d->source ? d->source : "data");
   jam_nlproblem pb = {.n = (size_t)pts.n, .p = HB_NP, .par = par,
                       .eval = hb_eval, .ctx = &pts, .what = what};
-  jam_nlsol sol;
-  st = jam_nlfit_run(&pb, ns, starts, &sol);
-  jam_pts_free(&pts);
-  RC_TRY(st);
-  jam_fit_fill(out, &sol, HB_NP, par);
-  out->starts = ns;
-  return RC_OK;
+  return jam_fit_points(&pb, ns, starts, &pts, out);
 }

@@ -101,4 +101,10 @@ void jam_fit_fill(jam_fit *res, const jam_nlsol *sol, int np,
                   const jam_nlpar *par);
 void jam_fit_extra(jam_fit *res, const char *name, double v);
 
+/* The end of the fits whose model reads the points pts (hb, yield,
+ * powerlaw): the multistart fit of pb, pts freed whatever it gave, and on
+ * success the solution and the number of starts in res. */
+rc_status jam_fit_points(const jam_nlproblem *pb, int nstarts, const double *starts,
+                         jam_pts *pts, jam_fit *res);
+
 #endif

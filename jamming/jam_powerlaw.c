@@ -49,11 +49,5 @@ rc_status jam_fit_powerlaw(const jam_data *d, const jam_fit_opts *o,
   snprintf(what, sizeof what, "%s: powerlaw fit", src);
   jam_nlproblem pb = {.n = (size_t)pts.n, .p = P_NP, .par = par,
                       .eval = pl_eval, .ctx = &pts, .what = what};
-  jam_nlsol sol;
-  st = jam_nlfit_run(&pb, 1, start, &sol);
-  jam_pts_free(&pts);
-  RC_TRY(st);
-  jam_fit_fill(out, &sol, P_NP, par);
-  out->starts = 1;
-  return RC_OK;
+  return jam_fit_points(&pb, 1, start, &pts, out);
 }
