@@ -499,6 +499,36 @@ static long fold_scan(const packer_t *P, const mem_mesh_t *m, int *first) {
   return n;
 }
 
+/* The largest volume deficit 1 - V/V_ref over the cells, against mesh
+ * m's reference volume: a cell the neighbours squash shows here first. */
+static double worst_squash(const packer_t *P, const mem_mesh_t *m) {
+  double w = 0;
+#pragma omp parallel for schedule(dynamic, 4) reduction(max : w)
+  for (int c = 0; c < P->ncell; c++) {
+    mem_geometry_t g;
+    if (mem_mesh_geometry(m, P->x + 3 * (size_t)P->off[c], &g) == RC_OK)
+      w = fmax(w, 1 - g.volume / mem_mesh_volume0(m));
+  }
+  return w;
+}
+
+/* The membrane force cap while growing (and in the polish after an undo).
+ * Without the node-triangle repulsion it is force_cap pack_kappa: what
+ * three foreign nodes hold across the middle of their triangle.  With it
+ * on, a face itself holds kappa (d^-2 - range^-2) at distance d, so a node
+ * pushed by F stops where that balances F; the cap keeps that distance at
+ * 2 max_disp or more, so one step of at most max_disp never crosses the
+ * face.  The larger cap lets a squeezed cell keep its volume: at r = 6,
+ * phi_bare 0.695, the fixed cap left cells 45 % below it (docs/dense.md). */
+static double growth_cap(const packer_t *P) {
+  const mem_pack_params_t *p = P->p;
+  const double fixed = p->force_cap * p->pack_kappa;
+  if (!(P->faces && P->faces_on) || !(p->force_cap > 0)) return fixed;
+  const double d = 2 * p->max_disp;
+  const double held = p->pack_kappa * (1 / (d * d) - 1 / (p->face_range * p->face_range));
+  return held > fixed ? held : fixed;
+}
+
 /* A copy of the current nodes: the last clean state to undo to. */
 static double *clean_copy(const packer_t *P, size_t *n3) {
   *n3 = 3 * (size_t)P->ncell * (size_t)P->nper;
@@ -529,7 +559,7 @@ static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r)
     fire_state_t fs;
     fire_start(P, &fs);
     if (st == RC_OK)
-      st = fire(P, m, p->force_cap * p->pack_kappa, p->stage_iter, p->stage_ftol, &fs,
+      st = fire(P, m, growth_cap(P), p->stage_iter, p->stage_ftol, &fs,
                 &r->iterations, &fmax);
     if (st != RC_OK) {
       mem_mesh_free(m);
@@ -537,8 +567,10 @@ static rc_status grow(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *r)
     }
     r->stages_done++;
     char what[160];
-    snprintf(what, sizeof what, "pack: grow  scale %.3f  phi_bare %.3f  iterations %ld  max|F| %.1e",
-             s, s3 * P->ncell * mem_mesh_volume0(tmpl) / P->box_volume, r->iterations, fmax);
+    snprintf(what, sizeof what,
+             "pack: grow  scale %.3f  phi_bare %.3f  iterations %ld  max|F| %.1e  squash %.1f %%",
+             s, s3 * P->ncell * mem_mesh_volume0(tmpl) / P->box_volume, r->iterations, fmax,
+             100 * worst_squash(P, m));
     rc_progress_update_text(&prog, (long)((s3 - s3_0) / (1 - s3_0) * p->stages), what);
     if (++since_check < p->check_every && s3 < 1) {
       mem_mesh_free(m);
@@ -647,7 +679,7 @@ static rc_status polish(packer_t *P, const mem_mesh_t *tmpl, mem_pack_report_t *
                 cap > 0 ? "the last clean state kept" : "the rest with the force cap");
     }
     if (cap > 0) break;
-    cap = p->force_cap * p->pack_kappa;
+    cap = growth_cap(P);
     fire_start(P, &fs);
   }
   free(good);
