@@ -17,5 +17,7 @@ for a in "$@"; do
 done
 build="${BUILD_DIR:-$default}"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" ${args[@]+"${args[@]}"} >/dev/null
-cmake --build "$build" -j"${BUILD_JOBS:-$(nproc)}" 2>&1 | grep -vE '^\[ *[0-9]+%\]' || true
+# the `|| true` belongs to grep alone (it exits 1 when every line is a
+# progress line): under pipefail the pipeline's status stays the build's
+cmake --build "$build" -j"${BUILD_JOBS:-$(nproc)}" 2>&1 | { grep -vE '^\[ *[0-9]+%\]' || true; }
 test -x "$build/rheocap"
