@@ -173,7 +173,7 @@ int main(void) {
   char *row = strstr(out, "\n8,krieger,");
   double cmp_eta = NAN, pred_eta = NAN;
   if (row) sscanf(row, "\n8,krieger,%*[^,],%*[^,],%*[^,],%*[^,],%lf", &cmp_eta);
-  CHECK(strstr(out, "rbc_perpendicular_r6.csv"), "the default table is named");
+  CHECK(strstr(out, "rbc_perpendicular_r9.csv"), "the default table (r = 9) is named");
   CHECK(run("predict --model krieger --ca 0.001 --phi 0.3") == 0, "predict: %.200s", out);
   row = strstr(out, "\n0.3,0.001,");
   if (row) sscanf(row, "\n0.3,0.001,%lf", &pred_eta);
@@ -185,10 +185,13 @@ int main(void) {
    * r = 6 tables: dilute and krieger agree within 2 sigma when sigma holds the simulated error
    * and the tables' stated resolution error, 18 % of eta_in (docs/eta_in.md), propagated as
    * 0.18 eta ln eta (0.045 here, ten times the simulated error: without it neither agrees).
-   * Measured: dilute -4.5 % (-1.28 sigma), krieger -3.9 % (-1.06 sigma).  New default tables
-   * (r = 9, 2.8 instead of 3.3) move both by about -5 %: this test must then be revisited. */
-  snprintf(args, sizeof args, "compare data/lowphi_r4.5.csv --table-err 18 -o %s --csv %s", json,
-           csv);
+   * Measured: dilute -4.5 % (-1.28 sigma), krieger -3.9 % (-1.06 sigma).  The r = 6 tables are
+   * named: they are the resolution nearest the simulation's (the default r = 9 one has eta_in
+   * 15-18 % lower, so it sits about 5 % lower in eta here, a resolution difference, not a model
+   * one). */
+  snprintf(args, sizeof args,
+           "compare data/lowphi_r4.5.csv --table ../../data/eta_in/rbc_perpendicular_r6.csv "
+           "--table-err 18 -o %s --csv %s", json, csv);
   CHECK(run(args) == 0, "compare on the stored simulation: %s", out);
   if (rc_csv_read_mixed(csv, &t) == RC_OK) {
     for (int k = 0; k < 2; k++) {

@@ -66,7 +66,11 @@ int main(void) {
     fclose(fp);
   }
   snprintf(json, sizeof json, "%s/compare.json", dir);
-  snprintf(args, sizeof args, "compare %s --model all --table-err 18 -o %s", csv, json);
+  /* the r = 6 tables: the resolution nearest the simulation's (the default
+   * dilute/krieger table is r = 9, its eta_in 15-18 % lower) */
+  snprintf(args, sizeof args,
+           "compare %s --model all --table ../../data/eta_in/rbc_perpendicular_r6.csv --table "
+           "../../data/eta_in/rbc_confined_r6.csv --table-err 18 -o %s", csv, json);
   CHECK(run(args) == 0, "compare: %s", out);
   cJSON *js = NULL;
   CHECK(rc_json_read_file(json, &js) == RC_OK, "the comparison's JSON");

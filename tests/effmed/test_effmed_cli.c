@@ -61,7 +61,7 @@ int main(void) {
 
   /* Bad options: exit 2 with what is allowed. */
   /* Without --table the simulated table in data/eta_in is used. */
-  expect("predict --model dilute --ca 0.1 --phi 0.5", 0, "data/eta_in/rbc_perpendicular_r6.csv");
+  expect("predict --model dilute --ca 0.1 --phi 0.5", 0, "data/eta_in/rbc_perpendicular_r9.csv");
   expect("predict --model viscous --table rbc_like_toy.csv --ca 0.1 --phi 0.5", 2,
          "allowed: dilute, krieger, confined");
   expect("predict --model dilute --table rbc_like_toy.csv --ca 0:1:3 --phi 0.5", 2,
