@@ -60,9 +60,9 @@ static const rc_key_spec specs[] = {
      "random placement: range of a node-triangle repulsion from scale 0.9 on (0: off; 0.5 "
      "stops nodes being pushed through triangles, at ~10x the cost per iteration)"},
     {"cells", "pack_stiffen", RC_KEY_REAL, "1", 1, 1e4, 0, NULL, "",
-     "random placement: every membrane modulus (kappa_s, kappa_alpha, kappa_b, kappa_a, "
-     "kappa_v) multiplied by this while packing (a soft membrane squeezed past phi_bare ~0.6 "
-     "folds; the run relaxes the packed shapes under the scene's moduli)"},
+     "random placement: kappa_s, kappa_b and kappa_v multiplied by this while packing (a soft "
+     "membrane squeezed past phi_bare ~0.6 folds; the run relaxes the packed shapes under the "
+     "scene's moduli)"},
 };
 
 const rc_key_spec *lbm_placement_specs(int *n) {
@@ -319,16 +319,16 @@ static rc_status place_random(const rc_scene_t *s, const lbm_params_t *lp, const
   p.kappa_wall = fmax(kw, p.pack_kappa);
   /* only the cells' shapes leave the packer, so its moduli may be stiffer
    * than the run's: the shear and bending stiffness keep a squeezed
-   * membrane from creasing (packing.md sec. 5).  All of them, since the
-   * contact pressure that stiffer shapes need would otherwise squash the
-   * volume: with kappa_s, kappa_b x 10 alone, r = 6 at phi_bare 0.696
-   * ended 1.08 % below the reference volume (docs/dense.md) */
+   * membrane from creasing (packing.md sec. 5).  The volume modulus too:
+   * the contact pressure that stiffer shapes need squashes the volume
+   * otherwise (kappa_s, kappa_b x 10 alone: r = 6 at phi_bare 0.696 ended
+   * 1.08 % below it, docs/dense.md); a global penalty, it costs FIRE no
+   * stability.  Not the local dilation and area moduli: x 10 on them made
+   * stages stall and a membrane fold in the same packing. */
   RC_TRY(rc_scene_get_real(s, "cells", "pack_stiffen", &info->pack_stiffen));
   mem_moduli_t kp = *k;
   kp.kappa_s *= info->pack_stiffen;
   kp.kappa_b *= info->pack_stiffen;
-  kp.kappa_alpha *= info->pack_stiffen;
-  kp.kappa_a *= info->pack_stiffen;
   kp.kappa_v *= info->pack_stiffen;
   info->packed = 1;
   rc_status st = mem_pack_run(&p, mesh, &kp, x, &info->pack);

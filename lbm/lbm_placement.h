@@ -30,7 +30,7 @@ typedef struct {
   double phi_bare;       /* N V_mesh / box volume (the request) */
   double ibm_factor;     /* phi_eff / phi_bare used (NAN when not needed) */
   int packed;            /* 1: placement = random ran the packer */
-  double pack_stiffen;   /* ... with every membrane modulus multiplied by this */
+  double pack_stiffen;   /* ... with kappa_s, kappa_b, kappa_v multiplied by this */
   mem_pack_report_t pack;
   char file[1024];       /* placement = file: the packing read */
 } lbm_placement_t;

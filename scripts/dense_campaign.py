@@ -78,13 +78,20 @@ def header():
             + ",".join(campaign_row.COLUMNS) + "\n")
 
 
-def pack_args():
+def pack_args(phi):
     """The packer's repulsion range scales with the cell: its 2 l.u. at r = 9
     is a shell as thick as an r = 6 cell's dimple (1.5 l.u.), which then cannot
     be packed to phi_bare 0.70 without folding (66c61cb, exit 3 after 40 min).
-    The membranes are packed 10x stiffer in shear and bending (pack_stiffen:
-    soft ones fold when squeezed; the run relaxes the shapes in its transient)."""
-    return ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}", "--set", "cells.pack_stiffen=10"]
+    The membranes are packed 10x stiffer (pack_stiffen: soft ones fold when
+    squeezed; the run relaxes the shapes in its transient).  From phi_eff 0.8
+    on the node-triangle repulsion acts too (without it nodes are pushed
+    through triangles, and the growth's force cap squashed cells by 45 % at
+    phi_eff 0.9): range 0.4 l.u. at r = 6 and 0.5 at r = 9, the values tried
+    (docs/dense.md)."""
+    args = ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}", "--set", "cells.pack_stiffen=10"]
+    if phi >= 0.8:
+        args += ["--set", f"cells.pack_face_range={0.4 if R <= 6 else 0.5 * R / 9:.6g}"]
+    return args
 
 
 def ensure_packing(exe, phi, env):
@@ -97,7 +104,7 @@ def ensure_packing(exe, phi, env):
         rc_record.fresh_dir(pack)
         os.makedirs(WORK, exist_ok=True)
         with open(log, "w") as f:
-            subprocess.run([exe, "pack", SCENE, "-o", pack] + scale_args(phi) + pack_args(), check=True,
+            subprocess.run([exe, "pack", SCENE, "-o", pack] + scale_args(phi) + pack_args(phi), check=True,
                            env=env, stdout=f, stderr=subprocess.STDOUT)
     return pack
 
