@@ -21,6 +21,9 @@ Scale (environment, defaults in brackets):
   RC_CAMPAIGN_TRANSIENT=1  [1] are discarded; errors from block averages
   RC_CAMPAIGN_PHI=...      comma list [0.3,0.5,0.66,0.75,0.85,0.9]
   RC_CAMPAIGN_CA=...       comma list [0.001,0.003,0.01,0.03,0.1]
+  RC_CAMPAIGN_GLUE=K       [walls] glue_stiffness [the scene's, 1.5]; at phi_eff 0.5
+                           and Ca <= 0.003 a glued cell lagged 0.5 l.u. with 1.5
+                           (docs/dense.md): a stiffer glue for those points
 The shear rate is fixed at 1.6e-4 (9/r)^2 (the particle Reynolds number of
 the paper's largest rate at r = 9, 0.078), the wall Mach number is printed
 in each row; Ca is set through kappa_s = eta0 rate r / Ca with
@@ -55,8 +58,11 @@ THREADS = os.environ.get("RC_THREADS", "2")
 WORK = "out/dense_campaign"
 
 
+GLUE = os.environ.get("RC_CAMPAIGN_GLUE")
+
+
 def scale_args(phi):
-    return ["--set", f"box.nx={BOX[0]}", "--set", f"box.ny={BOX[1]}", "--set", f"box.nz={BOX[2]}",
+    return (["--set", f"walls.glue_stiffness={float(GLUE):g}"] if GLUE else []) + ["--set", f"box.nx={BOX[0]}", "--set", f"box.ny={BOX[1]}", "--set", f"box.nz={BOX[2]}",
             "--set", f"capsule.radius={R:g}", "--set", f"walls.shear_rate={RATE:.6g}",
             "--set", f"cells.volume_fraction_effective={phi:g}"]
 
