@@ -51,20 +51,28 @@ static inline double lbm_feq(int i, double rho, const double u[3]) {
   return W[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * usq);
 }
 
+/* Density and Guo velocity u = (sum_i f_i c_i + F/2)/rho of one node; the
+ * lattice's moments and the stress terms below share it. */
+static inline void lbm_guo_moments(const double f[Q], const double F[3], double *rho,
+                                   double u[3]) {
+  double r = 0, j[3] = {0, 0, 0};
+  for (int i = 0; i < Q; i++) {
+    r += f[i];
+    j[0] += f[i] * CX[i];
+    j[1] += f[i] * CY[i];
+    j[2] += f[i] * CZ[i];
+  }
+  *rho = r;
+  for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / r;
+}
+
 /* One node's deviatoric-stress terms (lbm_stress.c), subtracted from s:
  * pref sum_i f_i^neq c_ia c_ib + (pref/2)(F_a u_b + u_a F_b), with the
  * Guo velocity; the serial sum and the ranks' exact sums share it. */
 static inline void lbm_node_stress_sub(const double f[Q], const double F[3], double pref,
                                        double s[9]) {
-  double rho = 0, j[3] = {0, 0, 0};
-  for (int i = 0; i < Q; i++) {
-    rho += f[i];
-    j[0] += f[i] * CX[i];
-    j[1] += f[i] * CY[i];
-    j[2] += f[i] * CZ[i];
-  }
-  double u[3];
-  for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / rho;
+  double rho, u[3];
+  lbm_guo_moments(f, F, &rho, u);
   const double usq = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
   for (int i = 0; i < Q; i++) {
     const int c[3] = {CX[i], CY[i], CZ[i]};

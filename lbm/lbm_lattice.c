@@ -182,21 +182,8 @@ static void force_at(const lbm_t *lb, long k, double F[3]) {
     F[a] = lb->p.force[a] + (lb->force[a] && !lb->dist ? lb->force[a][k] : 0.0);
 }
 
-static void moments(const double f[Q], const double F[3], double *rho,
-                    double u[3]) {
-  double r = 0, j[3] = {0, 0, 0};
-  for (int i = 0; i < Q; i++) {
-    r += f[i];
-    j[0] += f[i] * CX[i];
-    j[1] += f[i] * CY[i];
-    j[2] += f[i] * CZ[i];
-  }
-  *rho = r;
-  for (int a = 0; a < 3; a++) u[a] = (j[a] + 0.5 * F[a]) / r;
-}
-
 void lbm_moments_of(const double f[Q], const double F[3], double *rho, double u[3]) {
-  moments(f, F, rho, u);
+  lbm_guo_moments(f, F, rho, u);
 }
 
 void lbm_node_moments(const lbm_t *lb, int x, int y, int z, double *rho,
@@ -204,7 +191,7 @@ void lbm_node_moments(const lbm_t *lb, int x, int y, int z, double *rho,
   double f[Q], F[3];
   lbm_node_populations(lb, x, y, z, f);
   force_at(lb, lbm_idx(lb, x, y, z), F);
-  moments(f, F, rho, u);
+  lbm_guo_moments(f, F, rho, u);
 }
 
 void lbm_moments(const lbm_t *lb, double *rho, double *u) {
