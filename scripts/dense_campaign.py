@@ -116,20 +116,8 @@ def ensure_packing(exe, phi, env):
 
 
 def done_points():
-    if not os.path.exists(RECORD):
-        return set()
-    cols = None
-    pts = set()
-    for line in open(RECORD):
-        if line.startswith("#"):
-            continue
-        f = line.strip().split(",")
-        if cols is None:
-            cols = f
-            continue
-        pts.add((float(f[cols.index("phi_eff_nominal")]),
-                 float(f[cols.index("kappa_s")])))  # Ca is at the bulk rate: identify by kappa_s
-    return pts
+    # Ca is at the bulk rate: a point is identified by kappa_s
+    return {(float(v["phi_eff_nominal"]), float(v["kappa_s"])) for v in rc_record.record_rows(RECORD)}
 
 
 def kappa_s(ca):

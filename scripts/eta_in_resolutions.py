@@ -24,17 +24,7 @@ def record(r):
     path = f"data/eta_in/rbc_{orient}_r{r:g}_runs.csv"
     if not os.path.exists(path):
         sys.exit(f"eta_in_resolutions: {path} is not there (scripts/eta_in_table.py {orient})")
-    rows, cols = {}, None
-    for line in open(path):
-        if line.startswith("#"):
-            continue
-        f = line.strip().split(",")
-        if cols is None:
-            cols = f
-            continue
-        v = dict(zip(cols, f))
-        rows[float(v["ca"])] = v
-    return rows
+    return {float(v["ca"]): v for v in rc_record.record_rows(path)}
 
 
 fac = rc_record.volume_factors()

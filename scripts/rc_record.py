@@ -218,6 +218,22 @@ def fresh_dir(out):
     return out
 
 
+def record_rows(path):
+    """The data lines of a CSV record as dicts by column name ('#' lines
+    skipped, the first other line is the header); [] if there is no file yet."""
+    rows, cols = [], None
+    if os.path.exists(path):
+        for line in open(path):
+            if line.startswith("#"):
+                continue
+            f = line.strip().split(",")
+            if cols is None:
+                cols = f
+            else:
+                rows.append(dict(zip(cols, f)))
+    return rows
+
+
 def rows_by_first_column(path):
     """{float(first field): list of fields} of the data lines of a CSV record
     ('#' provenance and the header skipped); {} if there is no file yet."""
