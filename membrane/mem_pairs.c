@@ -1,28 +1,28 @@
-/* Linked-cell pair repulsion between capsules (paper eq_mem_force_int,
- * eq_partStresslet_int).  See mem_pairs.h for the formulas and conventions.
+/* Pair repulsion between capsules from a neighbour list (paper
+ * eq_mem_force_int, eq_partStresslet_int).  See mem_pairs.h for the
+ * formulas and conventions.
  *
- * Algorithm per call, O(N + number of grid cells):
- *   1. bin every node into a grid of cells of width >= r_c (counting sort;
- *      coordinates wrapped into the box in periodic directions, clamped to
- *      the edge layer in bounded ones), copying positions into sorted
- *      structure-of-arrays buffers together with the node's capsule id;
+ * The list (Verlet list) holds, for every node, the nodes of OTHER capsules
+ * within cutoff + skin.  It is kept while no node has moved more than skin/2
+ * since it was built, so no pair can come within the cutoff unseen; at wall
+ * speeds of 0.01 l.u. per step that is tens of steps.  A build, O(N + grid
+ * cells):
+ *   1. bin every candidate node into a grid of cells of width >= cutoff +
+ *      skin (counting sort; coordinates wrapped into the box in periodic
+ *      directions, clamped to the edge layer in bounded ones);
  *   2. for every grid cell c, visit the deduplicated set of its <= 27
- *      neighbours c' with c' >= c, so every unordered pair of grid cells is
- *      visited exactly once even when a periodic direction has only two
- *      cells (where the -1 and +1 neighbours coincide);
- *   3. for node pairs of different capsules within r_c: force, virial,
- *      closest approach.
- * The buffers live in the handle and only grow, so a steady run does not
- * allocate.
- *
- * Threads: the z layers of the grid are processed in three phases (even
- * layers, odd layers, then layer 0 if z is periodic) such that no two layers
- * of a phase write to the same node, so OpenMP splits each phase over
- * layers without atomics; the interaction stresslet goes to one buffer per
- * thread (a capsule spans several layers) summed at the end.  The serial
- * loop runs the same phases, so the forces are identical bit for bit for
- * every thread count, and the stresslets for a given thread count.  Useful
- * parallelism is at most about nz/2 threads. */
+ *      neighbours c' >= c (every unordered pair of grid cells once, even
+ *      with only two cells in a periodic direction), skipping runs of
+ *      nodes of one capsule at once;
+ *   3. store both directions of each pair found, each node's row sorted.
+ * A call then sums, for each node, its row in order: the pairs within the
+ * cutoff give the force on that node only.  Every pair is evaluated twice
+ * (once per side) but nothing is written by two threads, the sum of a node
+ * has one order whatever the thread count, the grid or the age of the
+ * list, so forces and stresslets are the same bits for any of them; the
+ * OpenMP loop runs over capsules.  Before the list, the linked-cell loop
+ * ran every step: 93 ms of a 151 ms step of 286 cells at phi_eff 0.9
+ * (docs/dense.md).  The buffers live in the handle and only grow. */
 #include "mem_pairs.h"
 
 #include <math.h>
@@ -52,14 +52,29 @@ struct mem_pairs_s {
                                the same capsule within its grid cell */
   double *sx, *sy, *sz;     /* sorted, wrapped positions relative to origin */
   double *wbuf;             /* 3 * cap: wrapped positions in input order */
-  double *tbuf;             /* per-thread stresslet buffers (OpenMP path) */
-  size_t tcap;              /* capacity of tbuf in doubles */
   mem_pairs_stats_t *tstat; /* 2 per thread: pairs and guard (OpenMP path) */
-  int *layers;              /* nz: z layers in phase order */
   unsigned char *cand;      /* cap: node may have a partner (prefilter) */
   double *cbox;             /* 6 per capsule: bounding-box centre, half extent */
   int cbox_cap;
   int tstat_cap;            /* threads tstat has room for */
+  /* The neighbour list (Verlet list): valid while no node has moved more
+   * than half the skin since it was built from the positions xb. */
+  double skin;              /* the skin used (params', clamped to the box) */
+  int listed;               /* a list exists for the cells in boff */
+  int base;                 /* off[0] of the listed cells */
+  int *boff;                /* ncell + 1 of the listed cells */
+  int lncell, boff_cap;
+  double *xb;               /* 3 * cap: positions at the build */
+  int *row;                 /* cap + 1: first neighbour of each local node */
+  int *cursor2;             /* cap: fill cursor */
+  int *ccap;                /* cap: capsule of each local node */
+  int *col;                 /* neighbours (local node indices), rows sorted */
+  size_t colcap;
+  int *act;                 /* cap: the local nodes with a non-empty row */
+  int *act_off;             /* ncell + 1: each capsule's range of act */
+  int *bp;                  /* 2 per candidate pair found by the build */
+  size_t nbp, bpcap;
+  long nbuild;              /* builds so far (for tests and timings) */
 };
 
 mem_pairs_params_t mem_pairs_params_default(void) {
@@ -76,6 +91,7 @@ mem_pairs_params_t mem_pairs_params_default(void) {
   p.d_min = 1e-6;
   p.f_cap = 0.0;
   p.nthreads = 0;
+  p.skin = 0.3;
   return p;
 }
 
@@ -98,6 +114,9 @@ static rc_status check_params(const mem_pairs_params_t *p) {
     return rc_error(RC_EINPUT,
                     "mem_pairs: nthreads = %d must be >= 0 (0: OpenMP default)",
                     p->nthreads);
+  if (!(isfinite(p->skin) && p->skin >= 0.0))
+    return rc_error(RC_EINPUT, "mem_pairs: skin = %g must be >= 0 (0: a new list every call)",
+                    p->skin);
   if (!(isfinite(p->f_cap) && p->f_cap >= 0.0))
     return rc_error(RC_EINPUT, "mem_pairs: f_cap = %g must be >= 0 (0: off)",
                     p->f_cap);
@@ -169,11 +188,19 @@ rc_status mem_pairs_create(const mem_pairs_params_t *params,
   if (out == NULL) return rc_error(RC_EINPUT, "mem_pairs_create: out is NULL");
   *out = NULL;
   RC_TRY(check_params(params));
+  /* The list reaches cutoff + skin; a periodic box shorter than twice
+   * that gets a thinner skin (the minimum image must stay unique). */
+  double skin = params->skin;
+  for (int d = 0; d < 3; d++)
+    if (params->periodic[d] && 2.0 * (params->cutoff + skin) > params->box[d])
+      skin = 0.5 * params->box[d] - params->cutoff;
+  if (skin < 0.0) skin = 0.0;
+  const double range = params->cutoff + skin;
   size_t ncg = 1;
   int ng[3];
   double w[3];
   for (int d = 0; d < 3; d++) {
-    double n = floor(params->box[d] / params->cutoff);
+    double n = floor(params->box[d] / range);
     if (n < 1.0) n = 1.0;
     if (n > (double)MEM_PAIRS_MAX_GRID)
       return rc_error(RC_EINPUT,
@@ -199,6 +226,7 @@ rc_status mem_pairs_create(const mem_pairs_params_t *params,
     p->w[d] = w[d];
   }
   p->ncg = ncg;
+  p->skin = skin;
   *out = p;
   return RC_OK;
 }
@@ -214,6 +242,11 @@ static void free_node_buffers(mem_pairs_t *p) {
   free(p->sz);
   free(p->wbuf);
   free(p->cand);
+  free(p->xb);
+  free(p->row);
+  free(p->cursor2);
+  free(p->ccap);
+  free(p->act);
 }
 
 void mem_pairs_free(mem_pairs_t *p) {
@@ -221,10 +254,12 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->start);
   free(p->cursor);
   free_node_buffers(p);
-  free(p->tbuf);
   free(p->tstat);
-  free(p->layers);
   free(p->cbox);
+  free(p->boff);
+  free(p->act_off);
+  free(p->col);
+  free(p->bp);
   free(p);
 }
 
@@ -250,8 +285,14 @@ static rc_status reserve(mem_pairs_t *p, size_t n) {
   p->sx = malloc(cap * sizeof(double));
   p->sy = malloc(cap * sizeof(double));
   p->sz = malloc(cap * sizeof(double));
+  p->xb = malloc(3 * cap * sizeof(double));
+  p->row = malloc((cap + 1) * sizeof(int));
+  p->cursor2 = malloc(cap * sizeof(int));
+  p->ccap = malloc(cap * sizeof(int));
+  p->act = malloc(cap * sizeof(int));
+  p->listed = 0;
   if (!p->gcell || !p->sidx || !p->scap || !p->sx || !p->sy || !p->sz ||
-      !p->wbuf || !p->srun || !p->cand) {
+      !p->wbuf || !p->srun || !p->cand || !p->xb || !p->row || !p->cursor2 || !p->ccap || !p->act) {
     p->cap = 0;
     return rc_error(RC_ENOMEM, "mem_pairs: no memory for %zu nodes", n);
   }
@@ -304,12 +345,15 @@ static inline double min_image(double d, double L, int per) {
   return d;
 }
 
+static inline double image(double d, double L, int per) {
+  return per ? d - L * floor(d / L + 0.5) : d;
+}
+
 /* The pair force coefficient a such that F_i = a * r_ij (r_ij = x_i - x_j),
  * given r2 = d^2 with d_min <= d < r_c. */
-static inline double pair_coef(const mem_pairs_params_t *par, double r2,
-                               double d) {
-  double g = par->kappa_int * (1.0 / r2 - 1.0 / (par->cutoff * par->cutoff));
-  if (par->f_cap > 0.0 && g > par->f_cap) g = par->f_cap;
+static inline double pair_coef(double kappa, double inv_rc2, double f_cap, double r2, double d) {
+  double g = kappa * (1.0 / r2 - inv_rc2);
+  if (f_cap > 0.0 && g > f_cap) g = f_cap;
   return g / d;
 }
 
@@ -339,7 +383,7 @@ static inline void apply_pair(const mem_pairs_params_t *par, int gi, int gj,
     bad->npairs++;
     return;
   }
-  double a = pair_coef(par, r2, d);
+  double a = pair_coef(par->kappa_int, 1.0 / (par->cutoff * par->cutoff), par->f_cap, r2, d);
   double fx = a * rx, fy = a * ry, fz = a * rz;
   f[3 * gi] += fx;
   f[3 * gi + 1] += fy;
@@ -374,29 +418,14 @@ static inline void apply_pair(const mem_pairs_params_t *par, int gi, int gj,
   }
 }
 
-/* Keeps the closer of two candidate closest pairs (ties: lower node). */
-static void stats_merge(mem_pairs_stats_t *into,
-                        const mem_pairs_stats_t *from) {
-  into->npairs += from->npairs;
-  if (from->min_dist < into->min_dist ||
-      (from->min_dist == into->min_dist && from->min_node[0] >= 0 &&
-       (into->min_node[0] < 0 || from->min_node[0] < into->min_node[0]))) {
-    into->min_dist = from->min_dist;
-    into->min_cell[0] = from->min_cell[0];
-    into->min_cell[1] = from->min_cell[1];
-    into->min_node[0] = from->min_node[0];
-    into->min_node[1] = from->min_node[1];
-  }
-}
-
-/* All pairs found from the grid cells of layer iz (half stencil: neighbour
- * cells cc >= c only, so each unordered pair of grid cells once). */
-static void pair_layer(const mem_pairs_t *p, int iz, double *f, double *s,
-                       mem_pairs_stats_t *st, mem_pairs_stats_t *bad) {
+/* The candidate pairs found from the grid cells of layer iz (half stencil:
+ * neighbour cells cc >= c only, so each unordered pair of grid cells once):
+ * nodes of different capsules closer than the list range rl, appended to
+ * the build buffer as local node indices. */
+static rc_status build_layer(mem_pairs_t *p, int iz, double rl2) {
   const mem_pairs_params_t *par = &p->par;
   const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
   const int *start = p->start;
-  const double rc2 = par->cutoff * par->cutoff;
   const double Lx = par->box[0], Ly = par->box[1], Lz = par->box[2];
   const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
   const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
@@ -431,85 +460,157 @@ static void pair_layer(const mem_pairs_t *p, int iz, double *f, double *s,
             double rx = min_image(xa - sx[b], Lx, px);
             double ry = min_image(ya - sy[b], Ly, py);
             double rz = min_image(za - sz[b], Lz, pz);
-            double r2 = rx * rx + ry * ry + rz * rz;
-            if (r2 >= rc2) continue;
-            apply_pair(par, sidx[a], sidx[b], ka, scap[b], rx, ry, rz, r2, f, s,
-                       st, bad);
+            if (rx * rx + ry * ry + rz * rz >= rl2) continue;
+            if (p->nbp == p->bpcap) {
+              size_t cap = p->bpcap ? 2 * p->bpcap : 4096;
+              int *q2 = realloc(p->bp, 2 * cap * sizeof(int));
+              if (q2 == NULL) return rc_error(RC_ENOMEM, "mem_pairs: no memory for %zu pairs", cap);
+              p->bp = q2;
+              p->bpcap = cap;
+            }
+            p->bp[2 * p->nbp] = sidx[a] - p->base;
+            p->bp[2 * p->nbp + 1] = sidx[b] - p->base;
+            p->nbp++;
           }
         }
       }
     }
   }
+  return RC_OK;
 }
 
-/* Layers of z-slab phase ph (0, 1, 2) in order, written to out; returns
- * their number.  Layer iz writes forces only to nodes of layers iz and iz+1
- * (the half stencil has jz >= iz), and layer 0 of a periodic z also to layer
- * nz-1.  So the layers of one phase never write the same node:
- *   phase 0: even layers (without layer 0 if z is periodic),
- *   phase 1: odd layers,
- *   phase 2: layer 0 if z is periodic.
- * The serial loop runs the same phases, so forces are identical, bit for
- * bit, for any thread count. */
-static int phase_layers(int ph, int nz, int pz, int *out) {
-  int cnt = 0;
-  if (ph == 2) {
-    if (pz) out[cnt++] = 0;
-    return cnt;
+/* The neighbour list from the build buffer: every node's foreign partners
+ * within rl, both directions, each row sorted.  Sorted rows make the
+ * order in which a node sums its pair forces independent of when the list
+ * was built and of how the grid binned the nodes: the forces are the same
+ * bits whether the list is new or reused, so restarts and thread counts
+ * do not change them. */
+static rc_status build_rows(mem_pairs_t *p, size_t n) {
+  int *row = p->row;
+  for (size_t i = 0; i <= n; i++) row[i] = 0;
+  for (size_t q = 0; q < p->nbp; q++) {
+    row[p->bp[2 * q] + 1]++;
+    row[p->bp[2 * q + 1] + 1]++;
   }
-  for (int iz = ph; iz < nz; iz += 2)
-    if (!(pz && iz == 0)) out[cnt++] = iz;
-  return cnt;
-}
-
-/* The pair loop: serial, or OpenMP over the layers of each phase with a
- * stresslet buffer per thread (capsules span many layers). */
-static rc_status pairs_loop(mem_pairs_t *p, int ncell, double *f, double *s_int,
-                            int nthr, mem_pairs_stats_t *st,
-                            mem_pairs_stats_t *bad) {
-  const int nz = p->ng[2], pz = p->par.periodic[2];
-  if (p->layers == NULL) {
-    p->layers = malloc((size_t)nz * sizeof *p->layers);
-    if (p->layers == NULL)
-      return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d layers", nz);
+  for (size_t i = 0; i < n; i++) row[i + 1] += row[i];
+  const size_t need = (size_t)row[n];
+  if (need > p->colcap) {
+    size_t cap = p->colcap ? p->colcap : 4096;
+    while (cap < need) cap *= 2;
+    free(p->col);
+    p->col = malloc(cap * sizeof(int));
+    p->colcap = p->col ? cap : 0;
+    if (p->col == NULL) return rc_error(RC_ENOMEM, "mem_pairs: no memory for %zu neighbours", need);
   }
-  int *layers = p->layers;
-  if (nthr > (nz + 1) / 2) nthr = (nz + 1) / 2;
-  if (nthr < 1) nthr = 1;
-  if (nthr == 1) {
-    for (int ph = 0; ph < 3; ph++) {
-      int nl = phase_layers(ph, nz, pz, layers);
-      for (int l = 0; l < nl; l++) pair_layer(p, layers[l], f, s_int, st, bad);
+  int *fill = p->cursor2;
+  for (size_t i = 0; i < n; i++) fill[i] = row[i];
+  for (size_t q = 0; q < p->nbp; q++) {
+    const int i = p->bp[2 * q], j = p->bp[2 * q + 1];
+    p->col[fill[i]++] = j;
+    p->col[fill[j]++] = i;
+  }
+  for (size_t i = 0; i < n; i++) /* insertion sort: rows are short */
+    for (int a = row[i] + 1; a < row[i + 1]; a++) {
+      const int v = p->col[a];
+      int b = a - 1;
+      while (b >= row[i] && p->col[b] > v) {
+        p->col[b + 1] = p->col[b];
+        b--;
+      }
+      p->col[b + 1] = v;
     }
-    return RC_OK;
+  return RC_OK;
+}
+
+/* Keeps the closer of two candidate closest pairs; ties go to the lower
+ * node pair, so the result does not depend on which thread saw which. */
+static void closest_merge(mem_pairs_stats_t *into, const mem_pairs_stats_t *from) {
+  into->npairs += from->npairs;
+  if (from->min_node[0] < 0) return;
+  if (into->min_node[0] < 0 || from->min_dist < into->min_dist ||
+      (from->min_dist == into->min_dist &&
+       (from->min_node[0] < into->min_node[0] ||
+        (from->min_node[0] == into->min_node[0] && from->min_node[1] < into->min_node[1])))) {
+    into->min_dist = from->min_dist;
+    into->min_cell[0] = from->min_cell[0];
+    into->min_cell[1] = from->min_cell[1];
+    into->min_node[0] = from->min_node[0];
+    into->min_node[1] = from->min_node[1];
   }
-  const size_t per = 9 * (size_t)ncell;
-  if (s_int != NULL && p->tcap < per * (size_t)nthr) {
-    free(p->tbuf);
-    p->tcap = 0;
-    p->tbuf = malloc(per * (size_t)nthr * sizeof(double));
-    if (p->tbuf == NULL)
-      return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d x %zu stresslets",
-                      nthr, per);
-    p->tcap = per * (size_t)nthr;
+}
+
+static inline void closest_note(mem_pairs_stats_t *st, double d, int gi, int gj, int ki, int kj) {
+  const mem_pairs_stats_t one = {d, {ki, kj}, {gi, gj}, 0};
+  closest_merge(st, &one);
+}
+
+/* The forces of cell k's nodes from the list: each node sums its row in
+ * order (both nodes of a pair do, each for itself), then adds the sum to
+ * f; the cell's half of each pair's stresslet goes to s9.  Pairs are
+ * counted once, from their lower node. */
+static void cell_forces_from_list(const mem_pairs_t *p, int k, const double *x,
+                                  double *f, double *s9, mem_pairs_stats_t *st,
+                                  mem_pairs_stats_t *bad) {
+  const mem_pairs_params_t *par = &p->par;
+  const double rc2 = par->cutoff * par->cutoff, inv_rc2 = 1.0 / rc2;
+  const double kappa = par->kappa_int, f_cap = par->f_cap, d_min = par->d_min;
+  const int base = p->base;
+  for (int q = p->act_off[k]; q < p->act_off[k + 1]; q++) {
+    const int li = p->act[q], i = li + base;
+    const double *xi = x + 3 * (size_t)i;
+    double fx = 0.0, fy = 0.0, fz = 0.0;
+    const int a0 = p->row[li], a1 = p->row[li + 1];
+    for (int a = a0; a < a1; a++) {
+      const int e = p->col[a], lj = e < 0 ? ~e : e, j = lj + base;
+      const double *xj = x + 3 * (size_t)j;
+      double rx = xi[0] - xj[0], ry = xi[1] - xj[1], rz = xi[2] - xj[2];
+      if (e < 0) {
+        rx = image(rx, par->box[0], par->periodic[0]);
+        ry = image(ry, par->box[1], par->periodic[1]);
+        rz = image(rz, par->box[2], par->periodic[2]);
+      }
+      const double r2 = rx * rx + ry * ry + rz * rz;
+      if (r2 >= rc2) continue;
+      const double d = sqrt(r2);
+      const int kj = p->ccap[lj];
+      if (i < j) {
+        st->npairs++;
+        if (d <= st->min_dist) closest_note(st, d, i, j, k, kj);
+      }
+      if (d < d_min) {
+        if (i < j) {
+          bad->npairs++;
+          closest_note(bad, d, i, j, k, kj);
+        }
+        continue;
+      }
+      const double c = pair_coef(kappa, inv_rc2, f_cap, r2, d);
+      fx += c * rx;
+      fy += c * ry;
+      fz += c * rz;
+      if (s9 != NULL) {
+        /* W_ab = -F_i,a r_b = -c r_a r_b, half to each cell */
+        const double h = -0.5 * c;
+        s9[0] += h * rx * rx;
+        s9[1] += h * rx * ry;
+        s9[2] += h * rx * rz;
+        s9[4] += h * ry * ry;
+        s9[5] += h * ry * rz;
+        s9[8] += h * rz * rz;
+      }
+    }
+    f[3 * (size_t)i] += fx;
+    f[3 * (size_t)i + 1] += fy;
+    f[3 * (size_t)i + 2] += fz;
   }
-  if (p->tstat_cap < nthr) {
-    free(p->tstat);
-    p->tstat_cap = 0;
-    p->tstat = malloc(2 * (size_t)nthr * sizeof *p->tstat);
-    if (p->tstat == NULL)
-      return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d threads", nthr);
-    p->tstat_cap = nthr;
-  }
-  double *tbuf = p->tbuf;
+}
+
+/* The pair forces from the list, OpenMP over cells (a node's row is summed
+ * by one thread, in order: the same bits for every thread count). */
+static void pairs_from_list(mem_pairs_t *p, int ncell, const double *x,
+                            double *f, double *s_int, int nthr, mem_pairs_stats_t *st,
+                            mem_pairs_stats_t *bad) {
   mem_pairs_stats_t *tst = p->tstat, *tbad = p->tstat + nthr;
-  int nl[3], *lay[3];
-  lay[0] = layers;
-  nl[0] = phase_layers(0, nz, pz, lay[0]);
-  lay[1] = lay[0] + nl[0];
-  nl[1] = phase_layers(1, nz, pz, lay[1]);
-  lay[2] = lay[1] + nl[1];
-  nl[2] = phase_layers(2, nz, pz, lay[2]);
 #ifdef _OPENMP
 #pragma omp parallel num_threads(nthr)
 #endif
@@ -522,36 +623,29 @@ static rc_status pairs_loop(mem_pairs_t *p, int ncell, double *f, double *s_int,
     mem_pairs_stats_t lst, lbad;
     stats_reset(&lst);
     stats_reset(&lbad);
-    double *sb = s_int ? tbuf + per * (size_t)tid : NULL;
-    if (sb)
-      for (size_t q = 0; q < per; q++) sb[q] = 0.0;
-    for (int ph = 0; ph < 3; ph++) {
-      /* The implicit barrier at the end of each loop separates phases. */
 #ifdef _OPENMP
 #pragma omp for schedule(static)
 #endif
-      for (int l = 0; l < nl[ph]; l++)
-        pair_layer(p, lay[ph][l], f, sb, &lst, &lbad);
+    for (int k = 0; k < ncell; k++) {
+      double s9[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      cell_forces_from_list(p, k, x, f, s_int ? s9 : NULL, &lst, &lbad);
+      if (s_int) {
+        double *sk = s_int + 9 * (size_t)k;
+        s9[3] = s9[1];
+        s9[6] = s9[2];
+        s9[7] = s9[5];
+        for (int q = 0; q < 9; q++) sk[q] += s9[q];
+      }
     }
     tst[tid] = lst;
     tbad[tid] = lbad;
   }
   for (int t = 0; t < nthr; t++) {
-    stats_merge(st, &tst[t]);
-    stats_merge(bad, &tbad[t]);
+    closest_merge(st, &tst[t]);
+    closest_merge(bad, &tbad[t]);
   }
-  if (s_int)
-    for (size_t q = 0; q < per; q++) {
-      double sum = 0.0;
-      for (int t = 0; t < nthr; t++) sum += tbuf[per * (size_t)t + q];
-      s_int[q] += sum;
-    }
-  return RC_OK;
 }
 
-static inline double image(double d, double L, int per) {
-  return per ? d - L * floor(d / L + 0.5) : d;
-}
 
 static inline int in_grown_box(const mem_pairs_params_t *par, const double *q,
                                const double *b, double g) {
@@ -580,7 +674,7 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
                             const double *x, int *all) {
   const mem_pairs_params_t *par = &p->par;
   const int base = off[0];
-  const double g = par->cutoff;
+  const double g = par->cutoff + p->skin;
   if (ncell > p->cbox_cap) {
     double *b = realloc(p->cbox, sizeof(double) * 6 * (size_t)ncell);
     if (!b) return rc_error(RC_ENOMEM, "mem_pairs: out of memory");
@@ -631,31 +725,52 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
   return RC_OK;
 }
 
-rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
-                            const double *x, double *f, double *s_int,
-                            mem_pairs_stats_t *stats) {
-  if (p == NULL)
-    return rc_error(RC_EINPUT, "mem_pairs_compute: handle is NULL");
-  mem_pairs_stats_t st, bad;
-  stats_reset(&st);
-  stats_reset(&bad);
-  if (stats) *stats = st;
-  RC_TRY(check_cells(ncell, off, x, f));
-  if (ncell <= 1) return RC_OK;
+/* Is the list still good for these cells and positions?  It is while the
+ * cells are the listed ones and no node has moved more than skin/2 since
+ * the build (then no pair can have come from beyond cutoff + skin to
+ * within the cutoff).  Also the check for non-finite positions. */
+static rc_status list_current(const mem_pairs_t *p, int ncell, const int *off, const double *x,
+                              int *ok) {
+  const size_t n = (size_t)(off[ncell] - off[0]);
+  int same = p->listed && ncell == p->lncell &&
+             memcmp(off, p->boff, (size_t)(ncell + 1) * sizeof *off) == 0;
+  const double lim = 0.25 * p->skin * p->skin;
+  double worst = 0.0;
+  int finite = 1;
+  const double *xs = x + 3 * (size_t)off[0];
+  for (size_t i = 0; i < n; i++) {
+    const double *xi = xs + 3 * i;
+    finite &= isfinite(xi[0]) & isfinite(xi[1]) & isfinite(xi[2]);
+    if (same) {
+      const double dx = xi[0] - p->xb[3 * i], dy = xi[1] - p->xb[3 * i + 1],
+                   dz = xi[2] - p->xb[3 * i + 2];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      worst = d2 > worst ? d2 : worst;
+    }
+  }
+  if (!finite)
+    for (int k = 0; k < ncell; k++)
+      for (int i = off[k]; i < off[k + 1]; i++) {
+        const double *xi = x + 3 * (size_t)i;
+        if (!(isfinite(xi[0]) && isfinite(xi[1]) && isfinite(xi[2])))
+          return bad_position(k, i, off, x);
+      }
+  *ok = same && worst < lim;
+  return RC_OK;
+}
 
+/* A new list: bin the candidate nodes (count, prefix sum, stable
+ * scatter), collect the pairs within cutoff + skin, sort them into rows. */
+static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const double *x) {
   const mem_pairs_params_t *par = &p->par;
   const int base = off[0];
   const size_t n = (size_t)(off[ncell] - base);
-  RC_TRY(reserve(p, n));
   int all = 1;
   RC_TRY(candidates(p, ncell, off, x, &all));
   const unsigned char *cand = p->cand;
-
   const int nx = p->ng[0], ny = p->ng[1];
   const size_t ncg = p->ncg;
   int *start = p->start, *cursor = p->cursor, *gcell = p->gcell;
-
-  /* 1. Bin: count, prefix sum, stable scatter. */
   double inv_L[3], inv_w[3];
   for (int d = 0; d < 3; d++) {
     inv_L[d] = 1.0 / par->box[d];
@@ -665,10 +780,9 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   for (size_t c = 0; c <= ncg; c++) start[c] = 0;
   for (int k = 0; k < ncell; k++) {
     for (int i = off[k]; i < off[k + 1]; i++) {
-      const double *xi = x + 3 * (size_t)i;
-      if (!(isfinite(xi[0]) && isfinite(xi[1]) && isfinite(xi[2])))
-        return bad_position(k, i, off, x);
+      p->ccap[i - base] = k;
       if (!cand[i - base]) continue;
+      const double *xi = x + 3 * (size_t)i;
       int ic[3];
       double *wi = wb + 3 * (size_t)(i - base);
       for (int d = 0; d < 3; d++)
@@ -696,26 +810,97 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
     }
   }
   /* The scatter is stable and the input is ordered by capsule, so within a
-   * grid cell the nodes of one capsule are contiguous: the pair loop skips
-   * a whole run of same-capsule nodes at once (in a dense suspension most
-   * neighbours of a node belong to its own capsule). */
+   * grid cell the nodes of one capsule are contiguous: the pair search
+   * skips a whole run of same-capsule nodes at once (in a dense suspension
+   * most neighbours of a node belong to its own capsule). */
   for (size_t c = 0; c < ncg; c++) {
     const int e = start[c + 1];
     for (int t = e - 1; t >= start[c]; t--)
       p->srun[t] =
           (t + 1 < e && p->scap[t + 1] == p->scap[t]) ? p->srun[t + 1] : t + 1;
   }
+  p->base = base;
+  p->nbp = 0;
+  const double rl = par->cutoff + p->skin;
+  for (int iz = 0; iz < p->ng[2]; iz++) RC_TRY(build_layer(p, iz, rl * rl));
+  RC_TRY(build_rows(p, n));
+  /* An entry whose plain difference is already the minimum image (all but
+   * the pairs across a periodic face, for unwrapped cells) is used without
+   * the image arithmetic, a division and a floor per direction: it stays
+   * the minimum image while the list lives, for every pair that comes
+   * within the cutoff, because L >= 2 (cutoff + skin).  Others are stored
+   * as ~j (negative). */
+  for (size_t i = 0; i < n; i++) {
+    const double *xi = x + 3 * ((size_t)base + i);
+    for (int a = p->row[i]; a < p->row[i + 1]; a++) {
+      const double *xj = x + 3 * ((size_t)base + (size_t)p->col[a]);
+      int plain = 1;
+      for (int d = 0; d < 3; d++)
+        plain &= !par->periodic[d] || fabs(xi[d] - xj[d]) <= 0.5 * par->box[d];
+      if (!plain) p->col[a] = ~p->col[a];
+    }
+  }
+  if (ncell + 1 > p->boff_cap) {
+    int *b = realloc(p->boff, (size_t)(ncell + 1) * sizeof *b);
+    if (b == NULL) return rc_error(RC_ENOMEM, "mem_pairs: out of memory");
+    p->boff = b;
+    b = realloc(p->act_off, (size_t)(ncell + 1) * sizeof *b);
+    if (b == NULL) return rc_error(RC_ENOMEM, "mem_pairs: out of memory");
+    p->act_off = b;
+    p->boff_cap = ncell + 1;
+  }
+  /* most nodes have no foreign partner: the calls visit only the others */
+  int na = 0;
+  for (int k = 0; k < ncell; k++) {
+    p->act_off[k] = na;
+    for (int i = off[k] - base; i < off[k + 1] - base; i++)
+      if (p->row[i + 1] > p->row[i]) p->act[na++] = i;
+  }
+  p->act_off[ncell] = na;
+  memcpy(p->boff, off, (size_t)(ncell + 1) * sizeof *off);
+  memcpy(p->xb, x + 3 * (size_t)base, 3 * n * sizeof(double));
+  p->lncell = ncell;
+  p->listed = 1;
+  p->nbuild++;
+  return RC_OK;
+}
 
-  /* 2.-3. Pairs. */
+rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
+                            const double *x, double *f, double *s_int,
+                            mem_pairs_stats_t *stats) {
+  if (p == NULL)
+    return rc_error(RC_EINPUT, "mem_pairs_compute: handle is NULL");
+  mem_pairs_stats_t st, bad;
+  stats_reset(&st);
+  stats_reset(&bad);
+  if (stats) *stats = st;
+  RC_TRY(check_cells(ncell, off, x, f));
+  if (ncell <= 1) return RC_OK;
+  const size_t n = (size_t)(off[ncell] - off[0]);
+  RC_TRY(reserve(p, n));
+  int ok = 0;
+  RC_TRY(list_current(p, ncell, off, x, &ok));
+  if (!ok) RC_TRY(list_build(p, ncell, off, x));
   int nthr = 1;
 #ifdef _OPENMP
-  nthr = par->nthreads > 0 ? par->nthreads : omp_get_max_threads();
+  nthr = p->par.nthreads > 0 ? p->par.nthreads : omp_get_max_threads();
 #endif
-  RC_TRY(pairs_loop(p, ncell, f, s_int, nthr, &st, &bad));
+  if (nthr > ncell) nthr = ncell;
+  if (p->tstat_cap < nthr) {
+    free(p->tstat);
+    p->tstat_cap = 0;
+    p->tstat = malloc(2 * (size_t)nthr * sizeof *p->tstat);
+    if (p->tstat == NULL)
+      return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d threads", nthr);
+    p->tstat_cap = nthr;
+  }
+  pairs_from_list(p, ncell, x, f, s_int, nthr, &st, &bad);
   if (stats) *stats = st;
   if (bad.npairs > 0) return too_close(&bad, off);
   return RC_OK;
 }
+
+long mem_pairs_builds(const mem_pairs_t *p) { return p ? p->nbuild : 0; }
 
 rc_status mem_pairs_brute(const mem_pairs_params_t *params, int ncell,
                           const int *off, const double *x, double *f,
@@ -764,6 +949,7 @@ rc_status mem_pairs_force_magnitude(const mem_pairs_params_t *params, double d,
     return rc_error(RC_EINPUT, "mem_pairs_force_magnitude: d = %g must be > 0",
                     d);
   *fmag = 0.0;
-  if (d < params->cutoff) *fmag = pair_coef(params, d * d, d) * d;
+  if (d < params->cutoff)
+    *fmag = pair_coef(params->kappa_int, 1.0 / (params->cutoff * params->cutoff), params->f_cap, d * d, d) * d;
   return RC_OK;
 }

@@ -1,5 +1,6 @@
-/* Node-node repulsion between different capsules, found with a linked-cell
- * grid in O(N) per call (paper eq_mem_force_int; physics.md section 2.4).
+/* Node-node repulsion between different capsules, from a neighbour list
+ * kept across calls and rebuilt with a linked-cell grid in O(N) when nodes
+ * have moved half its skin (paper eq_mem_force_int; physics.md section 2.4).
  *
  * For two nodes i, j of DIFFERENT cells at separation r_ij = x_i - x_j
  * (minimum image in periodic directions), d = |r_ij| < r_c:
@@ -45,7 +46,12 @@ typedef struct {
                        value (default 0: no cap) */
   int nthreads;     /* OpenMP threads for the pair loop: 0 = OpenMP's
                        default (omp_get_max_threads), 1 = serial; the
-                       forces are identical for any value */
+                       forces and stresslets are identical for any value */
+  double skin;      /* neighbour-list skin (default 0.3 l.u.): the list holds
+                       the pairs within cutoff + skin and is rebuilt when a
+                       node has moved skin/2 since; 0: every call.  The
+                       results do not depend on it (clamped so that a
+                       periodic L >= 2 (cutoff + skin)) */
 } mem_pairs_params_t;
 
 /* Closest approach seen in one call (pairs with d < r_c only). */
@@ -57,7 +63,7 @@ typedef struct {
 } mem_pairs_stats_t;
 
 /* Defaults: box 0 (must be set), origin 0, periodic x and y, bounded z,
- * cutoff 1, kappa_int 1, d_min 1e-6, no cap, nthreads 0. */
+ * cutoff 1, kappa_int 1, d_min 1e-6, no cap, nthreads 0, skin 0.3. */
 mem_pairs_params_t mem_pairs_params_default(void);
 
 /* Validates the parameters (RC_EINPUT with a message otherwise).  Cheap:
@@ -79,6 +85,9 @@ void mem_pairs_free(mem_pairs_t *p);
 rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
                             const double *x, double *f, double *s_int,
                             mem_pairs_stats_t *stats);
+
+/* How many times the neighbour list has been built (0 for NULL). */
+long mem_pairs_builds(const mem_pairs_t *p);
 
 /* The same result by the O(N^2) double loop over all node pairs, with the
  * same conventions and errors.  A test oracle, not for production. */

@@ -93,11 +93,10 @@ def pack_args(phi):
     on the node-triangle repulsion acts too (without it nodes are pushed
     through triangles, and the growth's force cap squashed cells by 45 % at
     phi_eff 0.9): range 0.4 l.u. at r = 6 and 0.5 at r = 9, the values tried
-    (docs/dense.md)."""
+    (docs/dense.md); below 0.8 it is off (the scene's 0.5 is for its 0.9)."""
     args = ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}", "--set", "cells.pack_stiffen=10"]
-    if phi >= 0.8:
-        args += ["--set", f"cells.pack_face_range={0.4 if R <= 6 else 0.5 * R / 9:.6g}"]
-    return args
+    face = (0.4 if R <= 6 else 0.5 * R / 9) if phi >= 0.8 else 0
+    return args + ["--set", f"cells.pack_face_range={face:.6g}"]
 
 
 def ensure_packing(exe, phi, env):

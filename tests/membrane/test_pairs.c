@@ -597,8 +597,97 @@ static void test_timing(void) {
   config_free(&c);
 }
 
+/* The neighbour list (skin 0.3): reused while every node has moved less
+ * than skin/2, rebuilt after.  Reused or new, the forces and stresslets are
+ * the same bits (sorted rows), and always the brute-force ones: blobs
+ * drifting through each other and across the periodic faces, each step
+ * checked, including pairs that came from beyond cutoff + skin. */
+static void test_list(void) {
+  printf("neighbour list reuse:\n");
+  mem_pairs_params_t par = mem_pairs_params_default();
+  par.box[0] = 10.0;
+  par.box[1] = 9.0;
+  par.box[2] = 8.0;
+  par.kappa_int = 0.2;
+  CHECK(par.skin == 0.3, "default skin 0.3: %g", par.skin);
+  double lo[3] = {0, 0, 1.5}, hi[3] = {10, 9, 6.5};
+  config_t c = make_blobs(24, 25, 1.2, lo, hi);
+  const size_t nf = 3 * (size_t)c.n, ns = 9 * (size_t)c.ncell;
+  double *f1 = malloc(nf * sizeof(double)), *f2 = malloc(nf * sizeof(double));
+  double *fb = malloc(nf * sizeof(double)), *s1 = malloc(ns * sizeof(double));
+  double *s2 = malloc(ns * sizeof(double)), *sb = malloc(ns * sizeof(double));
+  double *vel = malloc(3 * (size_t)c.ncell * sizeof(double));
+  for (int k = 0; k < 3 * c.ncell; k++) vel[k] = 0.04 * (2.0 * urand() - 1.0);
+  mem_pairs_t *h = NULL;
+  CHECK(mem_pairs_create(&par, &h) == RC_OK, "create");
+  long reused = 0, bad = 0, mism = 0, pairs = 0;
+  for (int step = 0; step < 120; step++) {
+    long b0 = mem_pairs_builds(h);
+    memset(f1, 0, nf * sizeof(double));
+    memset(s1, 0, ns * sizeof(double));
+    memset(f2, 0, nf * sizeof(double));
+    memset(s2, 0, ns * sizeof(double));
+    memset(fb, 0, nf * sizeof(double));
+    memset(sb, 0, ns * sizeof(double));
+    mem_pairs_stats_t st1, stb;
+    rc_status r1 = mem_pairs_compute(h, c.ncell, c.off, c.x, f1, s1, &st1);
+    reused += mem_pairs_builds(h) == b0;
+    mem_pairs_t *fresh = NULL;
+    mem_pairs_create(&par, &fresh);
+    rc_status r2 = mem_pairs_compute(fresh, c.ncell, c.off, c.x, f2, s2, NULL);
+    mem_pairs_free(fresh);
+    rc_status rb = mem_pairs_brute(&par, c.ncell, c.off, c.x, fb, sb, &stb);
+    if (r1 != RC_OK || r2 != RC_OK || rb != RC_OK) {
+      bad++;
+      break;
+    }
+    mism += memcmp(f1, f2, nf * sizeof(double)) != 0 || memcmp(s1, s2, ns * sizeof(double)) != 0;
+    double fs = maxabs(fb, nf), ss = maxabs(sb, ns);
+    if (maxdiff(f1, fb, nf) > 1e-12 * (fs > 0 ? fs : 1) ||
+        maxdiff(s1, sb, ns) > 1e-12 * (ss > 0 ? ss : 1) || st1.npairs != stb.npairs)
+      bad++;
+    pairs += st1.npairs;
+    for (int k = 0; k < c.ncell; k++) /* rigid drifts, unwrapped */
+      for (int i = c.off[k]; i < c.off[k + 1]; i++)
+        for (int a = 0; a < 3; a++) c.x[3 * i + a] += vel[3 * k + a];
+  }
+  printf("  120 steps: %ld pairs in all, list reused on %ld steps, %ld builds\n", pairs,
+         reused, mem_pairs_builds(h));
+  CHECK(bad == 0, "%ld steps differ from brute force", bad);
+  CHECK(mism == 0, "%ld steps: a reused list gives other bits than a new one", mism);
+  CHECK(reused > 60 && mem_pairs_builds(h) > 10, "the list is reused (%ld) and rebuilt (%ld)",
+        reused, mem_pairs_builds(h));
+  CHECK(pairs > 1000, "enough pairs to be a test: %ld", pairs);
+  /* skin 0: a new list every call, the same bits */
+  par.skin = 0.0;
+  mem_pairs_t *h0 = NULL;
+  mem_pairs_create(&par, &h0);
+  memset(f2, 0, nf * sizeof(double));
+  memset(f1, 0, nf * sizeof(double));
+  mem_pairs_compute(h0, c.ncell, c.off, c.x, f2, NULL, NULL);
+  mem_pairs_compute(h, c.ncell, c.off, c.x, f1, NULL, NULL);
+  mem_pairs_compute(h0, c.ncell, c.off, c.x, f1, NULL, NULL);
+  CHECK(mem_pairs_builds(h0) == 2, "skin 0 rebuilds every call: %ld", mem_pairs_builds(h0));
+  for (size_t q = 0; q < nf; q++) f2[q] *= 2.0;
+  CHECK(memcmp(f1, f2, nf * sizeof(double)) == 0, "skin 0 and skin 0.3: the same forces");
+  par.skin = -1.0;
+  mem_pairs_t *hb = NULL;
+  CHECK(mem_pairs_create(&par, &hb) == RC_EINPUT && hb == NULL, "negative skin refused");
+  mem_pairs_free(h0);
+  mem_pairs_free(h);
+  free(f1);
+  free(f2);
+  free(fb);
+  free(s1);
+  free(s2);
+  free(sb);
+  free(vel);
+  config_free(&c);
+}
+
 int main(void) {
   test_force_law();
+  test_list();
   test_vs_brute();
   test_conservation();
   test_reuse();
