@@ -499,11 +499,19 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
       if (mem_mesh_check_state(c->mesh, c->x + 3 * c->off[k], 0) != RC_OK && k < first) first = k;
     if (first < c->ncell) {
       st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0);
+      /* the cells share one reference mesh, whose own "cell N: " would
+       * name the wrong cell next to ours */
+      const char *why = rc_last_error(), *p = why;
+      if (strncmp(p, "cell ", 5) == 0) {
+        p += 5;
+        while (*p >= '0' && *p <= '9') p++;
+        why = strncmp(p, ": ", 2) == 0 ? p + 2 : why;
+      }
       return rc_error(st,
                       "unstable: triangle check tripped at step %ld, cell %d: %s; lower "
                       "[walls] shear_rate or raise the moduli / lower [membrane] "
                       "capillary_number",
-                      t + 1, first, rc_last_error());
+                      t + 1, first, why);
     }
   }
   PHASE(LBM_CELLS_MOVE);

@@ -480,6 +480,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   st = rc_par_agree(st);
   /* the drift is from step 0, also across restarts */
   const double m0 = o->restart && st == RC_OK ? rinfo.mass0 : lbm_mass(lb);
+  const int restarted = o->restart && st == RC_OK; /* the restart file is a good state */
   rc_progress_t prog;
   rc_progress_start(&prog, d.steps, o->quiet);
   const double t0 = rc_wtime();
@@ -573,6 +574,9 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
       rc_error(st, "%s; all %d ranks stopped at this step", rc_last_error(), rc_par_size());
     if (ckpt_step >= 0)
       rc_error(st, "%s; last good checkpoint: %s (step %ld)", rc_last_error(), out.ckpt, ckpt_step);
+    else if (restarted)
+      rc_error(st, "%s; no checkpoint was written since the restart: the last good state is "
+               "the restart file %s (step %ld)", rc_last_error(), o->restart, t_start);
     else
       rc_error(st, "%s; no checkpoint was written%s", rc_last_error(),
                out.ckpt_every > 0 ? "" : " (set [output] checkpoint_every)");

@@ -103,6 +103,16 @@ int main(void) {
   CHECK(!exists(path), "no summary after an instability");
   snprintf(path, sizeof path, "%s/unstable/run.h5", dir);
   CHECK(!exists(path), "no half-written run.h5 after an instability");
+  /* restarted from it, tripping before the next checkpoint: the restart
+   * file is named as the last good state */
+  snprintf(args, sizeof args,
+           "run scenes/unstable.ini -q -o %s/unstable2 --restart %s/unstable/checkpoint.h5 "
+           "--set output.checkpoint_every=1000", dir, dir);
+  rc = run(args);
+  CHECK(rc == 3 && strstr(out, "velocity check tripped at step") &&
+            strstr(out, "no checkpoint was written since the restart: the last good state is "
+                        "the restart file") && strstr(out, "unstable/checkpoint.h5 (step "),
+        "restarted, then unstable (exit %d): %s", rc, out);
 
   /* a good run, with an override */
   snprintf(args, sizeof args, "run scenes/good.ini -q -o %s/good --set walls.shear_rate=0.002", dir);
