@@ -12,7 +12,8 @@ import sys
 
 COLUMNS = [
     "phi_eff_nominal", "phi_eff", "phi_bare", "ca", "ca_err", "ca_eff", "ca_eff_err", "shear_rate",
-    "shear_rate_bulk", "shear_rate_bulk_err", "cells", "cells_glued", "cell_radius", "kappa_s",
+    "shear_rate_bulk", "shear_rate_bulk_err", "cells", "cells_glued", "glue_stiffness", "cell_radius",
+    "kappa_s",
     "eta_rel", "eta_rel_err", "eta_rel_bulk", "eta_rel_bulk_err", "eta_rel_stresslet",
     "eta_rel_stresslet_err", "share_shear", "share_bending", "share_area", "share_volume",
     "share_int", "particle_pressure", "particle_pressure_err", "N1", "N1_err", "N2", "N2_err",
@@ -34,6 +35,7 @@ def row(path, rel_to, commit=None):
     v["phi_bare"] = s.get("volume_fraction")
     glued = s.get("cells_glued")
     v["cells_glued"] = sum(glued) if isinstance(glued, list) else (glued or 0)
+    v["glue_stiffness"] = scene.get("walls", {}).get("glue_stiffness")
     mech = s.get("particle_stress_xz_by_mechanism", {})
     total = s.get("particle_stress_xz")
     for m in MECHANISMS:

@@ -69,7 +69,7 @@ def scale_args(phi):
 
 def header():
     return (f"# dense-suspension rheology: data/scenes/dense.ini at r = {R:g} l.u. (812-node RBCs), "
-            f"box {BOX[0]} x {BOX[1]} x {BOX[2]} between walls, glued layers as in the scene\n"
+            f"box {BOX[0]} x {BOX[1]} x {BOX[2]} between walls, glued layers as in the scene (K_g in column glue_stiffness)\n"
             f"# shear rate {RATE:.6g} (particle Re {RATE * R * R * 6:.3g}), kappa_s = eta0 rate r / Ca, "
             "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), kappa_alpha = kappa_A = kappa_V = 1\n"
             f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "

@@ -41,8 +41,16 @@ import json, os, shutil, subprocess, sys, time
 import rc_record
 from concurrent.futures import ThreadPoolExecutor
 
+if "-h" in sys.argv or "--help" in sys.argv:
+    print(__doc__)
+    sys.exit(0)
 orient = sys.argv[1] if len(sys.argv) > 1 else "perpendicular"
-axis = {"perpendicular": "z", "inplane": "y", "confined": "z"}[orient]
+AXES = {"perpendicular": "z", "inplane": "y", "confined": "z"}
+if orient not in AXES:
+    print(f"eta_in_table.py: unknown orientation '{orient}': perpendicular, inplane or confined "
+          "(--help)", file=sys.stderr)
+    sys.exit(2)
+axis = AXES[orient]
 radius = float(os.environ.get("RC_RADIUS", "6"))
 tag = f"r{radius:g}"
 nbox = round(8 * radius)
