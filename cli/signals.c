@@ -24,10 +24,15 @@ rc_stop_t *signals_install(void) {
   sa.sa_flags = SA_RESTART; /* a write interrupted by the signal goes on */
   sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
+  /* OpenMPI's mpirun forwards SIGUSR1 to every rank and leaves them
+   * running; SIGINT and SIGTERM it forwards as SIGTERM and then kills the
+   * ranks before they reach a sample (docs/scaling.md) */
+  sigaction(SIGUSR1, &sa, NULL);
   return &stop;
 }
 
 void signals_restore(void) {
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
+  signal(SIGUSR1, SIG_DFL);
 }

@@ -14,7 +14,7 @@ typedef enum {
   RC_EIO,        /* file could not be read or written */
   RC_ESOLVER,    /* an ODE/fit/minimiser failed to converge */
   RC_EINTERNAL,  /* a bug: an invariant does not hold */
-  RC_ESTOPPED    /* stopped on request (SIGINT/SIGTERM) after a checkpoint (exit 4) */
+  RC_ESTOPPED    /* stopped on request (SIGINT/SIGTERM/SIGUSR1) after a checkpoint (exit 4) */
 } rc_status;
 
 /* Records the message for the current thread and returns `code`, so that

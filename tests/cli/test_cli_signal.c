@@ -1,4 +1,4 @@
-/* Signals: SIGTERM or SIGINT during a run stops it at the next sample with
+/* Signals: SIGTERM, SIGINT or SIGUSR1 during a run stops it at the next sample with
  * a checkpoint, exit status 4 and one line that names the checkpoint and
  * the command that continues the run; that command finishes it with a
  * summary bitwise that of an uninterrupted run.  A signal before the time
@@ -36,9 +36,9 @@ int main(void) {
   CHECK(rc_proc_run(full, log, 0) == 0, "uninterrupted run");
   const double t_full = rc_proc_now() - t0;
 
-  const int sigs[2] = {SIGTERM, SIGINT};
-  const char *names[2] = {"SIGTERM", "SIGINT"};
-  for (int i = 0; i < 2; i++) {
+  const int sigs[3] = {SIGTERM, SIGINT, SIGUSR1}; /* SIGUSR1: what mpirun forwards whole */
+  const char *names[3] = {"SIGTERM", "SIGINT", "SIGUSR1"};
+  for (int i = 0; i < 3; i++) {
     char d[600], ckpt[700], sum[700];
     snprintf(d, sizeof d, "%s/%s", dir, names[i]);
     snprintf(ckpt, sizeof ckpt, "%s/checkpoint.h5", d);

@@ -19,6 +19,9 @@
 #   cells_restart: a cell scene stopped on P ranks continues on others,
 #     bitwise the uninterrupted run; a serial build's checkpoint continues
 #     on 3 ranks with the serial trajectory
+#   signal: SIGUSR1 to mpirun stops 2 ranks at one sample (exit 4, one
+#     line, a checkpoint); the checkpoint continues on 3 ranks bitwise the
+#     uninterrupted run on 1 rank
 #   cells_guard: a cell scene's guards (the glue lag, the fluid's velocity
 #     check with cells) stop 1, 2 and 4 ranks at the same step, exit 3,
 #     one line, the checkpoint kept
@@ -226,6 +229,33 @@ case "$mode" in
     # a membrane far too soft: the fluid's velocity check, with the cells' advice
     guard_same soft "$scenes/rbc_cross.ini" --set membrane.capillary_number=500 \
       --set walls.shear_rate=0.009 --set run.steps=600 --set output.checkpoint_every=50 ;;
+  signal)
+    sets=(--set output.every=200 --set output.checkpoint_every=0 --set output.fields=none)
+    d=$out/sig
+    nice -n 10 "${mpirun[@]}" -np 2 "$rheocap" run "$scenes/shear.ini" --set run.steps=100000000 \
+      "${sets[@]}" -o "$d" >"$d.log" 2>&1 &
+    pid=$!
+    # a signal during the set-up kills (nothing to stop cleanly yet): wait
+    # for the first progress line, printed from the time loop
+    for _ in $(seq 600); do
+      grep -q 'step [0-9]' "$d.log" 2>/dev/null && break
+      sleep 0.1
+    done
+    kill -USR1 "$pid"
+    wait "$pid"
+    rc=$?
+    line=$(grep '^rheocap: stopped by SIGUSR1 at step' "$d.log")
+    if ((rc != 4)) || [[ $(grep -c '^rheocap:' "$d.log") != 1 ]] || [[ ! -f $d/checkpoint.h5 ]]; then
+      echo "FAIL: SIGUSR1 to mpirun: exit $rc (expected 4), one line and a checkpoint:"
+      cat "$d.log"; fail=1
+    else
+      step=$(sed -n 's/^rheocap: stopped by SIGUSR1 at step \([0-9]*\) .*/\1/p' <<<"$line")
+      run 1 sigwhole "$scenes/shear.ini" --set run.steps=$((step + 400)) "${sets[@]}"
+      run 3 sigcont "$scenes/shear.ini" --set run.steps=$((step + 400)) "${sets[@]}" \
+        --restart "$d/checkpoint.h5"
+      compare sigwhole sigcont
+      echo "stopped at step $step by SIGUSR1, continued on 3 ranks to $((step + 400))"
+    fi ;;
   *) echo "unknown mode $mode"; exit 2 ;;
 esac
 if ((fail)); then echo "mpi_scenes $mode: FAILED"; exit 1; fi
