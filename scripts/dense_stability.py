@@ -37,6 +37,8 @@ SETTINGS = [
     ("ca0.001_kint1e-2", ["membrane.capillary_number=0.001", "cells.kappa_int=0.01"]),
     ("ca0.1_karea0.5", ["membrane.capillary_number=0.1", "membrane.kappa_alpha=0.5",
                         "membrane.kappa_a=0.5", "membrane.kappa_v=0.5"]),
+    # the same Ca at half the rate (kappa_s halved with it): twice the steps
+    ("ca0.1_rate0.5", ["membrane.capillary_number=0.1", f"walls.shear_rate={C.RATE / 2:.6g}"]),
 ]
 STRAIN, TRANSIENT = 2.0, 1.0
 RECORD = "data/dense/stability_runs.csv"
@@ -86,7 +88,8 @@ def main():
                            capture_output=True, text=True,
                            env=dict(os.environ, OMP_NUM_THREADS=C.THREADS))
         secs = time.time() - t0
-        rate = C.RATE
+        rate = next((float(o.split("=")[1]) for o in over if o.startswith("walls.shear_rate=")),
+                    C.RATE)
         if r.returncode == 0:
             s = json.load(open(f"{out}/summary.json"))
             rc_record.check_point(s, ident)
