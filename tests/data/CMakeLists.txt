@@ -13,7 +13,11 @@ if(RC_PYTHON3)
            COMMAND ${RC_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_freeze.py ${CMAKE_SOURCE_DIR}
                    $<TARGET_FILE:rheocap>
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(check_records test_freeze PROPERTIES LABELS quick TIMEOUT 120)
+  add_test(NAME test_dense_jamming
+           COMMAND ${RC_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_dense_jamming.py ${CMAKE_SOURCE_DIR}
+                   $<TARGET_FILE:rheocap>)
+  set_tests_properties(check_records test_freeze test_dense_jamming PROPERTIES LABELS quick
+                       TIMEOUT 120)
 else()
   message(WARNING "python3 not found: the data provenance tests (tests/data) are not run")
 endif()

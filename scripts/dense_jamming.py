@@ -1,0 +1,138 @@
+#!/usr/bin/python3
+"""The jamming analysis of the campaign record, the paper's numbers beside ours.
+
+  /usr/bin/python3 scripts/dense_jamming.py [RECORD.csv] [--rheocap EXE]
+      [--squeeze TABLE.csv] [--phic-min PHI] [-o OUT.json]
+
+RECORD defaults to data/dense/rheology.csv (scripts/dense_campaign.py).
+Every number comes from a `rheocap fit` run on the record itself (columns
+chosen by name, no intermediate file made by hand):
+  q      fit powerlaw: eta_rel_bulk ~ Ca^q at the three largest Ca of each
+         phi_eff >= --phic-min (fig_visc; paper q ~ -0.5)
+  p      fit hb per phi_eff >= --phic-min on sigma-hat = Ca* (ca_eff) against
+         Ca (eq_HB; paper p = 0.56 +- 0.05); its group table holds sigma_y
+  phi_c, n   fit yield on those sigma_y (sec_yieldstress; paper 0.66, 2.5 +- 0.5)
+  c      fit contact on the same sigma_y with the squeeze scene's dE table
+         (data/scenes/squeeze.ini, run here unless --squeeze; paper c ~ 4.7,
+         with dE ~ (delta/r)^1.4 where ours goes as (delta/r)^2)
+  phi_c, beta, Delta   fit collapse on (phi_eff, ca, ca_eff) (fig_critscal)
+A fit the data cannot support (too few phi or Ca) is reported with the
+line rheocap gave, and the others go on.  Prints a markdown table and, with
+-o, writes every fit's JSON into one file.  --phic-min (default 0.66) is
+the smallest phi_eff treated as jammed.
+"""
+import json, os, subprocess, sys, tempfile
+
+PAPER = {"q": "-0.5", "p": "0.56 ± 0.05", "phi_c": "0.66", "n": "2.5 ± 0.5", "c": "4.7",
+         "collapse phi_c": "0.66", "beta": "-", "Delta": "-"}
+
+
+def option(name, default):
+    if name in sys.argv:
+        i = sys.argv.index(name)
+        if i + 1 >= len(sys.argv):
+            sys.exit(f"dense_jamming.py: {name} needs a value")
+        v = sys.argv[i + 1]
+        del sys.argv[i:i + 2]
+        return v
+    return default
+
+
+if "-h" in sys.argv or "--help" in sys.argv:
+    print(__doc__)
+    sys.exit(0)
+exe = option("--rheocap", "build/rheocap")
+squeeze = option("--squeeze", None)
+phic_min = float(option("--phic-min", "0.66"))
+out_json = option("-o", None)
+args = [a for a in sys.argv[1:]]
+record = args[0] if args else "data/dense/rheology.csv"
+if not os.path.exists(record):
+    print(f"dense_jamming.py: {record}: no such record", file=sys.stderr)
+    sys.exit(2)
+work = tempfile.mkdtemp(prefix="rc_jamming_")
+results = {}
+
+
+def fit(name, kind, data, *opts):
+    """One `rheocap fit`; its JSON, or None with the reason kept."""
+    p = subprocess.run([exe, "fit", kind, data] + list(opts), capture_output=True, text=True)
+    if p.returncode != 0:
+        why = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else f"exit {p.returncode}"
+        results[name] = {"failed": why, "command": ["fit", kind, data] + list(opts)}
+        return None
+    j = json.loads(p.stdout)
+    results[name] = j
+    return j
+
+
+def value(j, par):
+    v = j["params"][par]
+    return v["value"], v.get("err")
+
+
+where = f"phi_eff_nominal>={phic_min:g}"
+rows = []  # (quantity, paper, ours, note)
+
+# q: the shear-thinning exponent at the largest Ca of each jammed phi
+hbtab = os.path.join(work, "hb_groups.csv")
+hb = fit("hb", "hb", record, "--columns", "ca,ca_eff,ca_eff_err", "--where", where,
+         "--group", "phi_eff_nominal", "--group-table", hbtab)
+pl = fit("powerlaw", "powerlaw", record, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
+         "--where", where, "--window", "0.01:", "--group", "phi_eff_nominal")
+for name, key, j, par, note in (("q", "powerlaw", pl, "q", "eta ~ Ca^q, Ca >= 0.01"),
+                                ("p", "hb", hb, "p", "Herschel-Bulkley exponent")):
+    if j is None:
+        rows.append((name, PAPER[name], "-", results[key]["failed"]))
+        continue
+    for g in j.get("groups", [j]):
+        v, e = value(g, par)
+        rows.append((name, PAPER[name], f"{v:.3g} ± {e:.2g}" if e is not None else f"{v:.3g}",
+                     f"{note}, phi_eff {g.get('group_value', '')}"))
+
+# phi_c and n from the Herschel-Bulkley yield stresses
+if hb is not None:
+    y = fit("yield", "yield", hbtab, "--columns", "phi_eff_nominal,sigma_y,sigma_y_err")
+    if y is None:
+        rows.append(("phi_c, n", "0.66, 2.5 ± 0.5", "-", results["yield"]["failed"]))
+    else:
+        for par in ("phi_c", "n"):
+            v, e = value(y, par)
+            rows.append((par, PAPER[par], f"{v:.3g} ± {e:.2g}", "fit yield on sigma_y(phi) of fit hb"))
+    if squeeze is None:
+        sq = os.path.join(work, "squeeze")
+        p = subprocess.run([exe, "run", "data/scenes/squeeze.ini", "-q", "-o", sq],
+                           capture_output=True, text=True)
+        squeeze = os.path.join(sq, "contact.csv") if p.returncode == 0 else None
+        if squeeze is None:
+            results["contact"] = {"failed": "the squeeze scene: " + p.stderr.strip()}
+    if squeeze is not None:
+        c = fit("contact", "contact", hbtab, "--columns", "phi_eff_nominal,sigma_y,sigma_y_err",
+                "--table", squeeze)
+        if c is not None:
+            v, e = value(c, "c")
+            rows.append(("c", PAPER["c"], f"{v:.3g} ± {e:.2g}",
+                         "fit contact, our dE ~ (delta/r)^2 (docs/squeeze_table.md), the paper's ^1.4"))
+    if "contact" in results and "failed" in results["contact"]:
+        rows.append(("c", PAPER["c"], "-", results["contact"]["failed"]))
+else:
+    rows.append(("phi_c, n, c", "0.66, 2.5, 4.7", "-", "no sigma_y: " + results["hb"]["failed"]))
+
+col = fit("collapse", "collapse", record, "--columns", "phi_eff,ca,ca_eff,ca_eff_err")
+if col is None:
+    rows.append(("collapse", "phi_c 0.66", "-", results["collapse"]["failed"]))
+else:
+    for par, key in (("phi_c", "collapse phi_c"), ("beta", "beta"), ("Delta", "Delta")):
+        v, e = value(col, par)
+        rows.append((key, PAPER[key], f"{v:.3g} ± {e:.2g}", "Olsson-Teitel collapse of sigma-hat"))
+
+print(f"{record}: jamming fits (rheocap fit, phi_eff >= {phic_min:g} as jammed)\n")
+print("| quantity | paper | rheocap | how / why not |")
+print("|---|---|---|---|")
+for q, paper, ours, note in rows:
+    print(f"| {q} | {paper} | {ours} | {note.replace('|', '/')} |")
+if out_json:
+    tmp = out_json + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump({"record": record, "phic_min": phic_min, "fits": results}, f, indent=1)
+    os.replace(tmp, out_json)
