@@ -39,6 +39,12 @@ SETTINGS = [
                         "membrane.kappa_a=0.5", "membrane.kappa_v=0.5"]),
     # the same Ca at half the rate (kappa_s halved with it): twice the steps
     ("ca0.1_rate0.5", ["membrane.capillary_number=0.1", f"walls.shear_rate={C.RATE / 2:.6g}"]),
+    # the glue lag stopped ca0.1 at K_g 1.5; at r = 9 the 3-point stencil held the
+    # single-node swing the 2-point one let grow (docs/dense.md); the packing's
+    # 2-point volume factor keeps its cell count
+    ("ca0.1_glue6", ["membrane.capillary_number=0.1", "walls.glue_stiffness=6"]),
+    ("ca0.1_glue6_s3", ["membrane.capillary_number=0.1", "walls.glue_stiffness=6", "ibm.stencil=3",
+                        "cells.ibm_volume_factor=1.29491"]),
 ]
 STRAIN, TRANSIENT = 2.0, 1.0
 RECORD = "data/dense/stability_runs.csv"
