@@ -17,6 +17,7 @@ tests/data/check_records.py):
     abc1234+diff.<sha12>  binary of abc1234 plus the kept diff diffs/<sha12>.diff
     abc1234-dirty         (old rows only) dirty binary, no diff kept
 """
+import fcntl
 import hashlib
 import json
 import os
@@ -122,12 +123,19 @@ def clean_build(commit="HEAD", cache=CACHE):
         raise Refused(f"{commit} is not a commit of {REPO}")
     sha = r.stdout.strip()
     src = os.path.abspath(os.path.join(cache, "src-" + sha[:12]))
-    if not os.path.isdir(os.path.join(src, ".git")):
-        subprocess.run(["git", "clone", "-q", "--shared", "--no-checkout", REPO, src], check=True)
-        subprocess.run(["git", "-C", src, "checkout", "-q", "--detach", sha], check=True)
-    subprocess.run([os.path.join(src, "scripts", "build.sh")], check=True,
-                   env=dict(os.environ, BUILD_DIR="build"), cwd=src)
-    path, ident = freeze_binary(os.path.join(src, "build"), cache=cache)
+    os.makedirs(cache, exist_ok=True)
+    # Two data scripts started together on one commit would build the same
+    # clone at once: one build saw the other's half-written files and
+    # called the tree dirty, the other failed in the version step.  One
+    # at a time; the second finds the build done.
+    with open(src + ".lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not os.path.isdir(os.path.join(src, ".git")):
+            subprocess.run(["git", "clone", "-q", "--shared", "--no-checkout", REPO, src], check=True)
+            subprocess.run(["git", "-C", src, "checkout", "-q", "--detach", sha], check=True)
+        subprocess.run([os.path.join(src, "scripts", "build.sh")], check=True,
+                       env=dict(os.environ, BUILD_DIR="build"), cwd=src)
+        path, ident = freeze_binary(os.path.join(src, "build"), cache=cache)
     if ident["dirty"] or ident["commit"] != sha:
         raise Refused(f"the clean clone {src} built {ident['describe']}, not {sha}")
     return path, ident
