@@ -496,22 +496,14 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     int first = c->ncell; /* the lowest cell that fails, its message again below */
 #pragma omp parallel for schedule(static) reduction(min : first) if (c->nnode >= 16384)
     for (int k = 0; k < c->ncell; k++)
-      if (mem_mesh_check_state(c->mesh, c->x + 3 * c->off[k], 0) != RC_OK && k < first) first = k;
+      if (mem_mesh_check_state(c->mesh, c->x + 3 * c->off[k], 0, k) != RC_OK && k < first) first = k;
     if (first < c->ncell) {
-      st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0);
-      /* the cells share one reference mesh, whose own "cell N: " would
-       * name the wrong cell next to ours */
-      const char *why = rc_last_error(), *p = why;
-      if (strncmp(p, "cell ", 5) == 0) {
-        p += 5;
-        while (*p >= '0' && *p <= '9') p++;
-        why = strncmp(p, ": ", 2) == 0 ? p + 2 : why;
-      }
+      st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0, first);
       return rc_error(st,
-                      "unstable: triangle check tripped at step %ld, cell %d: %s; lower "
+                      "unstable: triangle check tripped at step %ld, %s; lower "
                       "[walls] shear_rate or raise the moduli / lower [membrane] "
                       "capillary_number",
-                      t + 1, first, why);
+                      t + 1, rc_last_error());
     }
   }
   PHASE(LBM_CELLS_MOVE);

@@ -383,24 +383,25 @@ int mem_mesh_state_ok(const mem_mesh_t *m, const double *x, double max_fold_deg)
 }
 
 rc_status mem_mesh_check_state(const mem_mesh_t *m, const double *x,
-                               double max_fold_deg) {
+                               double max_fold_deg, int cell) {
+  const int id = cell >= 0 ? cell : m->cell_id;
   int w = 0;
   double val = 0;
   switch (state_defect(m, x, max_fold_deg, &w, &val)) {
   case 1:
     return rc_error(RC_EUNSTABLE, "cell %d: node %d has a non-finite "
                     "position (%c = %g): the membrane blew up",
-                    m->cell_id, w / 3, "xyz"[w % 3], val);
+                    id, w / 3, "xyz"[w % 3], val);
   case 2:
     return rc_error(RC_EUNSTABLE, "cell %d: triangle %d (nodes %d %d %d) "
                     "collapsed: area %g, reference %g",
-                    m->cell_id, w, m->tri[3 * w], m->tri[3 * w + 1],
+                    id, w, m->tri[3 * w], m->tri[3 * w + 1],
                     m->tri[3 * w + 2], val, m->fref[w].a0);
   case 3:
     return rc_error(RC_EUNSTABLE, "cell %d: the triangles on both sides of "
                     "edge %d (nodes %d-%d) are folded onto each other "
                     "(normals %.0f degrees apart): a triangle inverted",
-                    m->cell_id, w, m->edge[4 * w], m->edge[4 * w + 1], val);
+                    id, w, m->edge[4 * w], m->edge[4 * w + 1], val);
   default:
     return RC_OK;
   }

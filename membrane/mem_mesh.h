@@ -110,9 +110,11 @@ rc_status mem_mesh_geometry(const mem_mesh_t *m, const double *x,
  * coordinates, no collapsed triangle (area < 1e-6 of its reference) and no
  * fold (the normals of two triangles sharing an edge more than
  * `max_fold_deg` degrees apart; 0 selects 150).  RC_EUNSTABLE naming the
- * cell and the node, triangle or edge. */
+ * cell and the node, triangle or edge.  `cell` is the index the message
+ * names: the cell whose state x is, when m is a reference mesh shared by
+ * many cells; < 0 names the mesh's own cell_id. */
 rc_status mem_mesh_check_state(const mem_mesh_t *m, const double *x,
-                               double max_fold_deg);
+                               double max_fold_deg, int cell);
 /* The same test as a predicate, for callers that undo a bad state rather
  * than stop: 1 when mem_mesh_check_state would return RC_OK. */
 int mem_mesh_state_ok(const mem_mesh_t *m, const double *x, double max_fold_deg);

@@ -428,12 +428,8 @@ static rc_status shape_errors(const packer_t *P, const mem_mesh_t *tmpl, mem_pac
     const double *xc = P->x + 3 * (size_t)P->off[c];
     mem_geometry_t g;
     RC_TRY(mem_mesh_geometry(tmpl, xc, &g));
-    if (mem_mesh_check_state(tmpl, xc, P->p->fold_deg) != RC_OK) {
-      /* the template's message names the template's cell id: name the packed cell */
-      const char *msg = rc_last_error(), *tail = strstr(msg, ": ");
-      return rc_error(RC_EINPUT, "pack: acceptance failed: cell %d: %s", c,
-                      strncmp(msg, "cell ", 5) == 0 && tail ? tail + 2 : msg);
-    }
+    if (mem_mesh_check_state(tmpl, xc, P->p->fold_deg, c) != RC_OK)
+      return rc_error(RC_EINPUT, "pack: acceptance failed: %s", rc_last_error());
     vsum += g.volume;
     const double ev = fabs(g.volume / mem_mesh_volume0(tmpl) - 1),
                  ea = fabs(g.area / mem_mesh_area0(tmpl) - 1);

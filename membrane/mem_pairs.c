@@ -66,7 +66,6 @@ struct mem_pairs_s {
   int lncell, boff_cap;
   double *xb;               /* 3 * cap: positions at the build */
   int *row;                 /* cap + 1: first neighbour of each local node */
-  int *cursor2;             /* cap: fill cursor */
   int *ccap;                /* cap: capsule of each local node */
   int *col;                 /* neighbours (local node indices), rows sorted */
   size_t colcap;
@@ -244,7 +243,6 @@ static void free_node_buffers(mem_pairs_t *p) {
   free(p->cand);
   free(p->xb);
   free(p->row);
-  free(p->cursor2);
   free(p->ccap);
   free(p->act);
 }
@@ -287,12 +285,11 @@ static rc_status reserve(mem_pairs_t *p, size_t n) {
   p->sz = malloc(cap * sizeof(double));
   p->xb = malloc(3 * cap * sizeof(double));
   p->row = malloc((cap + 1) * sizeof(int));
-  p->cursor2 = malloc(cap * sizeof(int));
   p->ccap = malloc(cap * sizeof(int));
   p->act = malloc(cap * sizeof(int));
   p->listed = 0;
   if (!p->gcell || !p->sidx || !p->scap || !p->sx || !p->sy || !p->sz ||
-      !p->wbuf || !p->srun || !p->cand || !p->xb || !p->row || !p->cursor2 || !p->ccap || !p->act) {
+      !p->wbuf || !p->srun || !p->cand || !p->xb || !p->row || !p->ccap || !p->act) {
     p->cap = 0;
     return rc_error(RC_ENOMEM, "mem_pairs: no memory for %zu nodes", n);
   }
@@ -502,7 +499,7 @@ static rc_status build_rows(mem_pairs_t *p, size_t n) {
     p->colcap = p->col ? cap : 0;
     if (p->col == NULL) return rc_error(RC_ENOMEM, "mem_pairs: no memory for %zu neighbours", need);
   }
-  int *fill = p->cursor2;
+  int *fill = p->gcell; /* the binning's grid cells are not needed past the scatter */
   for (size_t i = 0; i < n; i++) fill[i] = row[i];
   for (size_t q = 0; q < p->nbp; q++) {
     const int i = p->bp[2 * q], j = p->bp[2 * q + 1];

@@ -192,7 +192,7 @@ rc_status mem_squeeze_run(mem_mesh_t *m, const mem_moduli_t *k,
     c.ztop = zc + 0.5 * pt->H;
     c.zbot = zc - 0.5 * pt->H;
     st = minimise(&c, p, ftol, 0.1 * g.mean_edge, x, pt);
-    if (st == RC_OK) st = mem_mesh_check_state(m, x, 0);
+    if (st == RC_OK) st = mem_mesh_check_state(m, x, 0, -1);
     if (st != RC_OK) break;
     double em, ew;
     sq_eval(&c, x, NULL, &em, &ew);

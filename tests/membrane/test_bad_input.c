@@ -118,7 +118,7 @@ int main(void) {
   p.cell_id = 7;
   CHECK(mem_mesh_create(&p, &m) == RC_OK, "%s", rc_last_error());
   double *y = mem_mesh_positions(m);
-  CHECK(mem_mesh_check_state(m, y, 0) == RC_OK, "reference state is sane");
+  CHECK(mem_mesh_check_state(m, y, 0, -1) == RC_OK, "reference state is sane");
   /* Move node 0 through the far edge (a, b) of one of its triangles
    * (to a + b - x0): that triangle turns over onto its neighbour. */
   const int *e = mem_mesh_edges(m);
@@ -134,8 +134,11 @@ int main(void) {
   double z0[3];
   memcpy(z0, y, sizeof z0);
   for (int d = 0; d < 3; d++) y[d] = y[3 * a + d] + y[3 * b + d] - z0[d];
-  expect(RC_EUNSTABLE, mem_mesh_check_state(m, y, 0), "cell 7",
+  expect(RC_EUNSTABLE, mem_mesh_check_state(m, y, 0, -1), "cell 7",
          "folded onto each other", "inverted triangle");
+  /* a reference mesh shared by many cells: the message names the cell given */
+  expect(RC_EUNSTABLE, mem_mesh_check_state(m, y, 0, 12), "cell 12: the triangles",
+         "folded onto each other", "inverted triangle of cell 12");
   mem_moduli_t k = mem_moduli_default();
   double en;
   CHECK(mem_forces(m, &k, y, NULL, NULL, NULL, &en) == RC_OK && isfinite(en),
@@ -151,13 +154,13 @@ int main(void) {
   double save[3];
   memcpy(save, y, sizeof save);
   memcpy(y, y + 3 * nb, sizeof save);
-  expect(RC_EUNSTABLE, mem_mesh_check_state(m, y, 0), "cell 7", "collapsed",
+  expect(RC_EUNSTABLE, mem_mesh_check_state(m, y, 0, -1), "cell 7", "collapsed",
          "collapsed triangle");
   expect(RC_EUNSTABLE, mem_bending_forces(m, &k, y, NULL, &en), "cell 7",
          "collapsed to zero area", "bending on collapsed mesh");
   memcpy(y, save, sizeof save);
   y[3 * 5 + 1] = NAN;
-  expect(RC_EUNSTABLE, mem_mesh_check_state(m, y, 0), "cell 7",
+  expect(RC_EUNSTABLE, mem_mesh_check_state(m, y, 0, -1), "cell 7",
          "node 5 has a non-finite position", "NaN at run time");
   CHECK(rc_status_exit_code(RC_EUNSTABLE) == 3, "run-time breakdown exits 3");
   mem_mesh_free(m);
