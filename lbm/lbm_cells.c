@@ -49,6 +49,13 @@ static const rc_key_spec specs[] = {
     {"membrane", "capillary_number", RC_KEY_REAL, NULL, 0, 1e6, RC_KEY_MIN_OPEN, NULL, "",
      "Ca = eta0 shear_rate r / kappa_s (eq_Ca): sets kappa_s, and kappa_b = 2.47e-3 r^2 "
      "kappa_s (tab_param; kappa_s/5 at r = 9) unless kappa_b is given"},
+    {"membrane", "ramp_strain", RC_KEY_REAL, "0", 0, 1e9, 0, NULL, "strain",
+     "kappa_s and kappa_b rise (or fall) geometrically from ramp_start times their values to "
+     "them over this strain, so that a packing made at other moduli relaxes without a shock; "
+     "must end within [run] transient_strain; 0: no ramp"},
+    {"membrane", "ramp_start", RC_KEY_REAL, "1", 0, 1e6, RC_KEY_MIN_OPEN, NULL, "",
+     "kappa_s and kappa_b at step 0 over their values (ramp_strain > 0); e.g. the packing's "
+     "kappa_s over the run's, Ca / Ca_packing"},
     {"ibm", "stencil", RC_KEY_INT, "2", 2, 4, 0, NULL, "points",
      "immersed-boundary stencil: 2 (the paper's), 3 or 4 points per direction"},
 };
@@ -62,7 +69,10 @@ rc_status lbm_cells_add_specs(rc_scene_t *s) {
 
 struct lbm_cells_s {
   mem_mesh_t *mesh;
-  mem_moduli_t k;
+  mem_moduli_t k;        /* the moduli of the current step */
+  mem_moduli_t k_target; /* the scene's: k after the ramp */
+  long ramp_steps;       /* 0: no ramp */
+  double ramp_start;
   int ncell, nper, nface, nnode;
   int *off;
   int *tri_all; /* all cells' triangles with node offsets, for output */
@@ -175,6 +185,38 @@ rc_status lbm_cells_moduli(const rc_scene_t *s, double shear_rate, double eta0, 
   return RC_OK;
 }
 
+/* The moduli ramp: kappa_s and kappa_b scaled by ramp_start^(1 - t/T)
+ * until step T, a function of the step alone (restarts continue bitwise).
+ * Geometric, because a packing's moduli and a run's differ by decades
+ * (81x at Ca 0.001 in the campaign, docs/dense.md). */
+static rc_status ramp_from_scene(const rc_scene_t *s, double shear_rate, lbm_cells_t *c) {
+  c->k_target = c->k;
+  c->ramp_start = 1;
+  double strain = 0;
+  if (rc_scene_has_section(s, "membrane")) {
+    RC_TRY(rc_scene_get_real(s, "membrane", "ramp_strain", &strain));
+    RC_TRY(rc_scene_get_real(s, "membrane", "ramp_start", &c->ramp_start));
+  }
+  if (strain == 0) {
+    if (rc_scene_is_given(s, "membrane", "ramp_start"))
+      return rc_scene_key_error(s, "membrane", "ramp_start", "needs [membrane] ramp_strain > 0");
+    return RC_OK;
+  }
+  if (shear_rate == 0)
+    return rc_scene_key_error(s, "membrane", "ramp_strain",
+                              "needs a sheared scene ([walls] with a shear rate)");
+  c->ramp_steps = (long)ceil(strain / fabs(shear_rate));
+  return RC_OK;
+}
+
+static void ramp_apply(lbm_cells_t *c, long t) {
+  const double f = t >= c->ramp_steps ? 1 : pow(c->ramp_start, 1 - (double)t / (double)c->ramp_steps);
+  c->k.kappa_s = c->k_target.kappa_s * f;
+  c->k.kappa_b = c->k_target.kappa_b * f;
+}
+
+long lbm_cells_ramp_steps(const lbm_cells_t *c) { return c->ramp_steps; }
+
 rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
                            double shear_rate, double eta0, lbm_cells_t **out) {
   *out = NULL;
@@ -187,6 +229,7 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   c->stencil = stencil == 3 ? LBM_STENCIL_3 : (stencil == 4 ? LBM_STENCIL_4 : LBM_STENCIL_2);
   if (st == RC_OK) st = rc_scene_get_int(s, "cells", "check_every", &c->check_every);
   if (st == RC_OK) st = rc_scene_get_int(s, "cells", "force_every", &c->force_every);
+  if (st == RC_OK) st = ramp_from_scene(s, shear_rate, c);
   if (st != RC_OK) {
     lbm_cells_free(c);
     return st;
@@ -303,8 +346,11 @@ void lbm_cells_print(const lbm_cells_t *c) {
   printf("  %-28s %12.6g  %s\n", "cell volume (mesh)", c->cell_volume, "l.u.^3");
   printf("  %-28s %12.6g  %s\n", "volume fraction (bare)", c->phi, "");
   printf("  %-28s %12.6g  %s\n", "capillary number Ca", c->ca, "eta0 rate r / kappa_s");
-  printf("  %-28s %12.6g  %s\n", "kappa_s", c->k.kappa_s, "l.u.");
-  printf("  %-28s %12.6g  %s\n", "kappa_b", c->k.kappa_b, c->use_term[MEM_TERM_BENDING] ? "l.u." : "(off)");
+  printf("  %-28s %12.6g  %s\n", "kappa_s", c->k_target.kappa_s, "l.u.");
+  printf("  %-28s %12.6g  %s\n", "kappa_b", c->k_target.kappa_b, c->use_term[MEM_TERM_BENDING] ? "l.u." : "(off)");
+  if (c->ramp_steps > 0)
+    printf("  %-28s %12ld  %s%g%s\n", "moduli ramp", c->ramp_steps, "steps, kappa_s and kappa_b from ",
+           c->ramp_start, "x (geometric)");
   printf("  %-28s %12.6g  %s\n", "kappa_alpha", c->k.kappa_alpha, "l.u.");
   printf("  %-28s %12.6g  %s\n", "kappa_a", c->k.kappa_a, c->use_term[MEM_TERM_AREA] ? "l.u." : "(off)");
   printf("  %-28s %12.6g  %s\n", "kappa_v", c->k.kappa_v, c->use_term[MEM_TERM_VOLUME] ? "l.u." : "(off)");
@@ -380,6 +426,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   /* forces held for force_every steps: the stresslets are sampled when
    * they are computed (nacc counts those steps) */
   if (c->steps % c->force_every == 0) {
+    if (c->ramp_steps > 0) ramp_apply(c, t);
     const int nb = c->nbatch, batched = nb * MEM_BATCH < c->ncell ? nb * MEM_BATCH : c->ncell;
     const int items = nb + (c->ncell - batched);
     /* Under MPI each rank computes its block of the items (the same
@@ -711,14 +758,15 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
   cJSON_AddNumberToObject(root, "cell_area", mem_mesh_area0(c->mesh));
   cJSON_AddNumberToObject(root, "cell_radius", c->radius);
   rc_json_number_or_null(root, "capillary_number", c->ca);
-  cJSON_AddNumberToObject(root, "kappa_s", c->k.kappa_s);
-  cJSON_AddNumberToObject(root, "kappa_b", c->k.kappa_b);
+  cJSON_AddNumberToObject(root, "kappa_s", c->k_target.kappa_s);
+  cJSON_AddNumberToObject(root, "kappa_b", c->k_target.kappa_b);
+  cJSON_AddNumberToObject(root, "moduli_ramp_steps", (double)c->ramp_steps);
   /* the echoed scene shows the moduli the run used, not the defaults that
    * capillary_number replaced */
   cJSON *mem = cJSON_GetObjectItem(cJSON_GetObjectItem(root, "scene"), "membrane");
   if (mem && cJSON_GetObjectItem(mem, "capillary_number")) {
-    cJSON_ReplaceItemInObject(mem, "kappa_s", cJSON_CreateNumber(c->k.kappa_s));
-    cJSON_ReplaceItemInObject(mem, "kappa_b", cJSON_CreateNumber(c->k.kappa_b));
+    cJSON_ReplaceItemInObject(mem, "kappa_s", cJSON_CreateNumber(c->k_target.kappa_s));
+    cJSON_ReplaceItemInObject(mem, "kappa_b", cJSON_CreateNumber(c->k_target.kappa_b));
   }
   cJSON_AddNumberToObject(root, "ibm_stencil", (int)c->stencil);
   cJSON_AddNumberToObject(root, "marked_node", c->marked);

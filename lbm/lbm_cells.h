@@ -82,6 +82,8 @@ const int *lbm_cells_offsets(const lbm_cells_t *c);
 rc_status lbm_cells_stresslet(const lbm_cells_t *c, const int *skip, double S[9]);
 /* [cells] force_every: the forces are recomputed on steps that are multiples of it. */
 long lbm_cells_force_every(const lbm_cells_t *c);
+/* Steps of the [membrane] ramp_strain moduli ramp (0: none). */
+long lbm_cells_ramp_steps(const lbm_cells_t *c);
 int lbm_cells_nodes(const lbm_cells_t *c);
 double lbm_cells_volume_fraction(const lbm_cells_t *c);
 /* Averages since the previous sample into row[ncolumns]; resets. */

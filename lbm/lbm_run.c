@@ -376,6 +376,15 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     return sg;
   }
   if (glue) lbm_cells_set_glue(cells, glue);
+  /* the averages are over the scene's moduli only */
+  if (cells && lbm_cells_ramp_steps(cells) > d.transient) {
+    const long ramp = lbm_cells_ramp_steps(cells);
+    lbm_cells_free(cells);
+    lbm_glue_free(glue);
+    return rc_scene_key_error(s, "membrane", "ramp_strain",
+                              "ends at step %ld, after the transient (step %ld): raise [run] "
+                              "transient_strain or shorten the ramp", ramp, d.transient);
+  }
   p.force_field = cells != NULL;
   /* the MPI build cuts the fluid over the ranks (also on one rank, so that
    * one rank and many give the same bits); the cells' state is replicated

@@ -24,6 +24,12 @@ Scale (environment, defaults in brackets):
   RC_CAMPAIGN_GLUE=K       [walls] glue_stiffness [the scene's, 1.5]; at phi_eff 0.5
                            and Ca <= 0.003 a glued cell lagged 0.5 l.u. with 1.5
                            (docs/dense.md): a stiffer glue for those points
+  RC_CAMPAIGN_RAMP=S       [0.5] strain of the moduli ramp ([membrane] ramp_strain,
+                           within the discarded transient): kappa_s and kappa_b
+                           start at the packing's (the scene's Ca, pack_stiffen
+                           10x) and reach the point's geometrically; 0: none
+                           (the points before 2026-12-22 had none: at Ca 0.001
+                           the 81x jump tripped the density check at step 2)
 The shear rate is fixed at 1.6e-4 (9/r)^2 (the particle Reynolds number of
 the paper's largest rate at r = 9, 0.078), the wall Mach number is printed
 in each row; Ca is set through kappa_s = eta0 rate r / Ca with
@@ -59,6 +65,8 @@ WORK = "out/dense_campaign"
 
 
 GLUE = os.environ.get("RC_CAMPAIGN_GLUE")
+RAMP = float(os.environ.get("RC_CAMPAIGN_RAMP", "0.5"))
+PACK_STIFFEN = 10
 
 
 def scale_args(phi):
@@ -74,6 +82,8 @@ def header():
             "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), kappa_alpha = kappa_A = kappa_V = 1\n"
             f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
             "the time series (summary.json *_err)\n"
+            "# rows from 2026-12-22 on: kappa_s, kappa_b ramped from the packing's over the first "
+            "RC_CAMPAIGN_RAMP strain of the transient (their summary's scene: membrane.ramp_*)\n"
             "# each phi_eff packed once by the same binary (rheocap pack; its acceptance figures are in "
             "each summary's \"placement\")\n"
             "# eta_rel: wall stress / (eta0 nominal rate); eta_rel_bulk: against the bulk rate (slope of "
@@ -94,7 +104,7 @@ def pack_args(phi):
     through triangles, and the growth's force cap squashed cells by 45 % at
     phi_eff 0.9): range 0.4 l.u. at r = 6 and 0.5 at r = 9, the values tried
     (docs/dense.md); below 0.8 it is off (the scene's 0.5 is for its 0.9)."""
-    args = ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}", "--set", "cells.pack_stiffen=10"]
+    args = ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}", "--set", f"cells.pack_stiffen={PACK_STIFFEN:g}"]
     face = (0.4 if R <= 6 else 0.5 * R / 9) if phi >= 0.8 else 0
     return args + ["--set", f"cells.pack_face_range={face:.6g}"]
 
@@ -123,6 +133,25 @@ def kappa_s(ca):
     return (1 / 6) * RATE * R / ca
 
 
+def scene_ca():
+    """The Ca the packer's moduli come from: the scene's [membrane] capillary_number."""
+    import configparser
+    cp = configparser.ConfigParser(inline_comment_prefixes=(";",))
+    cp.read(SCENE)
+    return float(cp["membrane"]["capillary_number"])
+
+
+def ramp_args(ca):
+    """kappa_s, kappa_b from the packing's (scene Ca, pack_stiffen) to the point's."""
+    if RAMP <= 0:
+        return []
+    if RAMP > TRANSIENT:
+        sys.exit(f"dense_campaign.py: RC_CAMPAIGN_RAMP={RAMP:g} is longer than the transient "
+                 f"({TRANSIENT:g})")
+    start = PACK_STIFFEN * kappa_s(scene_ca()) / kappa_s(ca)
+    return ["--set", f"membrane.ramp_strain={RAMP:g}", "--set", f"membrane.ramp_start={start:.6g}"]
+
+
 def main():
     todo = [(phi, ca) for phi in PHIS for ca in CAS]
     done = done_points()
@@ -140,7 +169,7 @@ def main():
         t0 = time.time()
         r = subprocess.run([exe, "run", SCENE, "-q", "-o", out] + scale_args(phi) + [
             "--set", f"membrane.capillary_number={ca:g}", "--set", f"run.strain={STRAIN:g}",
-            "--set", f"run.transient_strain={TRANSIENT:g}", "--set", "cells.placement=file",
+            "--set", f"run.transient_strain={TRANSIENT:g}"] + ramp_args(ca) + ["--set", "cells.placement=file",
             "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none"],
             capture_output=True, text=True, env=env)
         if r.returncode != 0:
