@@ -30,11 +30,17 @@ Scale (environment, defaults in brackets):
                            10x) and reach the point's geometrically; 0: none
                            (the points before 2026-12-22 had none: at Ca 0.001
                            the 81x jump tripped the density check at step 2)
-The shear rate is fixed at 1.6e-4 (9/r)^2 (the particle Reynolds number of
-the paper's largest rate at r = 9, 0.078), the wall Mach number is printed
-in each row; Ca is set through kappa_s = eta0 rate r / Ca with
-kappa_b / (kappa_s r^2) fixed and kappa_alpha = kappa_A = kappa_V = 1, as
-tab_param does.  It freezes build/rheocap before the first point
+  RC_CAMPAIGN_KS_MAX=K     [0.04 r/6] the largest kappa_s: below Ca = K r / (6 eta0
+                           rate) the shear rate is lowered instead, as tab_param
+                           does (kappa_s <= 0.2 at r = 9, the rate down to 5.6e-6)
+The shear rate is 1.6e-4 (9/r)^2 (the particle Reynolds number of the
+paper's largest rate at r = 9, 0.078) down to the Ca where kappa_s reaches
+KS_MAX, and lower below it; the wall Mach number is printed in each row.
+Ca is set through kappa_s = eta0 rate r / Ca with kappa_b / (kappa_s r^2)
+fixed and kappa_alpha = kappa_A = kappa_V = 1, as tab_param does.  Why the
+cap: a membrane's elastic pressure, ~ kappa_s / r, must stay small against
+rho c_s^2 = 1/3; at kappa_s 0.12 and 0.36 (r = 6) the dense boxes tripped
+the 5 % density check (docs/dense.md).  It freezes build/rheocap before the first point
 (scripts/rc_record.py) and refuses a dirty binary unless --allow-dirty.
 Run from the repository root; one point at a time, 2 OpenMP threads
 (RC_THREADS).
@@ -60,6 +66,10 @@ TRANSIENT = float(os.environ.get("RC_CAMPAIGN_TRANSIENT", "1"))
 PHIS = env_list("RC_CAMPAIGN_PHI", "0.3,0.5,0.66,0.75,0.85,0.9")
 CAS = env_list("RC_CAMPAIGN_CA", "0.001,0.003,0.01,0.03,0.1")
 RATE = 1.6e-4 * (9 / R) ** 2
+# tab_param lowers the rate at small Ca rather than raise kappa_s past 0.2 at
+# r = 9: a membrane's elastic pressure ~ kappa_s / r has to stay small
+# against rho c_s^2 = 1/3, or the density check trips (docs/dense.md)
+KS_MAX = float(os.environ.get("RC_CAMPAIGN_KS_MAX", f"{0.04 * R / 6:g}"))
 THREADS = os.environ.get("RC_THREADS", "2")
 WORK = "out/dense_campaign"
 
@@ -79,6 +89,7 @@ def header():
     return (f"# dense-suspension rheology: data/scenes/dense.ini at r = {R:g} l.u. (812-node RBCs), "
             f"box {BOX[0]} x {BOX[1]} x {BOX[2]} between walls, glued layers as in the scene (K_g in column glue_stiffness)\n"
             f"# shear rate {RATE:.6g} (particle Re {RATE * R * R * 6:.3g}), kappa_s = eta0 rate r / Ca, "
+            f"from 2026-12-22 on with the rate lowered where kappa_s would pass {KS_MAX:g} (tab_param; column shear_rate), "
             "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), kappa_alpha = kappa_A = kappa_V = 1\n"
             f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
             "the time series (summary.json *_err)\n"
@@ -125,12 +136,18 @@ def ensure_packing(exe, phi, env):
 
 
 def done_points():
-    # Ca is at the bulk rate: a point is identified by kappa_s
-    return {(float(v["phi_eff_nominal"]), float(v["kappa_s"])) for v in rc_record.record_rows(RECORD)}
+    # the record's ca is at the bulk rate: a point is its nominal Ca, eta0 rate r / kappa_s
+    return {(float(v["phi_eff_nominal"]), (1 / 6) * float(v["shear_rate"]) * float(v["cell_radius"])
+             / float(v["kappa_s"])) for v in rc_record.record_rows(RECORD)}
+
+
+def rate(ca):
+    """The point's shear rate: RATE, lowered where kappa_s would pass KS_MAX."""
+    return min(RATE, 6 * ca * KS_MAX / R)
 
 
 def kappa_s(ca):
-    return (1 / 6) * RATE * R / ca
+    return (1 / 6) * rate(ca) * R / ca
 
 
 def scene_ca():
@@ -148,18 +165,18 @@ def ramp_args(ca):
     if RAMP > TRANSIENT:
         sys.exit(f"dense_campaign.py: RC_CAMPAIGN_RAMP={RAMP:g} is longer than the transient "
                  f"({TRANSIENT:g})")
-    start = PACK_STIFFEN * kappa_s(scene_ca()) / kappa_s(ca)
+    start = PACK_STIFFEN * ((1 / 6) * RATE * R / scene_ca()) / kappa_s(ca)
     return ["--set", f"membrane.ramp_strain={RAMP:g}", "--set", f"membrane.ramp_start={start:.6g}"]
 
 
 def main():
     todo = [(phi, ca) for phi in PHIS for ca in CAS]
     done = done_points()
-    todo = [(p, c) for p, c in todo if not any(abs(p - q) < 1e-9 and abs(kappa_s(c) / k - 1) < 1e-4
+    todo = [(p, c) for p, c in todo if not any(abs(p - q) < 1e-9 and abs(c / k - 1) < 1e-4
                                               for q, k in done)]
     if "--list" in sys.argv:
         for p, c in todo:
-            print(f"phi_eff {p:g}  Ca {c:g}  (kappa_s {kappa_s(c):.4g})")
+            print(f"phi_eff {p:g}  Ca {c:g}  (kappa_s {kappa_s(c):.4g}, shear rate {rate(c):.4g})")
         return
     exe, ident = rc_record.data_binary()  # frozen before the first point; exit 2 if refused
     env = dict(os.environ, OMP_NUM_THREADS=THREADS)
@@ -169,7 +186,7 @@ def main():
         t0 = time.time()
         r = subprocess.run([exe, "run", SCENE, "-q", "-o", out] + scale_args(phi) + [
             "--set", f"membrane.capillary_number={ca:g}", "--set", f"run.strain={STRAIN:g}",
-            "--set", f"run.transient_strain={TRANSIENT:g}"] + ramp_args(ca) + ["--set", "cells.placement=file",
+            "--set", f"run.transient_strain={TRANSIENT:g}", "--set", f"walls.shear_rate={rate(ca):.6g}"] + ramp_args(ca) + ["--set", "cells.placement=file",
             "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none"],
             capture_output=True, text=True, env=env)
         if r.returncode != 0:
