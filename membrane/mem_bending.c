@@ -54,7 +54,7 @@ static inline __attribute__((always_inline)) void edge_block(
     const double *rc, const double *rs, const double *rw, const double *on,
     double (*ua)[MEM_BLOCK], double (*ub)[MEM_BLOCK], double (*u1)[MEM_BLOCK],
     double (*u2)[MEM_BLOCK], double *en, double *ar, double *vo,
-    double *health) {
+    double *health, const int harmonic) {
 #pragma omp simd
   for (int j = 0; j < MEM_BLOCK; j++) {
     /* Plain scalars, so that the loop vectorises. */
@@ -87,12 +87,16 @@ static inline __attribute__((always_inline)) void edge_block(
     const double cth = (nax * nbx + nay * nby + naz * nbz) * inv_w;
     const double sth = (cx * ex + cy * ey + cz * ez) * inv_w * inv_le;
     const double kw = 2.0 * kb * rw[j] * on[j];
-    en[j] = kw * (1.0 - (cth * rc[j] + sth * rs[j]));
+    /* sin and cos of u = theta - theta0 */
+    const double su = sth * rc[j] - cth * rs[j], cu = cth * rc[j] + sth * rs[j];
+    /* harmonic: E = kB w u^2, dE/du = kw u; cosine: E = kw (1 - cos u), dE/du = kw sin u */
+    const double uu = harmonic ? atan2(su, cu) : su;
+    en[j] = harmonic ? 0.5 * kw * uu * uu : kw * (1.0 - cu);
     /* dE/dtheta = 2 kB w sin(theta - theta0); f = -dE/dtheta dtheta/dx
      * with dtheta/dx_a = -|e| n_a/(2A_a), dtheta/dx_b = -|e| n_b/(2A_b),
      * dtheta/dx_2 = -p_a u_a - p_b u_b (p the projections of x_a - x_1,
      * x_b - x_1 on e over |e|^2) and dtheta/dx_1 the rest (sum zero). */
-    const double g = -kw * (sth * rc[j] - cth * rs[j]);
+    const double g = -kw * uu;
     const double ga = -g * le * inv_na2, gb = -g * le * inv_nb2;
     const double il2 = inv_le * inv_le;
     const double pa1 = (ax * ex + ay * ey + az * ez) * il2;
@@ -127,6 +131,7 @@ rc_status mem_bending_kernel_(const mem_mesh_t *m, const mem_moduli_t *k,
                               const double *restrict x, double *restrict f,
                               double *energy, double *area, double *volume) {
   const double kb = k->kappa_b;
+  const int harmonic = k->bending_law == MEM_BENDING_HARMONIC;
   const double *o = x;
   double at = 0, vt = 0, etot = 0;
   const int *restrict edge = m->edge;
@@ -157,8 +162,13 @@ rc_status mem_bending_kernel_(const mem_mesh_t *m, const mem_moduli_t *k,
       rw[j] = ref[q].w;
       on[j] = j < nb;
     }
-    edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
-               on, ua, ub, u1, u2, en, ar, vo, health);
+    /* two copies of the inlined kernel: the cosine one stays vectorised */
+    if (harmonic)
+      edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
+                 on, ua, ub, u1, u2, en, ar, vo, health, 1);
+    else
+      edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
+                 on, ua, ub, u1, u2, en, ar, vo, health, 0);
     for (int j = 0; j < nb; j++) {
       if (!(health[j] > 0)) {
         const int *v = edge + 4 * (e0 + j);
@@ -196,6 +206,7 @@ rc_status mem_bending_batch_(const mem_mesh_t *m, const mem_moduli_t *k,
                              const double *restrict x, double *restrict f,
                              double *energy, double *area, double *volume) {
   const double kb = k->kappa_b;
+  const int harmonic = k->bending_law == MEM_BENDING_HARMONIC;
   const int *restrict edge = m->edge;
   const mem_edge_ref_t *restrict ref = m->eref;
   const int L = MEM_BLOCK;
@@ -225,8 +236,13 @@ rc_status mem_bending_batch_(const mem_mesh_t *m, const mem_moduli_t *k,
       rs[j] = ref[e].sin0;
       rw[j] = ref[e].w;
     }
-    edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
-               on, ua, ub, u1, u2, en, ar, vo, health);
+    /* two copies of the inlined kernel: the cosine one stays vectorised */
+    if (harmonic)
+      edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
+                 on, ua, ub, u1, u2, en, ar, vo, health, 1);
+    else
+      edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
+                 on, ua, ub, u1, u2, en, ar, vo, health, 0);
     int bad = 0;
     for (int j = 0; j < L; j++) {
       bad |= !(health[j] > 0);

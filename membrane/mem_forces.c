@@ -13,6 +13,7 @@ mem_moduli_t mem_moduli_default(void) {
   k.kappa_a = 1.0;
   k.kappa_v = 1.0;
   k.law = MEM_LAW_SKALAK;
+  k.bending_law = MEM_BENDING_COSINE;
   return k;
 }
 

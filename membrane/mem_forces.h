@@ -25,6 +25,9 @@
 #include "mem_mesh.h"
 
 typedef enum { MEM_LAW_SKALAK = 0, MEM_LAW_NEOHOOKEAN } mem_shear_law;
+/* Bending per edge (mem_bending.c): 2 kB w [1 - cos(theta - theta0)], or
+ * kB w (theta - theta0)^2, the paper's (Krueger/HemeLB) dihedral form. */
+typedef enum { MEM_BENDING_COSINE = 0, MEM_BENDING_HARMONIC } mem_bending_law;
 
 typedef struct {
   double kappa_s;     /* kS, Skalak/NH shear modulus (Gs = kS/3) */
@@ -33,6 +36,7 @@ typedef struct {
   double kappa_a;     /* kA, global area modulus */
   double kappa_v;     /* kV, global volume modulus */
   mem_shear_law law;
+  mem_bending_law bending_law;
 } mem_moduli_t;
 
 /* The paper's tab_param at kS = 0.1: kB = kS/5, ka = kA = kV = 1. */

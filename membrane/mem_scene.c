@@ -22,6 +22,10 @@ static const rc_key_spec specs[] = {
      "OFF file with the reference mesh (replaces shape/radius/subdivision)"},
     {"membrane", "law", RC_KEY_CHOICE, "skalak", 0, 0, 0, "skalak|neohookean",
      "", "shear law: Skalak (eq_shear_energy) or neo-Hookean (no kappa_alpha)"},
+    {"membrane", "bending_law", RC_KEY_CHOICE, "cosine", 0, 0, 0, "cosine|harmonic", "",
+     "per edge 2 kB w [1 - cos(theta - theta0)] (cosine), or kB w (theta - theta0)^2 (harmonic, "
+     "the paper's Krueger/HemeLB form): the same for small angles, but the cosine's restoring "
+     "force falls past 90 degrees, so a crease can fold; see docs/membrane.md"},
     {"membrane", "kappa_s", RC_KEY_REAL, "0.1", 0, 1e6, 0, NULL, "l.u.",
      "shear modulus kS (Krueger's; surface shear modulus Gs = kS/3)"},
     {"membrane", "kappa_alpha", RC_KEY_REAL, "1", 0, 1e6, 0, NULL, "l.u.",
@@ -113,6 +117,8 @@ rc_status mem_scene_moduli(const rc_scene_t *s, mem_moduli_t *k) {
   if (!rc_scene_has_section(s, "membrane")) return RC_OK;
   RC_TRY(rc_scene_get_string(s, "membrane", "law", &law));
   k->law = strcmp(law, "neohookean") ? MEM_LAW_SKALAK : MEM_LAW_NEOHOOKEAN;
+  RC_TRY(rc_scene_get_string(s, "membrane", "bending_law", &law));
+  k->bending_law = strcmp(law, "harmonic") ? MEM_BENDING_COSINE : MEM_BENDING_HARMONIC;
   RC_TRY(rc_scene_get_real(s, "membrane", "kappa_s", &k->kappa_s));
   RC_TRY(rc_scene_get_real(s, "membrane", "kappa_alpha", &k->kappa_alpha));
   RC_TRY(rc_scene_get_real(s, "membrane", "kappa_b", &k->kappa_b));

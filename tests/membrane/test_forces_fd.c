@@ -85,7 +85,7 @@ static void check_term(const char *label, mem_term t, mem_mesh_t *m,
 }
 
 static void run_mesh(const char *label, mem_shape_kind shape, int nsub,
-                     double r, double cx, mem_shear_law law) {
+                     double r, double cx, mem_shear_law law, mem_bending_law blaw) {
   mem_mesh_params_t p = mem_mesh_params_default();
   p.shape = shape;
   p.subdivision = nsub;
@@ -100,7 +100,7 @@ static void run_mesh(const char *label, mem_shape_kind shape, int nsub,
   CHECK(mem_mesh_create(&p, &m) == RC_OK, "%s", rc_last_error());
   int n = mem_mesh_nnodes(m);
   mem_moduli_t k = {.kappa_s = 0.7, .kappa_alpha = 1.3, .kappa_b = 0.11,
-                    .kappa_a = 0.9, .kappa_v = 1.7, .law = law};
+                    .kappa_a = 0.9, .kappa_v = 1.7, .law = law, .bending_law = blaw};
   double *x = mem_mesh_positions(m);
   mem_geometry_t g;
   mem_mesh_geometry(m, x, &g);
@@ -178,11 +178,58 @@ static void run_mesh(const char *label, mem_shape_kind shape, int nsub,
   mem_mesh_free(m);
 }
 
+/* The two bending laws: the same energy to O(u^4) for small dihedral
+ * deviations u, and past 90 degrees the harmonic one keeps growing where
+ * the cosine one saturates (1 - cos u <= 2): one node of a sphere pushed
+ * in through its neighbours' plane makes its edges' u large. */
+static void bending_laws(void) {
+  mem_mesh_params_t p = mem_mesh_params_default();
+  p.shape = MEM_SHAPE_SPHERE;
+  p.subdivision = 4;
+  p.radius = 4;
+  mem_mesh_t *m;
+  CHECK(mem_mesh_create(&p, &m) == RC_OK, "%s", rc_last_error());
+  const int n = mem_mesh_nnodes(m);
+  double *x = malloc(sizeof(double) * 3 * (size_t)n);
+  memcpy(x, mem_mesh_positions(m), sizeof(double) * 3 * (size_t)n);
+  mem_moduli_t kc = {.kappa_b = 0.1, .bending_law = MEM_BENDING_COSINE}, kh = kc;
+  kh.bending_law = MEM_BENDING_HARMONIC;
+  double ec, eh;
+  for (int i = 0; i < 3 * n; i++) x[i] *= 1 + 0.002 * urand(); /* small: u ~ 1e-2 */
+  CHECK(mem_bending_forces(m, &kc, x, NULL, &ec) == RC_OK &&
+            mem_bending_forces(m, &kh, x, NULL, &eh) == RC_OK, "energies");
+  printf("small deviations: E cosine %.6e, harmonic %.6e\n", ec, eh);
+  CHECK(ec > 0 && fabs(eh / ec - 1) < 1e-3, "small angles: the laws agree (%.2e)", eh / ec - 1);
+  /* node 0 pushed to 1.6 of the way through the centre-ward side: its
+   * edges' dihedral deviations pass 90 degrees */
+  for (int a = 0; a < 3; a++) x[a] *= -0.2;
+  double *fc = calloc(3 * (size_t)n, sizeof *fc), *fh = calloc(3 * (size_t)n, sizeof *fh);
+  CHECK(mem_bending_forces(m, &kc, x, fc, &ec) == RC_OK &&
+            mem_bending_forces(m, &kh, x, fh, &eh) == RC_OK, "energies");
+  /* the restoring force on the pushed node, outward (along -x0 now) */
+  const double out_c = -(fc[0] * x[0] + fc[1] * x[1] + fc[2] * x[2]),
+               out_h = -(fh[0] * x[0] + fh[1] * x[1] + fh[2] * x[2]);
+  printf("node pushed through: E cosine %.6e, harmonic %.6e; outward force %.4g, %.4g\n", ec, eh,
+         out_c, out_h);
+  CHECK(eh > ec, "a fold: the harmonic energy exceeds the cosine's (%.3g vs %.3g)", eh, ec);
+  /* u / sin(u) is 1.3 at u = 70 degrees and 2.4 at 120; measured: 1.54 */
+  CHECK(out_h > 1.3 * out_c && out_c > 0, "a fold: the harmonic law pushes the node back harder "
+        "(%.3g vs %.3g)", out_h, out_c);
+  free(fc);
+  free(fh);
+  free(x);
+  mem_mesh_free(m);
+}
+
 int main(void) {
-  run_mesh("rbc n=4 r=1", MEM_SHAPE_RBC, 4, 1.0, 0.0, MEM_LAW_SKALAK);
-  run_mesh("rbc n=5 r=9 far", MEM_SHAPE_RBC, 5, 9.0, 60.0, MEM_LAW_SKALAK);
-  run_mesh("sphere n=3 r=2", MEM_SHAPE_SPHERE, 3, 2.0, 1.0, MEM_LAW_SKALAK);
-  run_mesh("ellipsoid n=3", MEM_SHAPE_ELLIPSOID, 3, 1.5, -2.0, MEM_LAW_SKALAK);
-  run_mesh("rbc n=4 neo-Hookean", MEM_SHAPE_RBC, 4, 1.0, 0.0, MEM_LAW_NEOHOOKEAN);
+  const mem_bending_law C = MEM_BENDING_COSINE, H = MEM_BENDING_HARMONIC;
+  run_mesh("rbc n=4 r=1", MEM_SHAPE_RBC, 4, 1.0, 0.0, MEM_LAW_SKALAK, C);
+  run_mesh("rbc n=5 r=9 far", MEM_SHAPE_RBC, 5, 9.0, 60.0, MEM_LAW_SKALAK, C);
+  run_mesh("sphere n=3 r=2", MEM_SHAPE_SPHERE, 3, 2.0, 1.0, MEM_LAW_SKALAK, C);
+  run_mesh("ellipsoid n=3", MEM_SHAPE_ELLIPSOID, 3, 1.5, -2.0, MEM_LAW_SKALAK, C);
+  run_mesh("rbc n=4 neo-Hookean", MEM_SHAPE_RBC, 4, 1.0, 0.0, MEM_LAW_NEOHOOKEAN, C);
+  run_mesh("rbc n=4 harmonic bend", MEM_SHAPE_RBC, 4, 1.0, 0.0, MEM_LAW_SKALAK, H);
+  run_mesh("rbc n=5 r=9 harmonic", MEM_SHAPE_RBC, 5, 9.0, 60.0, MEM_LAW_SKALAK, H);
+  bending_laws();
   RC_TEST_END();
 }
