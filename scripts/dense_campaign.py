@@ -123,7 +123,11 @@ def pack_args(phi):
 def ensure_packing(exe, phi, env):
     """The packing of phi_eff `phi` (made once, by the frozen binary); its
     progress lines go to WORK/pack_phiX.log, so a long one can be watched."""
+    import fcntl
     pack = f"{WORK}/pack_phi{phi:g}"
+    os.makedirs(WORK, exist_ok=True)
+    lk = open(f"{pack}.lock", "w")
+    fcntl.flock(lk, fcntl.LOCK_EX)  # another process packing it: wait, then use its packing
     if not os.path.exists(f"{pack}/packing.h5"):
         log = f"{pack}.log"
         print(f"packing phi_eff {phi:g} ... (progress: {log})", flush=True)
@@ -132,7 +136,25 @@ def ensure_packing(exe, phi, env):
         with open(log, "w") as f:
             subprocess.run([exe, "pack", SCENE, "-o", pack] + scale_args(phi) + pack_args(phi), check=True,
                            env=env, stdout=f, stderr=subprocess.STDOUT)
+    lk.close()
     return pack
+
+
+def point_lock(phi, ca):
+    """An exclusive lock on the point (held until this process ends), or None."""
+    import fcntl
+    os.makedirs(WORK, exist_ok=True)
+    f = open(f"{WORK}/phi{phi:g}_ca{ca:g}.lock", "w")
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        f.close()
+        return None
+    _locks.append(f)
+    return f
+
+
+_locks = []
 
 
 def done_points():
@@ -181,6 +203,14 @@ def main():
     exe, ident = rc_record.data_binary()  # frozen before the first point; exit 2 if refused
     env = dict(os.environ, OMP_NUM_THREADS=THREADS)
     for phi, ca in todo:
+        # several campaign processes may share the record: a point another
+        # one has finished, or is running (its lock held), is skipped
+        if any(abs(phi - q) < 1e-9 and abs(ca / k - 1) < 1e-4 for q, k in done_points()):
+            continue
+        lock = point_lock(phi, ca)
+        if lock is None:
+            print(f"phi_eff {phi:g} Ca {ca:g}: running in another process, skipped", flush=True)
+            continue
         pack = ensure_packing(exe, phi, env)
         out = rc_record.fresh_dir(f"{WORK}/phi{phi:g}_ca{ca:g}")
         t0 = time.time()
