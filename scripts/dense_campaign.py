@@ -16,7 +16,9 @@ Scale (environment, defaults in brackets):
   RC_CAMPAIGN_R=6          cell radius [6], 812-node cells
   RC_CAMPAIGN_BOX=40x40x80 the box [40x40x80: dense.ini's 60x60x120 at r = 9
                            (the paper's box / 3) scaled to r = 6; the same
-                           cell count]
+                           cell count]; another r or box (the resolution
+                           check: RC_CAMPAIGN_R=9 RC_CAMPAIGN_BOX=60x60x120) has
+                           its own record data/dense/rheology_r9_60x60x120.csv
   RC_CAMPAIGN_STRAIN=4     strain per point [4], of which
   RC_CAMPAIGN_TRANSIENT=1  [1] are discarded; errors from block averages
   RC_CAMPAIGN_PHI=...      comma list [0.3,0.5,0.66,0.75,0.85,0.9]
@@ -52,8 +54,6 @@ import campaign_row
 import rc_record
 
 SCENE = "data/scenes/dense.ini"
-RECORD = "data/dense/rheology.csv"
-KEEP = "data/dense/summaries/campaign"
 
 def env_list(name, default):
     return [float(v) for v in os.environ.get(name, default).split(",")]
@@ -71,7 +71,14 @@ RATE = 1.6e-4 * (9 / R) ** 2
 # against rho c_s^2 = 1/3, or the density check trips (docs/dense.md)
 KS_MAX = float(os.environ.get("RC_CAMPAIGN_KS_MAX", f"{0.04 * R / 6:g}"))
 THREADS = os.environ.get("RC_THREADS", "2")
-WORK = "out/dense_campaign"
+# the campaign's scale (r = 6, 40 x 40 x 80) has the record the docs and
+# fits read; another scale (the resolution check) has its own record,
+# summaries and work folder, named by it
+SCALE = "" if (R, BOX) == (6.0, (40, 40, 80)) else f"_r{R:g}_{BOX[0]}x{BOX[1]}x{BOX[2]}"
+RECORD = f"data/dense/rheology{SCALE}.csv"
+KEEP_REL = f"summaries/campaign{SCALE}"
+KEEP = f"data/dense/{KEEP_REL}"
+WORK = f"out/dense_campaign{SCALE}"
 
 
 GLUE = os.environ.get("RC_CAMPAIGN_GLUE")
@@ -226,7 +233,7 @@ def main():
         s = json.load(open(f"{out}/summary.json"))
         rc_record.check_point(s, ident)  # the frozen binary made it
         rc_record.keep_diff(ident, RECORD)
-        keep = f"summaries/campaign/phi{phi:g}_ca{ca:g}.json"
+        keep = f"{KEEP_REL}/phi{phi:g}_ca{ca:g}.json"
         os.makedirs(KEEP, exist_ok=True)
         shutil.copyfile(f"{out}/summary.json", f"data/dense/{keep}")
         line = campaign_row.row(f"data/dense/{keep}", "data/dense", rc_record.cite(s))
