@@ -89,11 +89,7 @@ int cmd_run(int argc, char **argv) {
   if (st == RC_OK) st = out_guard_check(dir, a.restart, a.overwrite, "run");
   run_opts_t opts = {.outdir = a.outdir, .quiet = a.quiet, .command_line = a.command_line,
                      .restart = a.restart};
-  if (st == RC_OK && rc_scene_has_section(scene, "squeeze") && rc_par_size() > 1) {
-    st = rc_error(RC_EINPUT, "%s: [squeeze] scenes do not run on more than one MPI rank (%d "
-                  "started): run it with mpirun -np 1 or the serial build",
-                  rc_scene_source(scene), rc_par_size());
-  } else if (st == RC_OK && rc_scene_has_section(scene, "squeeze")) {
+  if (st == RC_OK && rc_scene_has_section(scene, "squeeze")) {
     st = run_squeeze(scene, &opts);
   } else if (st == RC_OK) {
     /* the lattice run is long: a signal asks it to stop with a checkpoint */

@@ -12,6 +12,7 @@
 #include "mem_scene.h"
 #include "rc_clock.h"
 #include "rc_output.h"
+#include "rc_par.h"
 #include "rc_progress.h"
 #include "rc_version.h"
 #include "run.h"
@@ -100,7 +101,12 @@ rc_status run_squeeze(rc_scene_t *s, const run_opts_t *o) {
   RC_TRY(mem_scene_squeeze(s, &sp));
   mem_mesh_t *m;
   RC_TRY(mem_scene_mesh(s, 0, &m));
-  rc_status st = rc_mkdir_p(dir);
+  /* Under MPI every rank runs the whole sequence (each separation starts
+   * from the previous one's shape, so it does not divide), and rank 0
+   * alone writes: the same files for any rank count.  A fluid-free scene
+   * of seconds has no lattice to cut. */
+  const int is_root = rc_par_is_root();
+  rc_status st = is_root ? rc_mkdir_p(dir) : RC_OK;
   rc_progress_t prog;
   rc_progress_start(&prog, sp.points, o->quiet);
   mem_squeeze_result_t res;
@@ -109,8 +115,8 @@ rc_status run_squeeze(rc_scene_t *s, const run_opts_t *o) {
   rc_progress_end(&prog);
   char path[4200];
   if (st == RC_OK) st = rc_path_join(path, sizeof path, dir, "contact.csv");
-  if (st == RC_OK) st = write_csv(path, s, &res, &k, mem_mesh_nnodes(m));
-  if (st == RC_OK) {
+  if (st == RC_OK && is_root) st = write_csv(path, s, &res, &k, mem_mesh_nnodes(m));
+  if (st == RC_OK && is_root) {
     cJSON *root = cJSON_CreateObject();
     cJSON_AddStringToObject(root, "scene_kind", "squeeze");
     cJSON_AddStringToObject(root, "version", RHEOCAP_VERSION);
@@ -155,5 +161,5 @@ rc_status run_squeeze(rc_scene_t *s, const run_opts_t *o) {
   }
   mem_squeeze_result_free(&res);
   mem_mesh_free(m);
-  return st;
+  return rc_par_agree(st); /* rank 0's write failures are every rank's */
 }

@@ -26,7 +26,7 @@ endforeach()
 set(RHEOCAP_SERIAL_BINARY "${CMAKE_SOURCE_DIR}/build/rheocap" CACHE FILEPATH
     "serial rheocap the mpi cell tests compare trajectories against")
 foreach(mode shear periodic poiseuille hybrid guard restart refuse cells multi cells_restart
-        cells_guard signal)
+        cells_guard signal squeeze)
   add_test(NAME mpi_scene_${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_scenes.sh ${mode}
                    ${CMAKE_BINARY_DIR}/rheocap $<TARGET_FILE:rc_mpi_same>

@@ -8,8 +8,10 @@
 #     the same line, the checkpoint kept
 #   restart: 2 ranks stop at step 175 (odd), 3 and 1 ranks continue to
 #     300; both must be bitwise the uninterrupted run on 1 rank
-#   refuse: bad rank counts and grids, squeeze on 2 ranks, a 4-point
-#     stencil reaching past a thin subdomain: exit 2 with one line
+#   refuse: bad rank counts and grids, a 4-point stencil reaching past a
+#     thin subdomain: exit 2 with one line
+#   squeeze: the fluid-free [squeeze] scene on 1, 2, 3 ranks: contact.csv
+#     and summary.json bitwise those of one rank and of the serial build
 #   cells: one RBC across the cuts and the periodic wrap on 1-4 ranks and
 #     grids (2-, 3- and 4-point stencils), bitwise those of one rank, and
 #     its trajectory bitwise that of the serial build ($RHEOCAP_SERIAL);
@@ -163,10 +165,29 @@ case "$mode" in
     expect2 thin_dims 2 "smallest allowed subdomain is 2" "$s" --set parallel.dims=1,1,2 --set box.nz=3
     expect2 grid_product 2 "makes 3 subdomains" "$s" --set parallel.dims=3,1,1
     expect2 bad_dims 1 "three positive integers" "$s" --set parallel.dims=2,0
-    expect2 squeeze_np2 2 "do not run on more than one MPI rank" "$scenes/../../../data/scenes/squeeze.ini"
     # a 4-point stencil reaches 3 sites past the first one: 2-site subdomains are too thin
     expect2 stencil4_thin 4 "reaches 3 sites past a subdomain" "$scenes/cells.ini" \
       --set ibm.stencil=4 --set box.nx=8 --set parallel.dims=4,1,1
+    ;;
+  squeeze)
+    sq="$scenes/../../../data/scenes/squeeze.ini"
+    sqargs=(--set squeeze.points=5 --set capsule.subdivision=6 --set squeeze.delta_max=0.1)
+    for np in 1 2 3; do run "$np" sq$np "$sq" "${sqargs[@]}"; done
+    serial=${RHEOCAP_SERIAL:-}
+    dirs=(sq2 sq3)
+    if [[ -n $serial && -x $serial ]]; then
+      nice -n 10 "$serial" run "$sq" "${sqargs[@]}" -o "$out/sq_serial" -q >"$out/sq_serial.log" 2>&1 ||
+        { echo "FAIL: serial squeeze:"; cat "$out/sq_serial.log"; fail=1; }
+      dirs+=(sq_serial)
+    fi
+    for d in "${dirs[@]}"; do
+      if ! cmp -s "$out/sq1/contact.csv" "$out/$d/contact.csv"; then
+        echo "FAIL: $d/contact.csv differs from 1 rank's"; fail=1
+      fi
+      compare sq1 "$d"
+    done
+    ls "$out/sq2" | grep -vqxE 'contact.csv|summary.json' && { echo "FAIL: extra files in sq2: $(ls "$out/sq2")"; fail=1; }
+    ((fail == 0)) && echo "ok: squeeze on 1, 2, 3 ranks (and serial): the same contact.csv and summary.json"
     ;;
   cells)
     identity rbc_cross 1:1,1,1 2:2,1,1 2:1,1,2 3:3,1,1 3:1,1,3 4:2,2,1 4:1,2,2 4:4,1,1
