@@ -90,6 +90,18 @@ static int crc_range(int fd, off_t from, off_t end, unsigned long *crc) {
 }
 
 /* The seal's SEAL bytes: text, then zeros. */
+unsigned long rc_crc32(const void *data, size_t n) {
+  uLong c = crc32(0L, Z_NULL, 0);
+  const unsigned char *b = data;
+  while (n > 0) { /* zlib takes uInt lengths */
+    const uInt k = n > (1u << 30) ? (1u << 30) : (uInt)n;
+    c = crc32(c, b, k);
+    b += k;
+    n -= k;
+  }
+  return (unsigned long)c;
+}
+
 static void seal_header(char *hdr, long long bytes, unsigned long crc) {
   memset(hdr, 0, SEAL);
   snprintf(hdr, SEAL, "%sbytes %lld\ncrc32 %08lx\n", seal_magic, bytes, crc);

@@ -61,6 +61,9 @@ rc_status rc_h5_read_double(rc_h5_t *h, const char *path, double *data,
                             size_t n);
 rc_status rc_h5_read_attr_double(rc_h5_t *h, const char *obj,
                                  const char *name, double *value);
+/* CRC-32 (zlib's) of n bytes: the checksum the seal uses, for data. */
+unsigned long rc_crc32(const void *data, size_t n);
+
 rc_status rc_h5_read_attr_string(rc_h5_t *h, const char *obj,
                                  const char *name, char **value /* malloc */);
 

@@ -690,7 +690,16 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
     cJSON *pk = cJSON_AddObjectToObject(root, "placement");
     const mem_pack_report_t *r = &c->placed.pack;
     if (!pk) return rc_error(RC_ENOMEM, "out of memory");
-    if (c->placed.file[0]) cJSON_AddStringToObject(pk, "file", c->placed.file);
+    if (c->placed.file[0]) {
+      char crc[16];
+      snprintf(crc, sizeof crc, "%08lx", c->placed.file_crc32);
+      cJSON_AddStringToObject(pk, "file", c->placed.file);
+      cJSON_AddStringToObject(pk, "file_positions_crc32", crc);
+      cJSON_AddStringToObject(pk, "file_commit", c->placed.file_commit);
+      cJSON_AddStringToObject(pk, "file_command", c->placed.file_command);
+      cJSON_AddNumberToObject(pk, "file_min_gap", c->placed.file_min_gap);
+      cJSON_AddNumberToObject(pk, "file_cells", c->placed.ncell);
+    }
     if (c->placed.packed) {
       cJSON_AddNumberToObject(pk, "phi_bare", r->phi_bare);
       cJSON_AddNumberToObject(pk, "intersections", (double)r->isect.intersections);

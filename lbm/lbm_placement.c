@@ -401,6 +401,18 @@ static rc_status place_file(const rc_scene_t *s, const lbm_params_t *lp, const m
     if (!*x) st = rc_error(RC_ENOMEM, "out of memory");
   }
   if (st == RC_OK) st = rc_h5_read_double(h, "/cells/positions", *x, n);
+  /* where the packing came from, for the run's summary: a row of a
+   * campaign names its packing by the command and commit that remake it
+   * and the CRC that checks the remade one */
+  char *attr = NULL;
+  if (st == RC_OK && rc_h5_has(h, "/", "commit") && rc_h5_read_attr_string(h, "/", "commit", &attr) == RC_OK)
+    snprintf(info->file_commit, sizeof info->file_commit, "%s", attr);
+  free(attr);
+  attr = NULL;
+  if (st == RC_OK && rc_h5_has(h, "/", "command") && rc_h5_read_attr_string(h, "/", "command", &attr) == RC_OK)
+    snprintf(info->file_command, sizeof info->file_command, "%s", attr);
+  free(attr);
+  if (st == RC_OK) info->file_crc32 = rc_crc32(*x, sizeof(double) * n);
   rc_h5_close(h);
   for (size_t i = 0; st == RC_OK && i < n; i++)
     if (!isfinite((*x)[i]))
@@ -420,6 +432,7 @@ static rc_status place_file(const rc_scene_t *s, const lbm_params_t *lp, const m
   st = mem_intersect_cells(&ip, info->ncell, off, *x, mem_mesh_nfaces(mesh),
                            mem_mesh_triangles(mesh), &q);
   free(off);
+  info->file_min_gap = q.min_gap;
   if (st == RC_OK && (q.intersections > 0 || q.wall_violations > 0))
     st = rc_error(RC_EINPUT, "%s: the packing has %ld intersecting triangle pairs and %ld nodes "
                   "past a wall", path, q.intersections, q.wall_violations);

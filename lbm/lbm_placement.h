@@ -32,7 +32,11 @@ typedef struct {
   int packed;            /* 1: placement = random ran the packer */
   double pack_stiffen;   /* ... with kappa_s, kappa_b, kappa_v multiplied by this */
   mem_pack_report_t pack;
-  char file[1024];       /* placement = file: the packing read */
+  char file[1024];       /* placement = file: the packing read, */
+  char file_commit[64];  /* ... the commit of the binary that wrote it ("" if not recorded), */
+  char file_command[2048]; /* ... the command that made it, */
+  unsigned long file_crc32; /* ... the CRC-32 of its positions (the same packing, the same value), */
+  double file_min_gap;   /* ... and its smallest node-node gap */
 } lbm_placement_t;
 
 /* Count and nodes of the cells: *x (malloc'd, 3 ncell nnodes doubles,

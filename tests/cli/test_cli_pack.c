@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "rc_cli.h"
+#include "rc_h5.h"
 #include "rc_test.h"
 
 static const char *scene =
@@ -79,6 +80,29 @@ int main(void) {
            ini, rdir, h5);
   rc = rc_cli_run(args, out, sizeof out);
   CHECK(rc == 0, "run from the packing: exit %d\n%s", rc, out);
+  /* the run's summary names the packing: the command and commit that
+   * remake it and the CRC of its positions that checks the remade one */
+  char rsum[800];
+  snprintf(rsum, sizeof rsum, "%s/summary.json", rdir);
+  js = NULL;
+  CHECK(rc_json_read_file(rsum, &js) == RC_OK, "run summary");
+  const cJSON *pl = js ? cJSON_GetObjectItem(js, "placement") : NULL;
+  const cJSON *fc = cJSON_GetObjectItem(pl, "file_command"), *fk = cJSON_GetObjectItem(pl, "file_commit"),
+              *fx = cJSON_GetObjectItem(pl, "file_positions_crc32");
+  CHECK(cJSON_IsString(fc) && strstr(fc->valuestring, "rheocap pack "), "placement.file_command: %s",
+        cJSON_IsString(fc) ? fc->valuestring : "missing");
+  const cJSON *own = js ? cJSON_GetObjectItem(js, "commit") : NULL; /* one binary made both */
+  CHECK(cJSON_IsString(fk) && cJSON_IsString(own) && fk->valuestring[0] &&
+            !strncmp(fk->valuestring, own->valuestring, strlen(fk->valuestring)),
+        "placement.file_commit is the packing binary's: %s", cJSON_IsString(fk) ? fk->valuestring : "missing");
+  size_t npos = 0;
+  double *pos = rc_cli_dataset(h5, "/cells/positions", &npos);
+  char want[16] = "";
+  if (pos) snprintf(want, sizeof want, "%08lx", rc_crc32(pos, sizeof(double) * npos));
+  free(pos);
+  CHECK(cJSON_IsString(fx) && !strcmp(fx->valuestring, want), "placement.file_positions_crc32 %s, the "
+        "file's positions %s", cJSON_IsString(fx) ? fx->valuestring : "missing", want);
+  cJSON_Delete(js);
 
   /* bad requests: exit 2, one line, nothing written */
   struct {
