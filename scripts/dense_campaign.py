@@ -96,7 +96,7 @@ def header():
     return (f"# dense-suspension rheology: data/scenes/dense.ini at r = {R:g} l.u. (812-node RBCs), "
             f"box {BOX[0]} x {BOX[1]} x {BOX[2]} between walls, glued layers as in the scene (K_g in column glue_stiffness)\n"
             f"# shear rate {RATE:.6g} (particle Re {RATE * R * R * 6:.3g}), kappa_s = eta0 rate r / Ca, "
-            f"from 2026-12-22 on with the rate lowered where kappa_s would pass {KS_MAX:g} (tab_param; column shear_rate), "
+            f"from 2026-12-22 on with the rate lowered where kappa_s would pass RC_CAMPAIGN_KS_MAX ({KS_MAX:g} here; tab_param; the row's shear_rate and kappa_s), "
             "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), kappa_alpha = kappa_A = kappa_V = 1\n"
             f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
             "the time series (summary.json *_err)\n"
