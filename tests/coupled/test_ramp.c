@@ -1,5 +1,5 @@
 /* The moduli ramp ([membrane] ramp_strain, ramp_start; lbm_cells.c).
- * One neo-Hookean-like sphere (r = 4, kappa_alpha = kappa_a = kappa_v = 0)
+ * One neo-Hookean-like sphere (r = 4 in 20^3, kappa_alpha = kappa_a = kappa_v = 0)
  * in Couette flow at Ca 0.01, where the Taylor deformation is linear in Ca
  * (D = 25/4 Ca in the small-deformation limit):
  *  (a) halfway through a ramp from 10x, the moduli are 10^0.5 = 3.16x the
@@ -28,13 +28,13 @@ static char out[16384];
 static int run(const char *args) { return rc_cli_run(args, out, sizeof out); }
 
 static const char *scene_text =
-    "[box]\nnx = 24\nny = 24\nnz = 24\n"
+    "[box]\nnx = 20\nny = 20\nnz = 20\n"
     "[fluid]\ntau = 1\n"
     "[walls]\nshear_rate = 0.001\n"
     "[capsule]\nshape = sphere\nradius = 4\nsubdivision = 4\n"
     "[membrane]\ncapillary_number = 0.01\nkappa_b = 0\nkappa_alpha = 0\nkappa_a = 0\nkappa_v = 0\n"
     "[cells]\nplacement = center\n"
-    "[run]\nstrain = 6\ntransient_strain = 3\n"
+    "[run]\nstrain = 4\ntransient_strain = 2.5\n"
     "[output]\nevery = 50\nfields = none\n";
 
 /* D of the time series at the sample nearest `strain`. */
@@ -74,14 +74,14 @@ int main(void) {
 
   snprintf(args, sizeof args, "run %s -q -o %s", scene, plain);
   CHECK(run(args) == 0, "unramped run: %s", out);
-  const char *ramp_set = "--set membrane.ramp_strain=3 --set membrane.ramp_start=10";
+  const char *ramp_set = "--set membrane.ramp_strain=2 --set membrane.ramp_start=10";
   snprintf(args, sizeof args, "run %s -o %s %s", scene, ramp, ramp_set);
   CHECK(run(args) == 0, "ramped run: %s", out);
   CHECK(strstr(out, "moduli ramp") != NULL, "the table shows the ramp");
 
   /* (a) halfway: moduli 10^0.5 x */
-  const double d0 = d_at(plain, 1.5), d1 = d_at(ramp, 1.5);
-  printf("(a) strain 1.5: D %.5f unramped, %.5f ramped, ratio %.4f (moduli ratio %.4f)\n", d0, d1,
+  const double d0 = d_at(plain, 1.0), d1 = d_at(ramp, 1.0);
+  printf("(a) strain 1.0: D %.5f unramped, %.5f ramped, ratio %.4f (moduli ratio %.4f)\n", d0, d1,
          d1 / d0, 1 / sqrt(10));
   CHECK(d0 > 0.03 && d0 < 0.09, "unramped D %.4f near 25/4 Ca = 0.0625", d0);
   CHECK(d1 / d0 > 0.27 && d1 / d0 < 0.36, "ramped D / unramped %.4f in 0.27 .. 0.36", d1 / d0);
@@ -95,7 +95,7 @@ int main(void) {
 
   /* (c) stopped during the ramp, continued: bitwise */
   char sarg[6][64];
-  snprintf(sarg[0], 64, "membrane.ramp_strain=3");
+  snprintf(sarg[0], 64, "membrane.ramp_strain=2");
   snprintf(sarg[1], 64, "membrane.ramp_start=10");
   const char *argv[] = {"run", scene, "-q", "-o", stopped, "--set", sarg[0], "--set", sarg[1], NULL};
   pid_t pid = rc_proc_start(argv, log, 0);
@@ -121,7 +121,7 @@ int main(void) {
   /* (d) bad input */
   struct {
     const char *set, *key;
-  } bad[] = {{"--set membrane.ramp_strain=4", "ramp_strain"},
+  } bad[] = {{"--set membrane.ramp_strain=3", "ramp_strain"},
              {"--set membrane.ramp_start=10", "ramp_start"},
              {"--set membrane.ramp_strain=1 --set membrane.ramp_start=0", "ramp_start"},
              {"--set membrane.ramp_strain=1 --set membrane.ramp_start=nan", "ramp_start"}};
