@@ -353,6 +353,15 @@ static rc_status file_attr(rc_h5_t *h, const char *path, const char *name, doubl
   return RC_OK;
 }
 
+/* A string attribute of the file's root into buf ("" if absent). */
+static void root_attr(rc_h5_t *h, const char *name, char *buf, size_t n) {
+  char *v = NULL;
+  buf[0] = '\0';
+  if (rc_h5_has(h, "/", name) && rc_h5_read_attr_string(h, "/", name, &v) == RC_OK)
+    snprintf(buf, n, "%s", v);
+  free(v);
+}
+
 static rc_status place_file(const rc_scene_t *s, const lbm_params_t *lp, const mem_mesh_t *mesh,
                             double **x, lbm_placement_t *info) {
   const char *path;
@@ -404,15 +413,11 @@ static rc_status place_file(const rc_scene_t *s, const lbm_params_t *lp, const m
   /* where the packing came from, for the run's summary: a row of a
    * campaign names its packing by the command and commit that remake it
    * and the CRC that checks the remade one */
-  char *attr = NULL;
-  if (st == RC_OK && rc_h5_has(h, "/", "commit") && rc_h5_read_attr_string(h, "/", "commit", &attr) == RC_OK)
-    snprintf(info->file_commit, sizeof info->file_commit, "%s", attr);
-  free(attr);
-  attr = NULL;
-  if (st == RC_OK && rc_h5_has(h, "/", "command") && rc_h5_read_attr_string(h, "/", "command", &attr) == RC_OK)
-    snprintf(info->file_command, sizeof info->file_command, "%s", attr);
-  free(attr);
-  if (st == RC_OK) info->file_crc32 = rc_crc32(*x, sizeof(double) * n);
+  if (st == RC_OK) {
+    root_attr(h, "commit", info->file_commit, sizeof info->file_commit);
+    root_attr(h, "command", info->file_command, sizeof info->file_command);
+    info->file_crc32 = rc_crc32(*x, sizeof(double) * n);
+  }
   rc_h5_close(h);
   for (size_t i = 0; st == RC_OK && i < n; i++)
     if (!isfinite((*x)[i]))
