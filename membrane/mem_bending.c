@@ -120,6 +120,20 @@ static inline __attribute__((always_inline)) void edge_block(
   }
 }
 
+/* Two copies of the inlined kernel, one per law: the cosine one stays
+ * vectorised (the harmonic one calls atan2). */
+static inline __attribute__((always_inline)) void edge_block_law(
+    int harmonic, double kb, const double (*ed)[MEM_BLOCK], const double (*ta)[MEM_BLOCK],
+    const double (*tb)[MEM_BLOCK], const double (*r1)[MEM_BLOCK], const double *rc,
+    const double *rs, const double *rw, const double *on, double (*ua)[MEM_BLOCK],
+    double (*ub)[MEM_BLOCK], double (*u1)[MEM_BLOCK], double (*u2)[MEM_BLOCK], double *en,
+    double *ar, double *vo, double *health) {
+  if (harmonic)
+    edge_block(kb, ed, ta, tb, r1, rc, rs, rw, on, ua, ub, u1, u2, en, ar, vo, health, 1);
+  else
+    edge_block(kb, ed, ta, tb, r1, rc, rs, rw, on, ua, ub, u1, u2, en, ar, vo, health, 0);
+}
+
 #define MEM_C2(a) ((const double(*)[MEM_BLOCK])(a))
 
 /* The edge loop.  It also returns the total area and volume, which come
@@ -162,13 +176,8 @@ rc_status mem_bending_kernel_(const mem_mesh_t *m, const mem_moduli_t *k,
       rw[j] = ref[q].w;
       on[j] = j < nb;
     }
-    /* two copies of the inlined kernel: the cosine one stays vectorised */
-    if (harmonic)
-      edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
-                 on, ua, ub, u1, u2, en, ar, vo, health, 1);
-    else
-      edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
-                 on, ua, ub, u1, u2, en, ar, vo, health, 0);
+    edge_block_law(harmonic, kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
+                   on, ua, ub, u1, u2, en, ar, vo, health);
     for (int j = 0; j < nb; j++) {
       if (!(health[j] > 0)) {
         const int *v = edge + 4 * (e0 + j);
@@ -236,13 +245,8 @@ rc_status mem_bending_batch_(const mem_mesh_t *m, const mem_moduli_t *k,
       rs[j] = ref[e].sin0;
       rw[j] = ref[e].w;
     }
-    /* two copies of the inlined kernel: the cosine one stays vectorised */
-    if (harmonic)
-      edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
-                 on, ua, ub, u1, u2, en, ar, vo, health, 1);
-    else
-      edge_block(kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
-                 on, ua, ub, u1, u2, en, ar, vo, health, 0);
+    edge_block_law(harmonic, kb, MEM_C2(ed), MEM_C2(ta), MEM_C2(tb), MEM_C2(r1), rc, rs, rw,
+                   on, ua, ub, u1, u2, en, ar, vo, health);
     int bad = 0;
     for (int j = 0; j < L; j++) {
       bad |= !(health[j] > 0);
