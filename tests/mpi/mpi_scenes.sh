@@ -181,11 +181,14 @@ case "$mode" in
       dirs+=(sq_serial)
     fi
     for d in "${dirs[@]}"; do
-      if ! cmp -s "$out/sq1/contact.csv" "$out/$d/contact.csv"; then
+      # the serial binary may be of another commit: its first line (the
+      # commit) and its summary are not compared, its numbers are
+      if ! cmp -s <(tail -n +2 "$out/sq1/contact.csv") <(tail -n +2 "$out/$d/contact.csv"); then
         echo "FAIL: $d/contact.csv differs from 1 rank's"; fail=1
       fi
-      compare sq1 "$d"
+      [[ $d == sq_serial ]] || compare sq1 "$d"
     done
+    cmp -s "$out/sq1/contact.csv" "$out/sq2/contact.csv" || { echo "FAIL: sq2/contact.csv's header differs"; fail=1; }
     ls "$out/sq2" | grep -vqxE 'contact.csv|summary.json' && { echo "FAIL: extra files in sq2: $(ls "$out/sq2")"; fail=1; }
     ((fail == 0)) && echo "ok: squeeze on 1, 2, 3 ranks (and serial): the same contact.csv and summary.json"
     ;;
