@@ -54,7 +54,14 @@ def load(path):
 
 rows = load(record)
 phis = sorted({r["phi_eff_nominal"] for r in rows})
-cas_all = sorted({round(r["kappa_s"], 12) for r in rows})  # a Ca series: one kappa_s
+def series_key(r):
+    """A Ca series: one nominal Ca, eta0 rate r / kappa_s; the key is 1/Ca
+    (it grows with kappa_s at one rate: the largest is the smallest Ca).
+    Rows with the rate lowered below a kappa_s cap share kappa_s, not Ca."""
+    return float(f"{r['kappa_s'] / ((1 / 6) * r['shear_rate'] * r['cell_radius']):.6g}")
+
+
+cas_all = sorted({series_key(r) for r in rows})
 cmap = plt.get_cmap("viridis")
 
 
@@ -67,7 +74,7 @@ def by_phi(phi):
 
 
 def by_series(ks):
-    return sorted((r for r in rows if round(r["kappa_s"], 12) == ks), key=lambda r: r["phi_eff"])
+    return sorted((r for r in rows if series_key(r) == ks), key=lambda r: r["phi_eff"])
 
 
 def label_ca(ks):

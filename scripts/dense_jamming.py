@@ -8,7 +8,7 @@ RECORD defaults to data/dense/rheology.csv (scripts/dense_campaign.py).
 Every number comes from a `rheocap fit` run on the record itself (columns
 chosen by name, no intermediate file made by hand):
   q      fit powerlaw: eta_rel_bulk ~ Ca^q at the three largest Ca of each
-         phi_eff >= --phic-min (fig_visc; paper q ~ -0.5)
+         phi_eff >= --phic-min (fig_visc; paper q ~ -0.5), one fit per phi_eff
   p      fit hb per phi_eff >= --phic-min on sigma-hat = Ca* (ca_eff) against
          Ca (eq_HB; paper p = 0.56 +- 0.05); its group table holds sigma_y
   phi_c, n   fit yield on those sigma_y (sec_yieldstress; paper 0.66, 2.5 +- 0.5)
@@ -22,6 +22,9 @@ line rheocap gave, and the others go on.  Prints a markdown table and, with
 the smallest phi_eff treated as jammed.
 """
 import json, os, subprocess, sys, tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rc_record
 
 PAPER = {"q": "-0.5", "p": "0.56 ± 0.05", "phi_c": "0.66", "n": "2.5 ± 0.5", "c": "4.7",
          "collapse phi_c": "0.66", "beta": "-", "Delta": "-"}
@@ -78,10 +81,29 @@ rows = []  # (quantity, paper, ours, note)
 hbtab = os.path.join(work, "hb_groups.csv")
 hb = fit("hb", "hb", record, "--columns", "ca,ca_eff,ca_eff_err", "--where", where,
          "--group", "phi_eff_nominal", "--group-table", hbtab)
-pl = fit("powerlaw", "powerlaw", record, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
-         "--where", where, "--window", "0.01:", "--group", "phi_eff_nominal")
-for name, key, j, par, note in (("q", "powerlaw", pl, "q", "eta ~ Ca^q, Ca >= 0.01"),
-                                ("p", "hb", hb, "p", "Herschel-Bulkley exponent")):
+# q per jammed phi over its three largest Ca (the window starts at the third)
+cas = {}
+for r in rc_record.record_rows(record):
+    if float(r["phi_eff_nominal"]) >= phic_min - 1e-9:
+        cas.setdefault(r["phi_eff_nominal"], []).append(float(r["ca"]))
+if not cas:
+    fit("powerlaw", "powerlaw", record, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
+        "--where", where)  # keeps rheocap's reason
+    rows.append(("q", PAPER["q"], "-", results["powerlaw"]["failed"]))
+for phi in sorted(cas, key=float):
+    top = sorted(cas[phi])[-3:]
+    key = f"powerlaw phi_eff {phi}"
+    j = fit(key, "powerlaw", record, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
+            "--where", f"phi_eff_nominal={phi}", "--window", f"{top[0] * (1 - 1e-9):.10g}:")
+    # one "powerlaw" entry in the JSON, a fit per phi_eff under it
+    results.setdefault("powerlaw", {"per_phi_eff": {}})["per_phi_eff"][phi] = results.pop(key)
+    if j is None:
+        rows.append(("q", PAPER["q"], "-", f"phi_eff {phi}: " + results["powerlaw"]["per_phi_eff"][phi]["failed"]))
+        continue
+    v, e = value(j, "q")
+    rows.append(("q", PAPER["q"], f"{v:.3g} ± {e:.2g}" if e is not None else f"{v:.3g}",
+                 f"eta ~ Ca^q over the 3 largest Ca ({top[0]:.3g}..{top[-1]:.3g}), phi_eff {phi}"))
+for name, key, j, par, note in (("p", "hb", hb, "p", "Herschel-Bulkley exponent"),):
     if j is None:
         rows.append((name, PAPER[name], "-", results[key]["failed"]))
         continue
