@@ -89,7 +89,6 @@ static int crc_range(int fd, off_t from, off_t end, unsigned long *crc) {
   return e;
 }
 
-/* The seal's SEAL bytes: text, then zeros. */
 unsigned long rc_crc32(const void *data, size_t n) {
   uLong c = crc32(0L, Z_NULL, 0);
   const unsigned char *b = data;
@@ -102,6 +101,7 @@ unsigned long rc_crc32(const void *data, size_t n) {
   return (unsigned long)c;
 }
 
+/* The seal's SEAL bytes: text, then zeros. */
 static void seal_header(char *hdr, long long bytes, unsigned long crc) {
   memset(hdr, 0, SEAL);
   snprintf(hdr, SEAL, "%sbytes %lld\ncrc32 %08lx\n", seal_magic, bytes, crc);

@@ -698,7 +698,6 @@ rc_status lbm_cells_summary(const lbm_cells_t *c, const rc_series_t *ts, long fi
       cJSON_AddStringToObject(pk, "file_commit", c->placed.file_commit);
       cJSON_AddStringToObject(pk, "file_command", c->placed.file_command);
       cJSON_AddNumberToObject(pk, "file_min_gap", c->placed.file_min_gap);
-      cJSON_AddNumberToObject(pk, "file_cells", c->placed.ncell);
     }
     if (c->placed.packed) {
       cJSON_AddNumberToObject(pk, "phi_bare", r->phi_bare);

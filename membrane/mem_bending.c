@@ -92,7 +92,7 @@ static inline __attribute__((always_inline)) void edge_block(
     /* harmonic: E = kB w u^2, dE/du = kw u; cosine: E = kw (1 - cos u), dE/du = kw sin u */
     const double uu = harmonic ? atan2(su, cu) : su;
     en[j] = harmonic ? 0.5 * kw * uu * uu : kw * (1.0 - cu);
-    /* dE/dtheta = 2 kB w sin(theta - theta0); f = -dE/dtheta dtheta/dx
+    /* dE/dtheta = kw sin u or kw u (uu above); f = -dE/dtheta dtheta/dx
      * with dtheta/dx_a = -|e| n_a/(2A_a), dtheta/dx_b = -|e| n_b/(2A_b),
      * dtheta/dx_2 = -p_a u_a - p_b u_b (p the projections of x_a - x_1,
      * x_b - x_1 on e over |e|^2) and dtheta/dx_1 the rest (sum zero). */
