@@ -47,7 +47,7 @@ the 5 % density check (docs/dense.md).  It freezes build/rheocap before the firs
 Run from the repository root; one point at a time, 2 OpenMP threads
 (RC_THREADS).
 """
-import json, os, shutil, subprocess, sys, time
+import fcntl, json, os, shutil, subprocess, sys, time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign_row
@@ -66,6 +66,7 @@ TRANSIENT = float(os.environ.get("RC_CAMPAIGN_TRANSIENT", "1"))
 PHIS = env_list("RC_CAMPAIGN_PHI", "0.3,0.5,0.66,0.75,0.85,0.9")
 CAS = env_list("RC_CAMPAIGN_CA", "0.001,0.003,0.01,0.03,0.1")
 RATE = 1.6e-4 * (9 / R) ** 2
+ETA0 = 1 / 6  # dense.ini's tau = 1
 # tab_param lowers the rate at small Ca rather than raise kappa_s past 0.2 at
 # r = 9: a membrane's elastic pressure ~ kappa_s / r has to stay small
 # against rho c_s^2 = 1/3, or the density check trips (docs/dense.md)
@@ -130,7 +131,6 @@ def pack_args(phi):
 def ensure_packing(exe, phi, env):
     """The packing of phi_eff `phi` (made once, by the frozen binary); its
     progress lines go to WORK/pack_phiX.log, so a long one can be watched."""
-    import fcntl
     pack = f"{WORK}/pack_phi{phi:g}"
     os.makedirs(WORK, exist_ok=True)
     lk = open(f"{pack}.lock", "w")
@@ -149,7 +149,6 @@ def ensure_packing(exe, phi, env):
 
 def point_lock(phi, ca):
     """An exclusive lock on the point (held until this process ends), or None."""
-    import fcntl
     os.makedirs(WORK, exist_ok=True)
     f = open(f"{WORK}/phi{phi:g}_ca{ca:g}.lock", "w")
     try:
@@ -166,8 +165,12 @@ _locks = []
 
 def done_points():
     # the record's ca is at the bulk rate: a point is its nominal Ca, eta0 rate r / kappa_s
-    return {(float(v["phi_eff_nominal"]), (1 / 6) * float(v["shear_rate"]) * float(v["cell_radius"])
+    return {(float(v["phi_eff_nominal"]), ETA0 * float(v["shear_rate"]) * float(v["cell_radius"])
              / float(v["kappa_s"])) for v in rc_record.record_rows(RECORD)}
+
+
+def is_done(phi, ca, done):
+    return any(abs(phi - q) < 1e-9 and abs(ca / k - 1) < 1e-4 for q, k in done)
 
 
 def rate(ca):
@@ -175,8 +178,9 @@ def rate(ca):
     return min(RATE, 6 * ca * KS_MAX / R)
 
 
-def kappa_s(ca):
-    return (1 / 6) * rate(ca) * R / ca
+def kappa_s(ca, at=None):
+    """eq_Ca: kappa_s = eta0 rate r / Ca, at the point's rate unless `at` is given."""
+    return ETA0 * (rate(ca) if at is None else at) * R / ca
 
 
 def scene_ca():
@@ -194,15 +198,14 @@ def ramp_args(ca):
     if RAMP > TRANSIENT:
         sys.exit(f"dense_campaign.py: RC_CAMPAIGN_RAMP={RAMP:g} is longer than the transient "
                  f"({TRANSIENT:g})")
-    start = PACK_STIFFEN * ((1 / 6) * RATE * R / scene_ca()) / kappa_s(ca)
+    start = PACK_STIFFEN * kappa_s(scene_ca(), at=RATE) / kappa_s(ca)
     return ["--set", f"membrane.ramp_strain={RAMP:g}", "--set", f"membrane.ramp_start={start:.6g}"]
 
 
 def main():
     todo = [(phi, ca) for phi in PHIS for ca in CAS]
     done = done_points()
-    todo = [(p, c) for p, c in todo if not any(abs(p - q) < 1e-9 and abs(c / k - 1) < 1e-4
-                                              for q, k in done)]
+    todo = [(p, c) for p, c in todo if not is_done(p, c, done)]
     if "--list" in sys.argv:
         for p, c in todo:
             print(f"phi_eff {p:g}  Ca {c:g}  (kappa_s {kappa_s(c):.4g}, shear rate {rate(c):.4g})")
@@ -212,7 +215,7 @@ def main():
     for phi, ca in todo:
         # several campaign processes may share the record: a point another
         # one has finished, or is running (its lock held), is skipped
-        if any(abs(phi - q) < 1e-9 and abs(ca / k - 1) < 1e-4 for q, k in done_points()):
+        if is_done(phi, ca, done_points()):
             continue
         lock = point_lock(phi, ca)
         if lock is None:

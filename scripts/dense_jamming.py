@@ -103,14 +103,12 @@ for phi in sorted(cas, key=float):
     v, e = value(j, "q")
     rows.append(("q", PAPER["q"], f"{v:.3g} ± {e:.2g}" if e is not None else f"{v:.3g}",
                  f"eta ~ Ca^q over the 3 largest Ca ({top[0]:.3g}..{top[-1]:.3g}), phi_eff {phi}"))
-for name, key, j, par, note in (("p", "hb", hb, "p", "Herschel-Bulkley exponent"),):
-    if j is None:
-        rows.append((name, PAPER[name], "-", results[key]["failed"]))
-        continue
-    for g in j.get("groups", [j]):
-        v, e = value(g, par)
-        rows.append((name, PAPER[name], f"{v:.3g} ± {e:.2g}" if e is not None else f"{v:.3g}",
-                     f"{note}, phi_eff {g.get('group_value', '')}"))
+if hb is None:
+    rows.append(("p", PAPER["p"], "-", results["hb"]["failed"]))
+for g in hb.get("groups", [hb]) if hb is not None else []:
+    v, e = value(g, "p")
+    rows.append(("p", PAPER["p"], f"{v:.3g} ± {e:.2g}" if e is not None else f"{v:.3g}",
+                 f"Herschel-Bulkley exponent, phi_eff {g.get('group_value', '')}"))
 
 # phi_c and n from the Herschel-Bulkley yield stresses
 if hb is not None:

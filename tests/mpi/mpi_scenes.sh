@@ -11,7 +11,8 @@
 #   refuse: bad rank counts and grids, a 4-point stencil reaching past a
 #     thin subdomain: exit 2 with one line
 #   squeeze: the fluid-free [squeeze] scene on 1, 2, 3 ranks: contact.csv
-#     and summary.json bitwise those of one rank and of the serial build
+#     and summary.json bitwise those of one rank, no other files; the
+#     serial build's contact.csv numbers the same
 #   cells: one RBC across the cuts and the periodic wrap on 1-4 ranks and
 #     grids (2-, 3- and 4-point stencils), bitwise those of one rank, and
 #     its trajectory bitwise that of the serial build ($RHEOCAP_SERIAL);
@@ -183,12 +184,12 @@ case "$mode" in
     for d in "${dirs[@]}"; do
       # the serial binary may be of another commit: its first line (the
       # commit) and its summary are not compared, its numbers are
-      if ! cmp -s <(tail -n +2 "$out/sq1/contact.csv") <(tail -n +2 "$out/$d/contact.csv"); then
-        echo "FAIL: $d/contact.csv differs from 1 rank's"; fail=1
-      fi
-      [[ $d == sq_serial ]] || compare sq1 "$d"
+      if [[ $d == sq_serial ]]; then
+        cmp -s <(tail -n +2 "$out/sq1/contact.csv") <(tail -n +2 "$out/$d/contact.csv")
+      else
+        cmp -s "$out/sq1/contact.csv" "$out/$d/contact.csv" && compare sq1 "$d"
+      fi || { echo "FAIL: $d differs from 1 rank's"; fail=1; }
     done
-    cmp -s "$out/sq1/contact.csv" "$out/sq2/contact.csv" || { echo "FAIL: sq2/contact.csv's header differs"; fail=1; }
     ls "$out/sq2" | grep -vqxE 'contact.csv|summary.json' && { echo "FAIL: extra files in sq2: $(ls "$out/sq2")"; fail=1; }
     ((fail == 0)) && echo "ok: squeeze on 1, 2, 3 ranks (and serial): the same contact.csv and summary.json"
     ;;
