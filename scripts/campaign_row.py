@@ -59,6 +59,9 @@ def row(path, rel_to, commit=None):
 
 
 def main(argv):
+    if "-h" in argv or "--help" in argv:
+        print(__doc__)
+        return
     header = "--header" in argv
     paths = [a for a in argv if a != "--header"]
     rel_to = os.environ.get("RC_CAMPAIGN_DIR", os.getcwd())

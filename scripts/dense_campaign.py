@@ -203,6 +203,7 @@ def ramp_args(ca):
 
 
 def main():
+    rc_record.help_if_asked()
     todo = [(phi, ca) for phi in PHIS for ca in CAS]
     done = done_points()
     todo = [(p, c) for p, c in todo if not is_done(p, c, done)]

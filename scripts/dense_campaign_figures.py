@@ -24,6 +24,11 @@ line is computed here from the record, nothing is typed in.
 """
 import csv, math, os, subprocess, sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rc_record
+
+rc_record.help_if_asked()
+
 import matplotlib
 
 matplotlib.use("Agg")

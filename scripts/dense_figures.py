@@ -17,6 +17,10 @@ import json
 import os
 import sys
 
+if "-h" in sys.argv or "--help" in sys.argv:  # before the plotting imports
+    print(__doc__.strip())
+    sys.exit(0)
+
 import h5py
 import matplotlib
 

@@ -41,9 +41,7 @@ def option(name, default):
     return default
 
 
-if "-h" in sys.argv or "--help" in sys.argv:
-    print(__doc__)
-    sys.exit(0)
+rc_record.help_if_asked()
 exe = option("--rheocap", "build/rheocap")
 squeeze = option("--squeeze", None)
 phic_min = float(option("--phic-min", "0.66"))

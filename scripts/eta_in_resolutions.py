@@ -16,6 +16,8 @@ import os, sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import rc_record
 
+rc_record.help_if_asked()
+
 orient = sys.argv[1] if len(sys.argv) > 1 else "perpendicular"
 lo, hi = (float(sys.argv[2]), float(sys.argv[3])) if len(sys.argv) > 3 else (6.0, 9.0)
 

@@ -41,9 +41,7 @@ import json, os, shutil, subprocess, sys, time
 import rc_record
 from concurrent.futures import ThreadPoolExecutor
 
-if "-h" in sys.argv or "--help" in sys.argv:
-    print(__doc__)
-    sys.exit(0)
+rc_record.help_if_asked()
 orient = sys.argv[1] if len(sys.argv) > 1 else "perpendicular"
 AXES = {"perpendicular": "z", "inplane": "y", "confined": "z"}
 if orient not in AXES:

@@ -141,13 +141,24 @@ def clean_build(commit="HEAD", cache=CACHE):
     return path, ident
 
 
+def help_if_asked(argv=None):
+    """-h or --help anywhere on the command line: print the running script's
+    docstring and exit 0, before anything is built, frozen or read."""
+    argv = sys.argv if argv is None else argv
+    if "-h" in argv or "--help" in argv:
+        print((sys.modules["__main__"].__doc__ or "").strip())
+        sys.exit(0)
+
+
 def data_binary(argv=None, default_build="build"):
     """The binary a data script runs, from its command line: --commit SHA
     (clean build of SHA), else RHEOCAP (an executable) or RHEOCAP_BUILD (a
     build folder, default build/) frozen; --allow-dirty accepts a dirty one
     with its diff.  Prints what runs; exits 2 with the reason when refused.
-    Removes the options it used from argv (sys.argv by default)."""
+    Removes the options it used from argv (sys.argv by default); --help
+    prints the script's docstring first (help_if_asked)."""
     argv = sys.argv if argv is None else argv
+    help_if_asked(argv)
     allow = "--allow-dirty" in argv
     while "--allow-dirty" in argv:
         argv.remove("--allow-dirty")
