@@ -1,6 +1,6 @@
 add_library(rc_common STATIC
   rc_status.c rc_csv.c rc_range.c rc_stats.c rc_series.c rc_provenance.c rc_scene.c
-  rc_output.c rc_h5.c rc_progress.c rc_scene_diff.c rc_fixsum.c)
+  rc_output.c rc_h5.c rc_progress.c rc_scene_diff.c rc_fixsum.c rc_file_block.c)
 # rc_par.h: MPI in the MPI build, a one-rank stand-in otherwise (no mpi.h)
 if(RHEOCAP_MPI)
   target_sources(rc_common PRIVATE rc_par_mpi.c)

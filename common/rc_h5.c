@@ -151,24 +151,50 @@ rc_status rc_h5_create(const char *path, rc_h5_t **out) {
   return RC_OK;
 }
 
-rc_status rc_h5_commit(rc_h5_t *h) {
+rc_status rc_h5_close_unsealed(rc_h5_t *h, char *tmp, size_t n) {
+  rc_tmp_path(tmp, n, h->path);
   if (h->null) {
     free(h);
     return RC_OK;
   }
-  herr_t e = H5Fclose(h->file);
+  const herr_t e = H5Fclose(h->file);
   reason_t r;
   if (e < 0) h5_reason(&r);
-  char path[4096], tmp[4200];
+  char path[4096];
   snprintf(path, sizeof path, "%s", h->path);
-  rc_tmp_path(tmp, sizeof tmp, path);
   free(h);
-  rc_status st = e < 0 ? rc_error(RC_EIO, "cannot write %s: %s", path, r.text) : seal(tmp, path);
+  if (e < 0) {
+    remove(tmp);
+    return rc_error(RC_EIO, "cannot write %s: %s", path, r.text);
+  }
+  return RC_OK;
+}
+
+rc_status rc_h5_seal_commit(const char *path) {
+  if (!rc_par_is_root()) return RC_OK;
+  char tmp[4200];
+  rc_tmp_path(tmp, sizeof tmp, path);
+  const rc_status st = seal(tmp, path);
   if (st != RC_OK) {
     remove(tmp); /* a failed file never reaches the final name */
     return st;
   }
   return rc_commit_tmp(path);
+}
+
+void rc_h5_remove_unsealed(const char *path) {
+  if (!rc_par_is_root()) return;
+  char tmp[4200];
+  rc_tmp_path(tmp, sizeof tmp, path);
+  remove(tmp);
+}
+
+rc_status rc_h5_commit(rc_h5_t *h) {
+  char path[4096], tmp[4200];
+  snprintf(path, sizeof path, "%s", h->path);
+  const int null = h->null;
+  RC_TRY(rc_h5_close_unsealed(h, tmp, sizeof tmp));
+  return null ? RC_OK : rc_h5_seal_commit(path);
 }
 
 void rc_h5_abort(rc_h5_t *h) {
@@ -248,9 +274,11 @@ static rc_status parent(rc_h5_t *h, const char *path) {
   return rc_h5_group(h, buf);
 }
 
-static rc_status write_any(rc_h5_t *h, const char *path, int rank,
-                           const size_t *dims, hid_t type, const void *data,
-                           int compress) {
+/* A dataset with `data` written, or (data NULL) reserved: contiguous and
+ * allocated now, so its bytes have an address (*offset), never filled,
+ * since they are all written later. */
+static rc_status create_any(rc_h5_t *h, const char *path, int rank, const size_t *dims,
+                            hid_t type, const void *data, int compress, long long *offset) {
   if (h->null) return RC_OK;
   RC_TRY(parent(h, path));
   hsize_t hd[8], chunk[8];
@@ -262,7 +290,11 @@ static rc_status write_any(rc_h5_t *h, const char *path, int rank,
   }
   hid_t space = H5Screate_simple(rank, hd, NULL);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-  if (compress && total > 0) {
+  if (!data) {
+    H5Pset_layout(dcpl, H5D_CONTIGUOUS);
+    H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
+    H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER);
+  } else if (compress && total > 0) {
     /* Chunks of whole trailing dimensions, about 1 MiB at most. */
     size_t bytes = H5Tget_size(type), acc = bytes;
     for (int i = rank - 1; i >= 0; i--) {
@@ -277,14 +309,33 @@ static rc_status write_any(rc_h5_t *h, const char *path, int rank,
   }
   hid_t ds = H5Dcreate2(h->file, path, type, space, H5P_DEFAULT, dcpl,
                         H5P_DEFAULT);
-  herr_t e = ds < 0 ? -1 : H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  herr_t e = ds < 0 ? -1 : data ? H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
+  const haddr_t at = ds < 0 || data ? HADDR_UNDEF : H5Dget_offset(ds);
   reason_t r;
   if (e < 0) h5_reason(&r);
   if (ds >= 0) H5Dclose(ds);
   H5Pclose(dcpl);
   H5Sclose(space);
   if (e < 0) return rc_error(RC_EIO, "cannot write %s (dataset %s): %s", h->path, path, r.text);
+  if (!data && at == HADDR_UNDEF)
+    return rc_error(RC_EIO, "cannot write %s (dataset %s): no file address", h->path, path);
+  if (!data) *offset = (long long)at;
   return RC_OK;
+}
+
+static rc_status write_any(rc_h5_t *h, const char *path, int rank, const size_t *dims,
+                           hid_t type, const void *data, int compress) {
+  static const double none = 0; /* an empty dataset may come without data */
+  size_t total = 1;
+  for (int i = 0; i < rank && i < 8; i++) total *= dims[i];
+  if (!data && total > 0) return rc_error(RC_EINTERNAL, "HDF5: %s: no data to write", path);
+  return create_any(h, path, rank, dims, type, data ? data : &none, compress, NULL);
+}
+
+rc_status rc_h5_reserve_double(rc_h5_t *h, const char *path, int rank, const size_t *dims,
+                               long long *offset) {
+  *offset = -1;
+  return create_any(h, path, rank, dims, H5T_NATIVE_DOUBLE, NULL, 0, offset);
 }
 
 rc_status rc_h5_write_double(rc_h5_t *h, const char *path, int rank,
@@ -384,6 +435,17 @@ void rc_h5_close(rc_h5_t *h) {
   if (!h) return;
   H5Fclose(h->file);
   free(h);
+}
+
+rc_status rc_h5_offset(rc_h5_t *h, const char *path, long long *offset) {
+  hid_t ds = H5Dopen2(h->file, path, H5P_DEFAULT);
+  if (ds < 0) return rc_error(RC_EINPUT, "%s: no dataset %s", h->path, path);
+  const haddr_t at = H5Dget_offset(ds);
+  H5Dclose(ds);
+  if (at == HADDR_UNDEF)
+    return rc_error(RC_EINPUT, "%s: dataset %s is not stored contiguously", h->path, path);
+  *offset = (long long)at;
+  return RC_OK;
 }
 
 rc_status rc_h5_size(rc_h5_t *h, const char *path, size_t *n) {

@@ -28,6 +28,22 @@ rc_status rc_h5_commit(rc_h5_t *h);
 /* Closes and removes the temporary file (NULL-safe). */
 void rc_h5_abort(rc_h5_t *h);
 
+/* Datasets too large for one process: a contiguous dataset of doubles,
+ * allocated but not filled, whose bytes are written later by offset (every
+ * MPI rank its own part: rc_par_file_block) between the two halves of
+ * rc_h5_commit below.  *offset: its first byte in the file (-1 on a rank
+ * whose handle writes nothing). */
+rc_status rc_h5_reserve_double(rc_h5_t *h, const char *path, int rank, const size_t *dims,
+                               long long *offset);
+/* rc_h5_commit in two halves: close the HDF5 file, leaving it unsealed
+ * under its temporary name (every rank gets that name in tmp; the handle
+ * is freed either way) ... */
+rc_status rc_h5_close_unsealed(rc_h5_t *h, char *tmp, size_t n);
+/* ... then seal it, sync it and rename it into place (rank 0; RC_OK
+ * elsewhere), or remove it (rank 0). */
+rc_status rc_h5_seal_commit(const char *path);
+void rc_h5_remove_unsealed(const char *path);
+
 /* Creates the group (parents included) if missing. */
 rc_status rc_h5_group(rc_h5_t *h, const char *path);
 /* Attributes on an existing object ("/" for the file). */
@@ -55,6 +71,9 @@ rc_status rc_h5_open_read(const char *path, rc_h5_t **out);
 /* 1 if the object exists (and has the attribute, when attr is not NULL). */
 int rc_h5_has(rc_h5_t *h, const char *obj, const char *attr);
 void rc_h5_close(rc_h5_t *h); /* NULL-safe, read handles */
+/* First byte in the file of a contiguous, allocated dataset (what
+ * rc_h5_write_* writes uncompressed, and rc_h5_reserve_double). */
+rc_status rc_h5_offset(rc_h5_t *h, const char *path, long long *offset);
 /* Number of elements of a dataset. */
 rc_status rc_h5_size(rc_h5_t *h, const char *path, size_t *n);
 rc_status rc_h5_read_double(rc_h5_t *h, const char *path, double *data,

@@ -1,9 +1,12 @@
 /* rc_par.h over MPI (OpenMPI 4.1 on Debian 12). */
+#include <errno.h>
 #include <mpi.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "rc_file_block.h"
 #include "rc_par.h"
 
 static int g_rank = 0, g_size = 1, g_init = 0;
@@ -268,4 +271,102 @@ rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x) {
   if (e != MPI_SUCCESS) return mpi_fail(e, "posting the halo exchange");
   e = MPI_Waitall(k, c->req, MPI_STATUSES_IGNORE);
   return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Waitall of the halo exchange");
+}
+
+static rc_status io_fail(int err, const char *what, const char *path) {
+  char text[MPI_MAX_ERROR_STRING];
+  int len = 0;
+  MPI_Error_string(err, text, &len);
+  return rc_error(RC_EIO, "cannot %s %s: %.*s", what, path, len, text);
+}
+
+/* Outside mpirun the POSIX form (rc_file_block.h) serves the one process. */
+struct rc_par_file_s {
+  MPI_File fh;
+  rc_file_block_t b; /* b.path and b.write also under MPI */
+};
+
+rc_status rc_par_file_open(const char *path, int write, rc_par_file_t **out) {
+  *out = NULL;
+  rc_par_file_t *f = calloc(1, sizeof *f);
+  if (!f) return rc_error(RC_ENOMEM, "out of memory");
+  rc_status st = RC_OK;
+  if (!g_init) {
+    st = rc_file_block_open(&f->b, path, write);
+  } else {
+    snprintf(f->b.path, sizeof f->b.path, "%s", path);
+    f->b.write = write;
+    /* a rank that cannot open the file would leave the others waiting in
+     * the collective open: agree first */
+    const int mine = access(path, write ? W_OK : R_OK) == 0, se = mine ? 0 : errno;
+    int ok = mine;
+    if (MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD) != MPI_SUCCESS || !ok)
+      st = mine ? rc_error(RC_EIO, "cannot open %s: another rank cannot open it", path)
+                : rc_error(RC_EIO, "cannot open %s: %s", path, strerror(se));
+    if (st == RC_OK) {
+      const int e = MPI_File_open(MPI_COMM_WORLD, path, write ? MPI_MODE_WRONLY : MPI_MODE_RDONLY,
+                                  MPI_INFO_NULL, &f->fh);
+      if (e != MPI_SUCCESS) st = io_fail(e, "open", path);
+    }
+  }
+  if (st != RC_OK) {
+    free(f);
+    return st;
+  }
+  *out = f;
+  return RC_OK;
+}
+
+rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, const long full[3],
+                            const long start[3], const long count[3], double *buf) {
+  if (!g_init) return rc_file_block_move(&f->b, write, offset, full, start, count, buf);
+  const char *path = f->b.path;
+  const long n = count[0] * count[1] * count[2];
+  if (n > 2147483647L) return rc_error(RC_EINTERNAL, "%s: a block over 2^31 doubles", path);
+  /* a rank with an empty block views the file as plain doubles and moves
+   * none: MPI subarrays must not be empty, the collective still needs it */
+  MPI_Datatype view = MPI_DOUBLE;
+  int e = MPI_SUCCESS;
+  if (n > 0) {
+    int sz[3], sub[3], at[3];
+    for (int a = 0; a < 3; a++) {
+      sz[a] = (int)full[a];
+      sub[a] = (int)count[a];
+      at[a] = (int)start[a];
+    }
+    e = MPI_Type_create_subarray(3, sz, sub, at, MPI_ORDER_C, MPI_DOUBLE, &view);
+    if (e == MPI_SUCCESS) e = MPI_Type_commit(&view);
+  }
+  int ok = e == MPI_SUCCESS;
+  if (MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD) != MPI_SUCCESS || !ok) {
+    if (view != MPI_DOUBLE) MPI_Type_free(&view);
+    return rc_error(RC_EINTERNAL, "%s: MPI subarray type failed on a rank", path);
+  }
+  e = MPI_File_set_view(f->fh, (MPI_Offset)offset, MPI_DOUBLE, view, "native", MPI_INFO_NULL);
+  MPI_Status status;
+  if (e == MPI_SUCCESS)
+    e = write ? MPI_File_write_all(f->fh, buf, (int)n, MPI_DOUBLE, &status)
+              : MPI_File_read_all(f->fh, buf, (int)n, MPI_DOUBLE, &status);
+  int got = (int)n;
+  if (e == MPI_SUCCESS && !write) MPI_Get_count(&status, MPI_DOUBLE, &got);
+  if (view != MPI_DOUBLE) MPI_Type_free(&view);
+  if (e != MPI_SUCCESS) return io_fail(e, write ? "write" : "read", path);
+  if (got != (int)n)
+    return rc_error(RC_EIO, "cannot read %s: the file is shorter than its dataset", path);
+  return RC_OK;
+}
+
+rc_status rc_par_file_close(rc_par_file_t *f) {
+  if (!f) return RC_OK;
+  rc_status st = RC_OK;
+  if (!g_init) {
+    st = rc_file_block_close(&f->b);
+  } else {
+    int e = f->b.write ? MPI_File_sync(f->fh) : MPI_SUCCESS;
+    const int c = MPI_File_close(&f->fh);
+    if (e == MPI_SUCCESS) e = c;
+    if (e != MPI_SUCCESS) st = io_fail(e, "write", f->b.path);
+  }
+  free(f);
+  return st;
 }

@@ -1,6 +1,8 @@
 /* rc_par.h for the serial build: one rank, no MPI. */
+#include <stdlib.h>
 #include <string.h>
 
+#include "rc_file_block.h"
 #include "rc_par.h"
 
 struct rc_cart_s {
@@ -94,4 +96,31 @@ rc_status rc_cart_exchange(rc_cart_t *c, const rc_exchange_t *x) {
     memcpy(x->rbuf[r], x->sbuf[m], sizeof(double) * (size_t)x->scount[m]);
   }
   return RC_OK;
+}
+
+struct rc_par_file_s {
+  rc_file_block_t b;
+};
+
+rc_status rc_par_file_open(const char *path, int write, rc_par_file_t **out) {
+  *out = calloc(1, sizeof **out);
+  if (!*out) return rc_error(RC_ENOMEM, "out of memory");
+  const rc_status st = rc_file_block_open(&(*out)->b, path, write);
+  if (st != RC_OK) {
+    free(*out);
+    *out = NULL;
+  }
+  return st;
+}
+
+rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, const long full[3],
+                            const long start[3], const long count[3], double *buf) {
+  return rc_file_block_move(&f->b, write, offset, full, start, count, buf);
+}
+
+rc_status rc_par_file_close(rc_par_file_t *f) {
+  if (!f) return RC_OK;
+  const rc_status st = rc_file_block_close(&f->b);
+  free(f);
+  return st;
 }

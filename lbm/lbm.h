@@ -110,5 +110,12 @@ void lbm_halo_size(const lbm_t *lb, long *doubles, int *messages);
  * every rank. */
 rc_status lbm_state_get(const lbm_t *lb, double *buf);
 rc_status lbm_state_set(lbm_t *lb, const double *buf, long time);
+/* The same state straight into (out of) a file, for checkpoints of any
+ * size: a contiguous [19][nodes] dataset of doubles at byte `offset` of
+ * `path` (rc_h5_reserve_double, rc_h5_offset), the layout of
+ * lbm_state_get.  Distributed: collective, every rank moves only its own
+ * sites (MPI-IO), so no rank holds the whole state. */
+rc_status lbm_state_write_file(const lbm_t *lb, const char *path, long long offset);
+rc_status lbm_state_read_file(lbm_t *lb, const char *path, long long offset, long time);
 
 #endif

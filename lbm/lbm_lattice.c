@@ -6,6 +6,7 @@
 
 #include "lbm_impl.h"
 #include "lbm_mpi.h"
+#include "rc_par.h"
 
 void lbm_params_default(lbm_params_t *p) {
   memset(p, 0, sizeof *p);
@@ -345,13 +346,41 @@ rc_status lbm_state_get(const lbm_t *lb, double *buf) {
   return RC_OK;
 }
 
-rc_status lbm_state_set(lbm_t *lb, const double *buf, long time) {
-  if (lb->dist) return lbm_mpi_state_set(lb, buf, time);
-  for (int i = 0; i < Q; i++) memcpy(lb->f[i], buf + (long)i * lb->n, (size_t)lb->n * sizeof(double));
+/* The populations are those of `time`: no velocity field, no wall sums yet. */
+static rc_status after_set(lbm_t *lb, long time) {
+  if (lb->dist) return lbm_mpi_state_after_set(lb, time);
   lb->t = time;
   lb->vel_time = -1;
   lbm_wall_reset(lb);
   return RC_OK;
+}
+
+rc_status lbm_state_set(lbm_t *lb, const double *buf, long time) {
+  if (lb->dist) return lbm_mpi_state_set(lb, buf, time);
+  for (int i = 0; i < Q; i++) memcpy(lb->f[i], buf + (long)i * lb->n, (size_t)lb->n * sizeof(double));
+  return after_set(lb, time);
+}
+
+/* One block per population: its n doubles are the whole box. */
+static rc_status state_file(lbm_t *lb, const char *path, long long offset, int write) {
+  if (lb->dist) return lbm_mpi_state_file(lb, path, offset, write);
+  const long full[3] = {lb->p.nz, lb->p.ny, lb->p.nx}, start[3] = {0, 0, 0};
+  rc_par_file_t *f = NULL;
+  rc_status st = rc_par_file_open(path, write, &f);
+  for (int i = 0; st == RC_OK && i < Q; i++)
+    st = rc_par_file_block(f, write, offset + (long long)sizeof(double) * i * lb->n, full, start,
+                           full, lb->f[i]);
+  const rc_status sc = rc_par_file_close(f);
+  return st != RC_OK ? st : sc;
+}
+
+rc_status lbm_state_write_file(const lbm_t *lb, const char *path, long long offset) {
+  return state_file((lbm_t *)lb, path, offset, 1); /* writing leaves lb as it is */
+}
+
+rc_status lbm_state_read_file(lbm_t *lb, const char *path, long long offset, long time) {
+  RC_TRY(state_file(lb, path, offset, 0));
+  return after_set(lb, time);
 }
 
 rc_status lbm_profile_ux(const lbm_t *lb, double *prof) {

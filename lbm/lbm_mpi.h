@@ -123,6 +123,11 @@ int lbm_mpi_threads(const lbm_t *lb);
 void lbm_mpi_node_populations(const lbm_t *lb, int x, int y, int z, double f[Q]);
 rc_status lbm_mpi_state_get(const lbm_t *lb, double *buf);
 rc_status lbm_mpi_state_set(lbm_t *lb, const double *buf, long time);
+/* Collective: own sites to (write) or from a file (lbm_state_write_file);
+ * after a read, lbm_mpi_state_after_set. */
+rc_status lbm_mpi_state_file(lbm_t *lb, const char *path, long long offset, int write);
+/* The populations just set are those of `time` (the halo it needs). */
+rc_status lbm_mpi_state_after_set(lbm_t *lb, long time);
 rc_status lbm_mpi_moments(const lbm_t *lb, double *rho, double *u);
 
 /* The kernel's read pointers of own row (y, z) at parity `odd`. */

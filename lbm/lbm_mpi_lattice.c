@@ -365,12 +365,53 @@ rc_status lbm_mpi_state_set(lbm_t *lb, const double *buf, long time) {
         const long g = global_idx(lb, x, y, z), l = lbm_mpi_idx(d, x, y, z);
         for (int i = 0; i < Q; i++) d->f[i][l] = buf[(long)i * N + g];
       }
+  return lbm_mpi_state_after_set(lb, time);
+}
+
+rc_status lbm_mpi_state_after_set(lbm_t *lb, long time) {
   lb->t = time;
   lb->vel_time = -1;
   lb->wall_steps = 0;
   lbm_mpi_wall_reset(lb);
   /* at odd time the next step reads the neighbours' slots from our ghosts */
   return rc_par_agree((time & 1) ? lbm_mpi_halo_forward(lb) : RC_OK);
+}
+
+/* Population i of every own site, packed (z, y, x) row-major: the rank's
+ * block of the [nz][ny][nx] array the file holds for i. */
+static void own_block(lbm_t *lb, int i, double *buf, int to_lattice) {
+  lbm_dist_t *d = lb->dist;
+  long m = 0;
+  for (int z = 0; z < d->n[2]; z++)
+    for (int y = 0; y < d->n[1]; y++)
+      for (int x = 0; x < d->n[0]; x++, m++) {
+        double *slot = &d->f[i][lbm_mpi_idx(d, x, y, z)];
+        if (to_lattice)
+          *slot = buf[m];
+        else
+          buf[m] = *slot;
+      }
+}
+
+rc_status lbm_mpi_state_file(lbm_t *lb, const char *path, long long offset, int write) {
+  lbm_dist_t *d = lb->dist;
+  const long nown = (long)d->n[0] * d->n[1] * d->n[2];
+  const long full[3] = {lb->p.nz, lb->p.ny, lb->p.nx}, start[3] = {d->lo[2], d->lo[1], d->lo[0]},
+             count[3] = {d->n[2], d->n[1], d->n[0]};
+  double *buf = malloc(sizeof(double) * (size_t)(nown + 1));
+  rc_status st = rc_par_agree(buf ? RC_OK : rc_error(RC_ENOMEM, "checkpoint: out of memory"));
+  rc_par_file_t *f = NULL;
+  if (st == RC_OK) st = rc_par_agree(rc_par_file_open(path, write, &f));
+  for (int i = 0; st == RC_OK && i < Q; i++) {
+    if (write) own_block(lb, i, buf, 0);
+    st = rc_par_file_block(f, write, offset + (long long)sizeof(double) * i * lbm_nodes(lb), full,
+                           start, count, buf);
+    st = rc_par_agree(st);
+    if (st == RC_OK && !write) own_block(lb, i, buf, 1);
+  }
+  const rc_status sc = f ? rc_par_agree(rc_par_file_close(f)) : RC_OK;
+  free(buf);
+  return st != RC_OK ? st : sc;
 }
 
 static void pack_moments(const lbm_t *lb, int x, int y, int z, double *v) {

@@ -107,13 +107,13 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
                                const lbm_cells_t *cells, const lbm_bulk_t *bulk,
                                double mass0) {
   const long n = lbm_nodes(lb);
-  /* under MPI the state is gathered to rank 0, which writes the file */
-  double *buf = rc_par_is_root() ? malloc(sizeof(double) * 19 * (size_t)n) : NULL;
-  RC_TRY(rc_par_agree(rc_par_is_root() && !buf ? rc_error(RC_ENOMEM, "checkpoint: out of memory")
-                                               : RC_OK));
+  /* Rank 0 writes the file with the populations' dataset reserved; then
+   * every rank writes its own sites into it (MPI-IO under mpirun), and
+   * rank 0 seals it.  No rank ever holds the whole lattice. */
   rc_h5_t *h = NULL;
-  rc_status st = lbm_state_get(lb, buf);
-  if (st == RC_OK) st = rc_h5_create(path, &h);
+  long long offset = -1;
+  rc_status st = rc_h5_create(path, &h);
+  const int created = st == RC_OK;
   if (st == RC_OK) st = rc_provenance_h5(h, s, NULL);
   if (st == RC_OK) st = rc_h5_attr_long(h, "/", "checkpoint_format", CHECKPOINT_FORMAT);
   if (st == RC_OK) st = rc_h5_attr_double(h, "/", "step", (double)lbm_time(lb));
@@ -123,16 +123,23 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   const size_t nid = 9;
   if (st == RC_OK) st = rc_h5_write_double(h, "/lattice/identity", 1, &nid, id, 0);
   const size_t dims[2] = {19, (size_t)n};
-  if (st == RC_OK) st = rc_h5_write_double(h, "/lattice/populations", 2, dims, buf, 0);
-  free(buf);
+  if (st == RC_OK) st = rc_h5_reserve_double(h, "/lattice/populations", 2, dims, &offset);
   if (st == RC_OK && ts->n > 0) st = rc_series_write_h5(ts, h, "/timeseries");
   if (st == RC_OK && cells) st = lbm_cells_state_write(cells, h);
   if (st == RC_OK && bulk) st = lbm_bulk_state_write(bulk, h);
-  if (st != RC_OK) {
-    rc_h5_abort(h);
-    return st;
-  }
-  return rc_h5_commit(h);
+  char tmp[4200];
+  if (st != RC_OK)
+    rc_h5_abort(h); /* NULL-safe; removes the temporary file */
+  else
+    st = rc_h5_close_unsealed(h, tmp, sizeof tmp); /* frees h */
+  st = rc_par_agree(st);
+  /* rank 0's names: the temporary file's carries its process id */
+  if (st == RC_OK) st = rc_par_agree(rc_par_bcast(&offset, sizeof offset, 0));
+  if (st == RC_OK) st = rc_par_agree(rc_par_bcast(tmp, sizeof tmp, 0));
+  if (st == RC_OK) st = lbm_state_write_file(lb, tmp, offset);
+  if (st == RC_OK) st = rc_par_agree(rc_h5_seal_commit(path));
+  else if (created) rc_h5_remove_unsealed(path); /* a failed file never reaches its name */
+  return st;
 }
 
 /* What a file given to --restart is, when it is not a checkpoint. */
@@ -198,12 +205,17 @@ rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, const rc_scene_t *s, 
                     "a restart needs the same box, fluid and walls",
                     path, identity_names[i], id[i], want[i]);
   if (info) info->step = (long)step;
+  /* every rank reads its own sites from the file (MPI-IO under mpirun) */
   const long n = lbm_nodes(lb);
-  double *buf = st == RC_OK ? malloc(sizeof(double) * 19 * (size_t)n) : NULL;
-  if (st == RC_OK && !buf) st = rc_error(RC_ENOMEM, "out of memory");
-  if (st == RC_OK) st = rc_h5_read_double(h, "/lattice/populations", buf, 19 * (size_t)n);
-  if (st == RC_OK) st = lbm_state_set(lb, buf, (long)step);
-  free(buf);
+  size_t have = 0;
+  long long offset = -1;
+  if (st == RC_OK) st = rc_h5_size(h, "/lattice/populations", &have);
+  if (st == RC_OK && have != 19 * (size_t)n)
+    st = rc_error(RC_EINPUT, "%s: /lattice/populations holds %zu values, the lattice needs %zu",
+                  path, have, 19 * (size_t)n);
+  if (st == RC_OK) st = rc_h5_offset(h, "/lattice/populations", &offset);
+  st = rc_par_agree(st);
+  if (st == RC_OK) st = lbm_state_read_file(lb, path, offset, (long)step);
   size_t m = 0;
   if (st == RC_OK && rc_h5_size(h, "/timeseries/step", &m) == RC_OK && m > 0)
     st = rc_series_read_h5(ts, h, "/timeseries");
