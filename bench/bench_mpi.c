@@ -5,9 +5,12 @@
  * (the kernel the serial build runs) and starts `mpirun -np 1` and
  * `mpirun -np 2` of `rheocap bench mpi --worker` (one thread per rank),
  * which print their MLUPS and halo.  Last line: mpi_ratio = MLUPS of 2
- * ranks over the OpenMP lattice on 2 threads.  Palabos, the peer the issue
- * names, is not installable here (no Debian package, no network beyond
- * Debian's mirror), so it is not run: see docs/scaling.md.
+ * ranks over the OpenMP lattice on 2 threads.  Then the peer the issue
+ * names, Palabos (Debian's libplb-dev 1.5r1, bench/peers/palabos_couette.cpp,
+ * built on request), on the same box on 2 MPI processes in the same run:
+ * mpi_palabos_ratio = rheocap's 2 ranks over Palabos's 2 processes, the
+ * last line.  Without the peer built, a line says how to build it and
+ * mpi_ratio stays the last.
  *
  * With --scene FILE (a scene with [cells]): bench coupled's per-phase
  * step timing of that scene, in this process on the OpenMP lattice, then
@@ -86,6 +89,21 @@ static int worker(const int box[3], long steps, int halo_only) {
 }
 
 #ifdef RHEOCAP_MPIEXEC
+/* Palabos on np processes (its own one-thread ranks); its MLUPS, or 0. */
+static double palabos(const char *mpiexec, int np, int n, long steps) {
+  char cmd[8400];
+  snprintf(cmd, sizeof cmd,
+           "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+           "'%s' -q --oversubscribe --bind-to none -np %d '%s' %d %ld",
+           mpiexec, np, RHEOCAP_PALABOS_PEER, n, steps);
+  FILE *fp = popen(cmd, "r");
+  if (!fp) return 0;
+  char line[512];
+  double mlups = 0;
+  while (fgets(line, sizeof line, fp)) sscanf(line, "palabos_mlups %lf", &mlups);
+  return pclose(fp) == 0 ? mlups : 0;
+}
+
 /* This executable's path into self[cap], for mpirun to start it again as
  * the worker; 0, or 1 when /proc does not say. */
 static int self_exe(char *self, size_t cap) {
@@ -179,7 +197,10 @@ int bench_mpi(int argc, char **argv) {
              "MLUPS of an N^3 box with moving walls: the OpenMP lattice on 1 and all\n"
              "threads, then the decomposed lattice under mpirun on 1 and 2 ranks (one\n"
              "thread each), halo doubles and messages per rank.  Needs the MPI build.\n"
-             "Last line: mpi_ratio <2 ranks / OpenMP on 2 threads>.\n"
+             "mpi_ratio <2 ranks / OpenMP on 2 threads>; then Palabos on 2 MPI processes\n"
+             "(bench/peers/palabos_couette.cpp, if built: scripts/setup.sh --palabos,\n"
+             "cmake --build build-mpi --target palabos_couette); last line\n"
+             "mpi_palabos_ratio <rheocap 2 ranks / Palabos 2 processes>.\n"
              "mpirun -np P rheocap bench mpi --worker --box NX NY NZ --halo-only: the\n"
              "process grid and the largest halo per rank of that box, no steps.\n"
              "rheocap bench mpi --scene FILE [--set SECTION.KEY=VALUE]... [--steps S]: a\n"
@@ -242,6 +263,18 @@ int bench_mpi(int argc, char **argv) {
   printf("mpi_1rank_vs_openmp_1t %.3f\n", r1.mlups / omp1);
   printf("mpi_strong_efficiency_2ranks %.3f\n", r2.mlups / (2 * r1.mlups));
   printf("mpi_ratio %.3f\n", r2.mlups / ompa);
+  if (access(RHEOCAP_PALABOS_PEER, X_OK) != 0) {
+    printf("mpi_palabos not built: scripts/setup.sh --palabos, then cmake --build build-mpi "
+           "--target palabos_couette (%s)\n", RHEOCAP_PALABOS_PEER);
+    return 0;
+  }
+  const double plb2 = palabos(mpiexec, 2, n, steps);
+  if (plb2 <= 0) {
+    fprintf(stderr, "rheocap bench mpi: the Palabos peer failed (%s)\n", RHEOCAP_PALABOS_PEER);
+    return 1;
+  }
+  printf("mpi_palabos_mlups_2procs %.2f\n", plb2);
+  printf("mpi_palabos_ratio %.3f\n", r2.mlups / plb2);
   return 0;
 #endif
 }

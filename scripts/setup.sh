@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages rheocap needs, and only those missing.
-# Idempotent: a second run installs nothing.  Usage: scripts/setup.sh [--plots] [--fuzz] [--mpi]
+# Idempotent: a second run installs nothing.  Usage: scripts/setup.sh [--plots] [--fuzz] [--mpi] [--palabos]
 set -euo pipefail
 pkgs=(cmake make gcc pkg-config git libsundials-dev libgsl-dev libhdf5-dev
       liblapacke-dev libopenblas-dev libinih-dev libcjson-dev zlib1g-dev)
@@ -13,7 +13,9 @@ for opt in "$@"; do
     --fuzz) pkgs+=(clang-14 libclang-rt-14-dev libomp-14-dev) ;;
     # the MPI build (scripts/build.sh --mpi): OpenMPI and the HDF5 built on it
     --mpi) pkgs+=(libopenmpi-dev openmpi-bin libhdf5-openmpi-dev) ;;
-    *) echo "setup: unknown option '$opt' (--plots, --fuzz, --mpi)" >&2; exit 2 ;;
+    # the peer of `bench mpi` (bench/peers/palabos_couette.cpp): Palabos 1.5r1 and g++
+    --palabos) pkgs+=(libplb-dev g++ libopenmpi-dev openmpi-bin) ;;
+    *) echo "setup: unknown option '$opt' (--plots, --fuzz, --mpi, --palabos)" >&2; exit 2 ;;
   esac
 done
 missing=()
