@@ -1,12 +1,14 @@
 # The `mpi` label: only with the MPI build (RHEOCAP_MPI).  Every test runs
 # under mpirun on 1-4 ranks, oversubscribed (a 2-core machine runs 4) and
 # allowed as root (CI); -q keeps OpenMPI's banner out of the one-line
-# errors the tests read.
+# errors the tests read.  mpi_yield_when_idle: a rank waiting for a message
+# gives its core away instead of spinning, which matters with more ranks
+# (and other jobs) than cores.
 if(NOT RHEOCAP_MPI)
   return()
 endif()
 
-set(RC_MPIRUN ${MPIEXEC_EXECUTABLE} -q --oversubscribe --allow-run-as-root)
+set(RC_MPIRUN ${MPIEXEC_EXECUTABLE} -q --oversubscribe --allow-run-as-root --mca mpi_yield_when_idle 1)
 
 add_executable(rc_mpi_same rc_mpi_same.c)
 target_include_directories(rc_mpi_same PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
