@@ -68,10 +68,9 @@ void cli_effmed_option_help(FILE *fp) {
 }
 
 rc_status cli_effmed_default_table(effmed_model m, const char *cmd, char *buf, size_t n) {
-  /* the paper's resolution (r = 9) where its table is complete; the
-   * confined one is still r = 6 (docs/eta_in.md) */
+  /* the paper's resolution, r = 9; the r = 6 tables stay for comparison */
   snprintf(buf, n, "%s/eta_in/rbc_%s.csv", RHEOCAP_DATA_DIR,
-           m == EFFMED_CONFINED ? "confined_r6" : "perpendicular_r9");
+           m == EFFMED_CONFINED ? "confined_r9" : "perpendicular_r9");
   FILE *fp = fopen(buf, "r");
   if (!fp)
     return rc_error(RC_EINPUT, "%s: no --table FILE given and the default table %s is not "

@@ -27,8 +27,9 @@ rc_status cli_effmed_option(const char *name, const char *v, effmed_params_t *p,
 void cli_effmed_option_help(FILE *fp);
 
 /* The table a model uses without --table: the simulated single-cell tables
- * of this repository, data/eta_in/rbc_perpendicular_r6.csv (dilute,
- * krieger) or rbc_confined_r6.csv (confined).  RC_EINPUT if absent. */
+ * of this repository at r = 9, data/eta_in/rbc_perpendicular_r9.csv
+ * (dilute, krieger) or rbc_confined_r9.csv (confined).  RC_EINPUT if
+ * absent. */
 rc_status cli_effmed_default_table(effmed_model m, const char *cmd, char *buf, size_t n);
 
 /* '# model: ...', '# table: ...', the table's provenance, the
