@@ -89,14 +89,25 @@ static int worker(const int box[3], long steps, int halo_only) {
 }
 
 #ifdef RHEOCAP_MPIEXEC
+/* popen of `exe args` under mpirun on np one-thread ranks, oversubscribed,
+ * allowed as root; unbound: --bind-to none (2 ranks may then use the 2
+ * cores the OpenMP run uses).  NULL if the command does not fit. */
+static FILE *mpirun_open(const char *mpiexec, int np, int unbound, const char *exe,
+                         const char *args) {
+  char cmd[20000];
+  const int len = snprintf(cmd, sizeof cmd,
+                           "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 "
+                           "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '%s' -q --oversubscribe%s -np %d "
+                           "'%s' %s",
+                           mpiexec, unbound ? " --bind-to none" : "", np, exe, args);
+  return len < (int)sizeof cmd ? popen(cmd, "r") : NULL;
+}
+
 /* Palabos on np processes (its own one-thread ranks); its MLUPS, or 0. */
 static double palabos(const char *mpiexec, int np, int n, long steps) {
-  char cmd[8400];
-  snprintf(cmd, sizeof cmd,
-           "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-           "'%s' -q --oversubscribe --bind-to none -np %d '%s' %d %ld",
-           mpiexec, np, RHEOCAP_PALABOS_PEER, n, steps);
-  FILE *fp = popen(cmd, "r");
+  char args[64];
+  snprintf(args, sizeof args, "%d %ld", n, steps);
+  FILE *fp = mpirun_open(mpiexec, np, 1, RHEOCAP_PALABOS_PEER, args);
   if (!fp) return 0;
   char line[512];
   double mlups = 0;
@@ -119,16 +130,12 @@ static int launch_scene(const char *mpiexec, int np, const char *scene, const ch
                         int nsets, long steps, double *ms) {
   char self[4096];
   if (self_exe(self, sizeof self)) return 1;
-  char cmd[16384];
-  int at = snprintf(cmd, sizeof cmd,
-                    "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-                    "'%s' -q --oversubscribe -np %d '%s' bench mpi --worker --scene '%s' "
-                    "--steps %ld",
-                    mpiexec, np, self, scene, steps);
-  for (int i = 0; i < nsets && at < (int)sizeof cmd; i++)
-    at += snprintf(cmd + at, sizeof cmd - (size_t)at, " --set '%s'", sets[i]);
-  if (at >= (int)sizeof cmd) return 1;
-  FILE *fp = popen(cmd, "r");
+  char args[12000];
+  int at = snprintf(args, sizeof args, "bench mpi --worker --scene '%s' --steps %ld", scene, steps);
+  for (int i = 0; i < nsets && at < (int)sizeof args; i++)
+    at += snprintf(args + at, sizeof args - (size_t)at, " --set '%s'", sets[i]);
+  if (at >= (int)sizeof args) return 1;
+  FILE *fp = mpirun_open(mpiexec, np, 0, self, args);
   if (!fp) return 1;
   char line[512];
   *ms = 0;
@@ -151,14 +158,10 @@ typedef struct {
 static int launch(const char *mpiexec, int np, int n, long steps, result_t *r) {
   char self[4096];
   if (self_exe(self, sizeof self)) return 1;
-  char cmd[8400];
+  char args[128];
+  snprintf(args, sizeof args, "bench mpi --worker --size %d --steps %ld", n, steps);
   /* one thread per rank: 2 ranks fill the 2 cores the OpenMP run uses */
-  snprintf(cmd, sizeof cmd,
-           "OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
-           "'%s' -q --oversubscribe --bind-to none -np %d '%s' bench mpi --worker --size %d "
-           "--steps %ld",
-           mpiexec, np, self, n, steps);
-  FILE *fp = popen(cmd, "r");
+  FILE *fp = mpirun_open(mpiexec, np, 1, self, args);
   if (!fp) return 1;
   char line[512];
   memset(r, 0, sizeof *r);

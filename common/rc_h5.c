@@ -192,9 +192,8 @@ void rc_h5_remove_unsealed(const char *path) {
 rc_status rc_h5_commit(rc_h5_t *h) {
   char path[4096], tmp[4200];
   snprintf(path, sizeof path, "%s", h->path);
-  const int null = h->null;
   RC_TRY(rc_h5_close_unsealed(h, tmp, sizeof tmp));
-  return null ? RC_OK : rc_h5_seal_commit(path);
+  return rc_h5_seal_commit(path); /* nothing to do on ranks other than 0 */
 }
 
 void rc_h5_abort(rc_h5_t *h) {
@@ -274,8 +273,8 @@ static rc_status parent(rc_h5_t *h, const char *path) {
   return rc_h5_group(h, buf);
 }
 
-/* A dataset with `data` written, or (data NULL) reserved: contiguous and
- * allocated now, so its bytes have an address (*offset), never filled,
+/* A dataset with `data` written, or (offset given) reserved: contiguous
+ * and allocated now, so its bytes have an address (*offset), never filled,
  * since they are all written later. */
 static rc_status create_any(rc_h5_t *h, const char *path, int rank, const size_t *dims,
                             hid_t type, const void *data, int compress, long long *offset) {
@@ -290,7 +289,7 @@ static rc_status create_any(rc_h5_t *h, const char *path, int rank, const size_t
   }
   hid_t space = H5Screate_simple(rank, hd, NULL);
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-  if (!data) {
+  if (offset) {
     H5Pset_layout(dcpl, H5D_CONTIGUOUS);
     H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY);
     H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER);
@@ -309,27 +308,18 @@ static rc_status create_any(rc_h5_t *h, const char *path, int rank, const size_t
   }
   hid_t ds = H5Dcreate2(h->file, path, type, space, H5P_DEFAULT, dcpl,
                         H5P_DEFAULT);
-  herr_t e = ds < 0 ? -1 : data ? H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
-  const haddr_t at = ds < 0 || data ? HADDR_UNDEF : H5Dget_offset(ds);
+  herr_t e = ds < 0 ? -1 : offset ? 0 : H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  const haddr_t at = ds < 0 || !offset ? HADDR_UNDEF : H5Dget_offset(ds);
   reason_t r;
   if (e < 0) h5_reason(&r);
   if (ds >= 0) H5Dclose(ds);
   H5Pclose(dcpl);
   H5Sclose(space);
   if (e < 0) return rc_error(RC_EIO, "cannot write %s (dataset %s): %s", h->path, path, r.text);
-  if (!data && at == HADDR_UNDEF)
+  if (offset && at == HADDR_UNDEF)
     return rc_error(RC_EIO, "cannot write %s (dataset %s): no file address", h->path, path);
-  if (!data) *offset = (long long)at;
+  if (offset) *offset = (long long)at;
   return RC_OK;
-}
-
-static rc_status write_any(rc_h5_t *h, const char *path, int rank, const size_t *dims,
-                           hid_t type, const void *data, int compress) {
-  static const double none = 0; /* an empty dataset may come without data */
-  size_t total = 1;
-  for (int i = 0; i < rank && i < 8; i++) total *= dims[i];
-  if (!data && total > 0) return rc_error(RC_EINTERNAL, "HDF5: %s: no data to write", path);
-  return create_any(h, path, rank, dims, type, data ? data : &none, compress, NULL);
 }
 
 rc_status rc_h5_reserve_double(rc_h5_t *h, const char *path, int rank, const size_t *dims,
@@ -341,18 +331,18 @@ rc_status rc_h5_reserve_double(rc_h5_t *h, const char *path, int rank, const siz
 rc_status rc_h5_write_double(rc_h5_t *h, const char *path, int rank,
                              const size_t *dims, const double *data,
                              int compress) {
-  return write_any(h, path, rank, dims, H5T_NATIVE_DOUBLE, data, compress);
+  return create_any(h, path, rank, dims, H5T_NATIVE_DOUBLE, data, compress, NULL);
 }
 
 rc_status rc_h5_write_float(rc_h5_t *h, const char *path, int rank,
                             const size_t *dims, const float *data,
                             int compress) {
-  return write_any(h, path, rank, dims, H5T_NATIVE_FLOAT, data, compress);
+  return create_any(h, path, rank, dims, H5T_NATIVE_FLOAT, data, compress, NULL);
 }
 
 rc_status rc_h5_write_int(rc_h5_t *h, const char *path, int rank,
                           const size_t *dims, const int *data) {
-  return write_any(h, path, rank, dims, H5T_NATIVE_INT, data, 0);
+  return create_any(h, path, rank, dims, H5T_NATIVE_INT, data, 0, NULL);
 }
 
 /* An HDF5 signature at 0, 512, 1024, ... (where the library looks). */
