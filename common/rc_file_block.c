@@ -21,8 +21,9 @@ static int move(int fd, int write, char *buf, size_t n, long long at) {
   return 0;
 }
 
-rc_status rc_file_block_move(rc_file_block_t *f, int write, long long offset, const long full[3],
-                             const long start[3], const long count[3], double *data) {
+rc_status rc_file_block_move(rc_file_block_t *f, int write, long long offset, size_t esize,
+                             const long full[3], const long start[3], const long count[3],
+                             void *data) {
   if (count[0] <= 0 || count[1] <= 0 || count[2] <= 0) return RC_OK;
   char *buf = (char *)data;
   /* the largest run contiguous in the file: whole rows make whole planes,
@@ -36,11 +37,11 @@ rc_status rc_file_block_move(rc_file_block_t *f, int write, long long offset, co
       runs0 = 1;
     }
   }
-  const size_t bytes = sizeof(double) * (size_t)len;
+  const size_t bytes = esize * (size_t)len;
   for (long i = 0; i < runs0; i++)
     for (long j = 0; j < runs1; j++) {
       const long long at =
-          offset + (long long)sizeof(double) *
+          offset + (long long)esize *
                        (((start[0] + i) * full[1] + start[1] + j) * (long long)full[2] + start[2]);
       const int e = move(f->fd, write, buf, bytes, at);
       if (e)

@@ -1,4 +1,5 @@
-/* Blocks of a row-major 3-d array of doubles stored contiguously in a file
+/* Blocks of a row-major 3-d array (of doubles or floats: esize bytes per
+ * element) stored contiguously in a file
  * (a contiguous HDF5 dataset at a known byte offset), read and written
  * with POSIX pread/pwrite: the one-process form of rc_par_file_* (rc_par.h),
  * used by the serial build and by the MPI build outside mpirun.  A block
@@ -7,6 +8,8 @@
  * whole planes) are merged into one call. */
 #ifndef RC_FILE_BLOCK_H
 #define RC_FILE_BLOCK_H
+
+#include <stddef.h>
 
 #include "rc_status.h"
 
@@ -20,8 +23,9 @@ typedef struct {
 rc_status rc_file_block_open(rc_file_block_t *f, const char *path, int write);
 /* One block to (write = 1) or from the file; RC_EIO naming the path, also
  * for a read past the end (a truncated file). */
-rc_status rc_file_block_move(rc_file_block_t *f, int write, long long offset, const long full[3],
-                             const long start[3], const long count[3], double *buf);
+rc_status rc_file_block_move(rc_file_block_t *f, int write, long long offset, size_t esize,
+                             const long full[3], const long start[3], const long count[3],
+                             void *buf);
 /* fsync (after writing) and close; RC_EIO naming the path. */
 rc_status rc_file_block_close(rc_file_block_t *f);
 

@@ -89,6 +89,56 @@ static int crc_range(int fd, off_t from, off_t end, unsigned long *crc) {
   return e;
 }
 
+/* CRC-32 of bytes [from, end) of the file at path; 0 or an errno. */
+static int crc_file(const char *path, off_t from, off_t end, unsigned long *crc) {
+  const int fd = open(path, O_RDONLY);
+  if (fd < 0) return errno;
+  const int e = crc_range(fd, from, end, crc);
+  close(fd);
+  return e;
+}
+
+/* The first byte of rank k's share of [from, from + len) among np. */
+static off_t share_at(off_t from, off_t len, int k, int np) {
+  return from + (off_t)((long long)len * k / np);
+}
+
+/* Collective: the CRC-32 of bytes [from, end) of the file at path, every
+ * rank reading a 1/P share of them, combined on rank 0 in rank order
+ * (zlib's crc32_combine) and broadcast, so that no rank reads the whole
+ * file.  0 or an errno, the same on every rank. */
+static int crc_parts(const char *path, off_t from, off_t end, unsigned long *crc) {
+  const int np = rc_par_size(), r = rc_par_rank();
+  const off_t len = end - from;
+  unsigned long mine = 0;
+  const int e = crc_file(path, share_at(from, len, r, np), share_at(from, len, r + 1, np), &mine);
+  /* a CRC and an errno are exact in doubles; 2 P of them are nothing */
+  const double part[2] = {(double)mine, (double)e};
+  double *all = malloc(sizeof(double) * 2 * (size_t)np), out[2] = {0, 0};
+  long *counts = malloc(sizeof(long) * (size_t)np);
+  if (rc_par_agree(all && counts ? RC_OK : RC_ENOMEM) != RC_OK) {
+    free(all);
+    free(counts);
+    return ENOMEM;
+  }
+  for (int k = 0; k < np; k++) counts[k] = 2;
+  if (rc_par_gather_double(part, 2, all, counts) != RC_OK) out[1] = EIO;
+  if (r == 0 && out[1] == 0) {
+    uLong c = crc32(0L, Z_NULL, 0);
+    for (int k = 0; k < np; k++) {
+      if (all[2 * k + 1] != 0 && out[1] == 0) out[1] = all[2 * k + 1];
+      const off_t n = share_at(from, len, k + 1, np) - share_at(from, len, k, np);
+      c = crc32_combine(c, (uLong)all[2 * k], (z_off_t)n);
+    }
+    out[0] = (double)c;
+  }
+  free(all);
+  free(counts);
+  if (rc_par_bcast(out, sizeof out, 0) != RC_OK) return EIO;
+  *crc = (unsigned long)out[0];
+  return (int)out[1];
+}
+
 unsigned long rc_crc32(const void *data, size_t n) {
   uLong c = crc32(0L, Z_NULL, 0);
   const unsigned char *b = data;
@@ -107,21 +157,50 @@ static void seal_header(char *hdr, long long bytes, unsigned long crc) {
   snprintf(hdr, SEAL, "%sbytes %lld\ncrc32 %08lx\n", seal_magic, bytes, crc);
 }
 
-/* Writes the seal into the closed temporary file and syncs it. */
-static rc_status seal(const char *tmp, const char *path) {
-  int fd = open(tmp, O_RDWR);
-  if (fd < 0) return rc_error(RC_EIO, "cannot write %s: %s", path, strerror(errno));
+/* The size of a file; 0 or an errno. */
+static int file_size(const char *path, long long *size) {
   struct stat sb;
-  unsigned long crc = 0;
-  int e = fstat(fd, &sb) ? errno : 0;
-  if (!e) e = crc_range(fd, SEAL, sb.st_size, &crc);
+  if (stat(path, &sb)) return errno;
+  *size = (long long)sb.st_size;
+  return 0;
+}
+
+/* Writes the header into the closed temporary file and syncs it. */
+static int seal_write(const char *tmp, long long size, unsigned long crc) {
+  const int fd = open(tmp, O_RDWR);
+  if (fd < 0) return errno;
   char hdr[SEAL];
-  seal_header(hdr, (long long)sb.st_size, crc);
-  if (!e && pwrite(fd, hdr, SEAL, 0) != SEAL) e = errno ? errno : EIO;
+  seal_header(hdr, size, crc);
+  int e = pwrite(fd, hdr, SEAL, 0) != SEAL ? (errno ? errno : EIO) : 0;
   if (!e && fsync(fd)) e = errno;
   if (close(fd) && !e) e = errno;
+  return e;
+}
+
+/* Seals the closed temporary file (one process). */
+static rc_status seal(const char *tmp, const char *path) {
+  long long size = 0;
+  unsigned long crc = 0;
+  int e = file_size(tmp, &size);
+  if (!e) e = crc_file(tmp, SEAL, size, &crc);
+  if (!e) e = seal_write(tmp, size, crc);
   if (e) return rc_error(RC_EIO, "cannot write %s: %s", path, strerror(e));
   return RC_OK;
+}
+
+/* Collective seal(): the CRC in shares, one per rank (crc_parts); rank 0
+ * writes the header.  tmp is rank 0's name on every rank. */
+static rc_status seal_all(const char *tmp, const char *path) {
+  long long v[2] = {0, 0}; /* rank 0's size and errno */
+  if (rc_par_is_root()) v[1] = file_size(tmp, &v[0]);
+  rc_status st = rc_par_bcast(v, sizeof v, 0);
+  if (st != RC_OK) return rc_par_agree(st);
+  int e = (int)v[1];
+  unsigned long crc = 0;
+  if (!e) e = crc_parts(tmp, SEAL, (off_t)v[0], &crc);
+  if (!e && rc_par_is_root()) e = seal_write(tmp, v[0], crc);
+  st = e ? rc_error(RC_EIO, "cannot write %s: %s", path, strerror(e)) : RC_OK;
+  return rc_par_agree(st);
 }
 
 rc_status rc_h5_create(const char *path, rc_h5_t **out) {
@@ -180,6 +259,17 @@ rc_status rc_h5_seal_commit(const char *path) {
     return st;
   }
   return rc_commit_tmp(path);
+}
+
+rc_status rc_h5_seal_commit_all(const char *path, const char *tmp) {
+  rc_status st = seal_all(tmp, path);
+  if (rc_par_is_root()) {
+    if (st != RC_OK)
+      remove(tmp); /* a failed file never reaches the final name */
+    else
+      st = rc_commit_tmp(path);
+  }
+  return rc_par_agree(st);
 }
 
 void rc_h5_remove_unsealed(const char *path) {
@@ -328,6 +418,14 @@ rc_status rc_h5_reserve_double(rc_h5_t *h, const char *path, int rank, const siz
   return create_any(h, path, rank, dims, H5T_NATIVE_DOUBLE, NULL, 0, offset);
 }
 
+rc_status rc_h5_reserve_float(rc_h5_t *h, const char *path, int rank, const size_t *dims,
+                              long long *offset) {
+  *offset = -1;
+  return create_any(h, path, rank, dims, H5T_NATIVE_FLOAT, NULL, 0, offset);
+}
+
+void rc_h5_tmp_name(const rc_h5_t *h, char *tmp, size_t n) { rc_tmp_path(tmp, n, h->path); }
+
 rc_status rc_h5_write_double(rc_h5_t *h, const char *path, int rank,
                              const size_t *dims, const double *data,
                              int compress) {
@@ -357,7 +455,8 @@ static int has_h5_signature(int fd, off_t size) {
 
 /* Checks the seal of `path`: RC_EINPUT with one line saying what is wrong
  * (missing, empty, not HDF5, not sealed, truncated, damaged). */
-static rc_status check_seal(const char *path) {
+/* The seal's header against the file: its size and the CRC it holds. */
+static rc_status check_header(const char *path, off_t *size, unsigned long *want) {
   int fd = open(path, O_RDONLY);
   if (fd < 0)
     return rc_error(RC_EINPUT, "cannot open %s: %s", path, strerror(errno));
@@ -377,30 +476,50 @@ static rc_status check_seal(const char *path) {
                         path)
              : rc_error(RC_EINPUT, "%s: not an HDF5 file", path);
   long long bytes = -1;
-  unsigned long want = 0, got = 0;
   char canon[SEAL];
   /* the header must be exactly what seal() writes, padding included: then
    * no flipped bit anywhere in the file goes unnoticed */
   if (st == RC_OK &&
-      (sscanf(hdr + strlen(seal_magic), "bytes %lld\ncrc32 %8lx\n", &bytes, &want) != 2 ||
-       (seal_header(canon, bytes, want), memcmp(canon, hdr, SEAL))))
+      (sscanf(hdr + strlen(seal_magic), "bytes %lld\ncrc32 %8lx\n", &bytes, want) != 2 ||
+       (seal_header(canon, bytes, *want), memcmp(canon, hdr, SEAL))))
     st = rc_error(RC_EINPUT, "%s: damaged (its checksum header is not the one written)", path);
   if (st == RC_OK && bytes != (long long)sb.st_size)
     st = rc_error(RC_EINPUT, "%s: %s: %lld bytes, %lld were written", path,
                   (long long)sb.st_size < bytes ? "truncated" : "damaged",
                   (long long)sb.st_size, bytes);
-  int e = st == RC_OK ? crc_range(fd, SEAL, sb.st_size, &got) : 0;
-  if (st == RC_OK && e) st = rc_error(RC_EIO, "cannot read %s: %s", path, strerror(e));
-  if (st == RC_OK && got != want)
-    st = rc_error(RC_EINPUT, "%s: damaged: the contents' CRC-32 is %08lx, %08lx was written",
-                  path, got, want);
+  *size = sb.st_size;
   close(fd);
   return st;
 }
 
-rc_status rc_h5_open_read(const char *path, rc_h5_t **out) {
-  quiet();
-  RC_TRY(check_seal(path));
+static rc_status check_crc(const char *path, int e, unsigned long got, unsigned long want) {
+  if (e) return rc_error(RC_EIO, "cannot read %s: %s", path, strerror(e));
+  if (got != want)
+    return rc_error(RC_EINPUT, "%s: damaged: the contents' CRC-32 is %08lx, %08lx was written",
+                    path, got, want);
+  return RC_OK;
+}
+
+static rc_status check_seal(const char *path) {
+  off_t size = 0;
+  unsigned long want = 0, got = 0;
+  RC_TRY(check_header(path, &size, &want));
+  const int e = crc_file(path, SEAL, size, &got);
+  return check_crc(path, e, got, want);
+}
+
+/* Collective check_seal: every rank reads the header, the CRC in shares. */
+static rc_status check_seal_all(const char *path) {
+  off_t size = 0;
+  unsigned long want = 0, got = 0;
+  rc_status st = rc_par_agree(check_header(path, &size, &want));
+  if (st != RC_OK) return st;
+  const int e = crc_parts(path, SEAL, size, &got);
+  return rc_par_agree(check_crc(path, e, got, want));
+}
+
+/* The HDF5 side of opening a sealed file. */
+static rc_status open_sealed(const char *path, rc_h5_t **out) {
   rc_h5_t *h = calloc(1, sizeof *h);
   if (!h) return rc_error(RC_ENOMEM, "out of memory");
   snprintf(h->path, sizeof h->path, "%s", path);
@@ -413,6 +532,25 @@ rc_status rc_h5_open_read(const char *path, rc_h5_t **out) {
   }
   *out = h;
   return RC_OK;
+}
+
+rc_status rc_h5_open_read_all(const char *path, rc_h5_t **out) {
+  quiet();
+  RC_TRY(check_seal_all(path));
+  rc_h5_t *h = NULL;
+  const rc_status st = rc_par_agree(open_sealed(path, &h));
+  if (st != RC_OK) {
+    rc_h5_close(h); /* opened here, failed on another rank */
+    return st;
+  }
+  *out = h;
+  return RC_OK;
+}
+
+rc_status rc_h5_open_read(const char *path, rc_h5_t **out) {
+  quiet();
+  RC_TRY(check_seal(path));
+  return open_sealed(path, out);
 }
 
 int rc_h5_has(rc_h5_t *h, const char *obj, const char *attr) {

@@ -35,6 +35,13 @@ void rc_h5_abort(rc_h5_t *h);
  * whose handle writes nothing). */
 rc_status rc_h5_reserve_double(rc_h5_t *h, const char *path, int rank, const size_t *dims,
                                long long *offset);
+rc_status rc_h5_reserve_float(rc_h5_t *h, const char *path, int rank, const size_t *dims,
+                              long long *offset);
+/* The temporary file a writing handle fills until rc_h5_commit (rank 0's
+ * name carries its process id: other ranks need it broadcast).  A
+ * dataset reserved in a file still open here may be filled by offset
+ * while the handle stays open: HDF5 never touches the bytes it reserved. */
+void rc_h5_tmp_name(const rc_h5_t *h, char *tmp, size_t n);
 /* rc_h5_commit in two halves: close the HDF5 file, leaving it unsealed
  * under its temporary name (every rank gets that name in tmp; the handle
  * is freed either way) ... */
@@ -43,6 +50,11 @@ rc_status rc_h5_close_unsealed(rc_h5_t *h, char *tmp, size_t n);
  * elsewhere), or remove it (rank 0). */
 rc_status rc_h5_seal_commit(const char *path);
 void rc_h5_remove_unsealed(const char *path);
+/* Collective rc_h5_seal_commit for a file every rank can read, under rank
+ * 0's temporary name tmp (broadcast): each rank computes the CRC-32 of a
+ * 1/P share of the file, rank 0 combines them (zlib crc32_combine), seals
+ * and renames.  The same status on every rank. */
+rc_status rc_h5_seal_commit_all(const char *path, const char *tmp);
 
 /* Creates the group (parents included) if missing. */
 rc_status rc_h5_group(rc_h5_t *h, const char *path);
@@ -68,6 +80,10 @@ rc_status rc_h5_write_int(rc_h5_t *h, const char *path, int rank,
  * file and what is wrong, for a file that is missing, empty, not HDF5,
  * not sealed by rheocap, truncated or damaged. */
 rc_status rc_h5_open_read(const char *path, rc_h5_t **out);
+/* Collective rc_h5_open_read, every rank opening the same file: the seal's
+ * CRC is checked in shares, 1/P of the file read by each rank, instead of
+ * the whole file by every rank.  The same status on every rank. */
+rc_status rc_h5_open_read_all(const char *path, rc_h5_t **out);
 /* 1 if the object exists (and has the attribute, when attr is not NULL). */
 int rc_h5_has(rc_h5_t *h, const char *obj, const char *attr);
 void rc_h5_close(rc_h5_t *h); /* NULL-safe, read handles */

@@ -48,18 +48,21 @@ rc_status rc_par_merge_owned(double *v, long n);
 rc_status rc_par_gather_double(const double *send, long n, double *recv, const long *counts);
 
 /* A file every rank reads or writes its own blocks of, so that no rank
- * holds the whole array (checkpoints: each rank its own sites).  The file
+ * holds the whole array (checkpoints and field snapshots: each rank its
+ * own sites).  The file
  * exists already (rank 0 created it and reserved the region); open and
  * close are collective.  Under mpirun: MPI-IO, one collective transfer per
  * block call (MPI_File_{write,read}_all through a subarray view); else
  * pread/pwrite (rc_file_block.h).  A block is start[3], count[3] of a
- * row-major 3-d array of doubles of shape full[3] stored contiguously at
- * byte `offset`, packed row-major in buf; a rank with nothing to move
- * passes a count of 0 but still calls. */
+ * row-major 3-d array of shape full[3] whose elements are doubles (esize
+ * 8) or floats (esize 4), stored contiguously at byte `offset`, packed
+ * row-major in buf; a rank with nothing to move passes a count of 0 but
+ * still calls. */
 typedef struct rc_par_file_s rc_par_file_t;
 rc_status rc_par_file_open(const char *path, int write, rc_par_file_t **out);
-rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, const long full[3],
-                            const long start[3], const long count[3], double *buf);
+rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, size_t esize,
+                            const long full[3], const long start[3], const long count[3],
+                            void *buf);
 /* Collective; NULL-safe.  A write is on disk (fsync) when it returns RC_OK. */
 rc_status rc_par_file_close(rc_par_file_t *f);
 

@@ -317,15 +317,19 @@ rc_status rc_par_file_open(const char *path, int write, rc_par_file_t **out) {
   return RC_OK;
 }
 
-rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, const long full[3],
-                            const long start[3], const long count[3], double *buf) {
-  if (!g_init) return rc_file_block_move(&f->b, write, offset, full, start, count, buf);
+rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, size_t esize,
+                            const long full[3], const long start[3], const long count[3],
+                            void *buf) {
+  if (!g_init) return rc_file_block_move(&f->b, write, offset, esize, full, start, count, buf);
   const char *path = f->b.path;
   const long n = count[0] * count[1] * count[2];
-  if (n > 2147483647L) return rc_error(RC_EINTERNAL, "%s: a block over 2^31 doubles", path);
-  /* a rank with an empty block views the file as plain doubles and moves
+  if (esize != sizeof(double) && esize != sizeof(float))
+    return rc_error(RC_EINTERNAL, "%s: blocks of %zu-byte elements", path, esize);
+  if (n > 2147483647L) return rc_error(RC_EINTERNAL, "%s: a block over 2^31 elements", path);
+  const MPI_Datatype elem = esize == sizeof(double) ? MPI_DOUBLE : MPI_FLOAT;
+  /* a rank with an empty block views the file as plain elements and moves
    * none: MPI subarrays must not be empty, the collective still needs it */
-  MPI_Datatype view = MPI_DOUBLE;
+  MPI_Datatype view = elem;
   int e = MPI_SUCCESS;
   if (n > 0) {
     int sz[3], sub[3], at[3];
@@ -334,22 +338,22 @@ rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, const
       sub[a] = (int)count[a];
       at[a] = (int)start[a];
     }
-    e = MPI_Type_create_subarray(3, sz, sub, at, MPI_ORDER_C, MPI_DOUBLE, &view);
+    e = MPI_Type_create_subarray(3, sz, sub, at, MPI_ORDER_C, elem, &view);
     if (e == MPI_SUCCESS) e = MPI_Type_commit(&view);
   }
   int ok = e == MPI_SUCCESS;
   if (MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD) != MPI_SUCCESS || !ok) {
-    if (view != MPI_DOUBLE) MPI_Type_free(&view);
+    if (view != elem) MPI_Type_free(&view);
     return rc_error(RC_EINTERNAL, "%s: MPI subarray type failed on a rank", path);
   }
-  e = MPI_File_set_view(f->fh, (MPI_Offset)offset, MPI_DOUBLE, view, "native", MPI_INFO_NULL);
+  e = MPI_File_set_view(f->fh, (MPI_Offset)offset, elem, view, "native", MPI_INFO_NULL);
   MPI_Status status;
   if (e == MPI_SUCCESS)
-    e = write ? MPI_File_write_all(f->fh, buf, (int)n, MPI_DOUBLE, &status)
-              : MPI_File_read_all(f->fh, buf, (int)n, MPI_DOUBLE, &status);
+    e = write ? MPI_File_write_all(f->fh, buf, (int)n, elem, &status)
+              : MPI_File_read_all(f->fh, buf, (int)n, elem, &status);
   int got = (int)n;
-  if (e == MPI_SUCCESS && !write) MPI_Get_count(&status, MPI_DOUBLE, &got);
-  if (view != MPI_DOUBLE) MPI_Type_free(&view);
+  if (e == MPI_SUCCESS && !write) MPI_Get_count(&status, elem, &got);
+  if (view != elem) MPI_Type_free(&view);
   if (e != MPI_SUCCESS) return io_fail(e, write ? "write" : "read", path);
   if (got != (int)n)
     return rc_error(RC_EIO, "cannot read %s: the file is shorter than its dataset", path);

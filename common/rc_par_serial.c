@@ -113,9 +113,10 @@ rc_status rc_par_file_open(const char *path, int write, rc_par_file_t **out) {
   return st;
 }
 
-rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, const long full[3],
-                            const long start[3], const long count[3], double *buf) {
-  return rc_file_block_move(&f->b, write, offset, full, start, count, buf);
+rc_status rc_par_file_block(rc_par_file_t *f, int write, long long offset, size_t esize,
+                            const long full[3], const long start[3], const long count[3],
+                            void *buf) {
+  return rc_file_block_move(&f->b, write, offset, esize, full, start, count, buf);
 }
 
 rc_status rc_par_file_close(rc_par_file_t *f) {

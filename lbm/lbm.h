@@ -68,6 +68,12 @@ void lbm_node_moments(const lbm_t *lb, int x, int y, int z, double *rho,
                       double u[3]);
 /* Whole fields (rho: nodes, u: 3 per node, as in lbm_init). */
 void lbm_moments(const lbm_t *lb, double *rho, double *u);
+/* Collective: the same fields as floats into two contiguous datasets of
+ * the file at `path` (velocity [nz][ny][nx][3] at byte off_u, density
+ * [nz][ny][nx] at off_rho; an offset of -1: not written).  A decomposed
+ * lattice writes each rank's own sites (MPI-IO under mpirun), so no rank
+ * ever holds the whole field: the field snapshots of lbm_snapshot_write. */
+rc_status lbm_moments_file(const lbm_t *lb, const char *path, long long off_u, long long off_rho);
 /* Populations at one node at the current time (pre-collision). */
 void lbm_node_populations(const lbm_t *lb, int x, int y, int z, double f[19]);
 

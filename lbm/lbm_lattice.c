@@ -217,6 +217,32 @@ void lbm_moments(const lbm_t *lb, double *rho, double *u) {
       }
 }
 
+rc_status lbm_moments_file(const lbm_t *lb, const char *path, long long off_u, long long off_rho) {
+  if (lb->dist) return lbm_mpi_moments_file(lb, path, off_u, off_rho);
+  const long n = lb->n;
+  double *rho = malloc(sizeof(double) * (size_t)n), *u = malloc(sizeof(double) * 3 * (size_t)n);
+  float *buf = malloc(sizeof(float) * 3 * (size_t)n);
+  rc_status st = rho && u && buf ? RC_OK : rc_error(RC_ENOMEM, "snapshot: out of memory");
+  rc_par_file_t *f = NULL;
+  if (st == RC_OK) st = rc_par_file_open(path, 1, &f);
+  if (st == RC_OK) lbm_moments(lb, rho, u);
+  const long fu[3] = {lb->p.nz, lb->p.ny, 3L * lb->p.nx}, fr[3] = {lb->p.nz, lb->p.ny, lb->p.nx};
+  const long zero[3] = {0, 0, 0};
+  if (st == RC_OK && off_u >= 0) {
+    for (long k = 0; k < 3 * n; k++) buf[k] = (float)u[k];
+    st = rc_par_file_block(f, 1, off_u, sizeof(float), fu, zero, fu, buf);
+  }
+  if (st == RC_OK && off_rho >= 0) {
+    for (long k = 0; k < n; k++) buf[k] = (float)rho[k];
+    st = rc_par_file_block(f, 1, off_rho, sizeof(float), fr, zero, fr, buf);
+  }
+  const rc_status sc = rc_par_file_close(f);
+  free(rho);
+  free(u);
+  free(buf);
+  return st != RC_OK ? st : sc;
+}
+
 double lbm_mass(const lbm_t *lb) {
   if (lb->dist) return lbm_mpi_mass(lb);
   double m = 0;
@@ -368,8 +394,8 @@ static rc_status state_file(lbm_t *lb, const char *path, long long offset, int w
   rc_par_file_t *f = NULL;
   rc_status st = rc_par_file_open(path, write, &f);
   for (int i = 0; st == RC_OK && i < Q; i++)
-    st = rc_par_file_block(f, write, offset + (long long)sizeof(double) * i * lb->n, full, start,
-                           full, lb->f[i]);
+    st = rc_par_file_block(f, write, offset + (long long)sizeof(double) * i * lb->n,
+                           sizeof(double), full, start, full, lb->f[i]);
   const rc_status sc = rc_par_file_close(f);
   return st != RC_OK ? st : sc;
 }

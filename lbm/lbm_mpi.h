@@ -129,6 +129,9 @@ rc_status lbm_mpi_state_file(lbm_t *lb, const char *path, long long offset, int 
 /* The populations just set are those of `time` (the halo it needs). */
 rc_status lbm_mpi_state_after_set(lbm_t *lb, long time);
 rc_status lbm_mpi_moments(const lbm_t *lb, double *rho, double *u);
+/* Collective: own sites' moments into the file (lbm_moments_file). */
+rc_status lbm_mpi_moments_file(const lbm_t *lb, const char *path, long long off_u,
+                               long long off_rho);
 
 /* The kernel's read pointers of own row (y, z) at parity `odd`. */
 void lbm_mpi_row_setup(const lbm_t *lb, int odd, int y, int z, double *q[Q]);

@@ -465,6 +465,8 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   if (st == RC_OK && cells) st = lbm_cells_topology(cells, h);
   long first_avg = -1;
   lbm_checkpoint_info_t rinfo = {0, 0, ""};
+  /* the restart read is collective: every rank enters it or none */
+  if (o->restart) st = rc_par_agree(st);
   if (st == RC_OK && o->restart) {
     st = lbm_checkpoint_read(lb, o->restart, s, &ts, cells, bulk, &rinfo);
     /* continuing in place: the file restarted from is the last good one */

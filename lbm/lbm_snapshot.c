@@ -13,36 +13,59 @@
  * checkpoint of another format is refused rather than read wrong. */
 enum { CHECKPOINT_FORMAT = 2 };
 
-rc_status lbm_snapshot_write(const lbm_t *lb, rc_h5_t *h, int velocity,
-                             int density) {
+static void snapshot_path(char *buf, size_t n, const lbm_t *lb, const char *field) {
+  snprintf(buf, n, "/snapshots/%010ld/%s", lbm_time(lb), field);
+}
+
+/* A decomposed lattice: rank 0 reserves the two datasets in run.h5 (which
+ * stays open) and every rank writes its own sites into them, so no rank
+ * holds a whole field (the paper's box: 11.7 M sites, 187 MB a snapshot).
+ * Uncompressed: each rank's block has to land at a known address. */
+static rc_status snapshot_blocks(const lbm_t *lb, rc_h5_t *h, int velocity, int density) {
   const lbm_params_t *p = lbm_params(lb);
-  const long n = lbm_nodes(lb);
-  /* under MPI the fields are gathered to rank 0, which alone writes */
-  const int root = rc_par_is_root();
-  double *rho = root ? malloc(sizeof(double) * (size_t)n) : NULL;
-  double *u = root ? malloc(sizeof(double) * 3 * (size_t)n) : NULL;
-  float *buf = root ? malloc(sizeof(float) * 3 * (size_t)n) : NULL;
-  const rc_status sa = rc_par_agree(
-      root && (!rho || !u || !buf) ? rc_error(RC_ENOMEM, "snapshot: out of memory") : RC_OK);
-  if (sa != RC_OK) {
-    free(rho);
-    free(u);
-    free(buf);
-    return sa;
-  }
-  lbm_moments(lb, rho, u);
-  if (!root) return RC_OK;
+  const size_t dims[4] = {(size_t)p->nz, (size_t)p->ny, (size_t)p->nx, 3};
+  struct {
+    long long off[2]; /* velocity, density; -1: not asked */
+    char tmp[4200];   /* rank 0's temporary run.h5 */
+  } at = {{-1, -1}, ""};
   char path[128];
   rc_status st = RC_OK;
-  const size_t dims[4] = {(size_t)p->nz, (size_t)p->ny, (size_t)p->nx, 3};
   if (velocity) {
+    snapshot_path(path, sizeof path, lb, "velocity");
+    st = rc_h5_reserve_float(h, path, 4, dims, &at.off[0]);
+  }
+  if (st == RC_OK && density) {
+    snapshot_path(path, sizeof path, lb, "density");
+    st = rc_h5_reserve_float(h, path, 3, dims, &at.off[1]);
+  }
+  rc_h5_tmp_name(h, at.tmp, sizeof at.tmp);
+  st = rc_par_agree(st);
+  if (st == RC_OK) st = rc_par_agree(rc_par_bcast(&at, sizeof at, 0));
+  if (st == RC_OK) st = lbm_moments_file(lb, at.tmp, at.off[0], at.off[1]);
+  return st;
+}
+
+rc_status lbm_snapshot_write(const lbm_t *lb, rc_h5_t *h, int velocity,
+                             int density) {
+  int grid[3];
+  if (lbm_distributed(lb, grid)) return snapshot_blocks(lb, h, velocity, density);
+  const lbm_params_t *p = lbm_params(lb);
+  const long n = lbm_nodes(lb);
+  double *rho = malloc(sizeof(double) * (size_t)n);
+  double *u = malloc(sizeof(double) * 3 * (size_t)n);
+  float *buf = malloc(sizeof(float) * 3 * (size_t)n);
+  rc_status st = rho && u && buf ? RC_OK : rc_error(RC_ENOMEM, "snapshot: out of memory");
+  if (st == RC_OK) lbm_moments(lb, rho, u);
+  char path[128];
+  const size_t dims[4] = {(size_t)p->nz, (size_t)p->ny, (size_t)p->nx, 3};
+  if (st == RC_OK && velocity) {
     for (long k = 0; k < 3 * n; k++) buf[k] = (float)u[k];
-    snprintf(path, sizeof path, "/snapshots/%010ld/velocity", lbm_time(lb));
+    snapshot_path(path, sizeof path, lb, "velocity");
     st = rc_h5_write_float(h, path, 4, dims, buf, 1);
   }
   if (st == RC_OK && density) {
     for (long k = 0; k < n; k++) buf[k] = (float)rho[k];
-    snprintf(path, sizeof path, "/snapshots/%010ld/density", lbm_time(lb));
+    snapshot_path(path, sizeof path, lb, "density");
     st = rc_h5_write_float(h, path, 3, dims, buf, 1);
   }
   free(rho);
@@ -137,7 +160,7 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   if (st == RC_OK) st = rc_par_agree(rc_par_bcast(&offset, sizeof offset, 0));
   if (st == RC_OK) st = rc_par_agree(rc_par_bcast(tmp, sizeof tmp, 0));
   if (st == RC_OK) st = lbm_state_write_file(lb, tmp, offset);
-  if (st == RC_OK) st = rc_par_agree(rc_h5_seal_commit(path));
+  if (st == RC_OK) st = rc_h5_seal_commit_all(path, tmp);
   else if (created) rc_h5_remove_unsealed(path); /* a failed file never reaches its name */
   return st;
 }
@@ -185,7 +208,7 @@ static rc_status check_origin(rc_h5_t *h, const char *path, const rc_scene_t *s,
 rc_status lbm_checkpoint_read(lbm_t *lb, const char *path, const rc_scene_t *s, rc_series_t *ts,
                               lbm_cells_t *cells, lbm_bulk_t *bulk, lbm_checkpoint_info_t *info) {
   rc_h5_t *h;
-  RC_TRY(rc_h5_open_read(path, &h));
+  RC_TRY(rc_h5_open_read_all(path, &h)); /* every rank: the seal checked in shares */
   double id[9], want[9], step = 0;
   rc_status st = RC_OK;
   /* the scene first: its message names the key the user changed; the

@@ -10,7 +10,10 @@
 #include "rc_h5.h"
 #include "rc_scene.h"
 
-/* /snapshots/NNNNNNNNNN/{velocity,density} (float32, [nz][ny][nx](3)). */
+/* /snapshots/NNNNNNNNNN/{velocity,density} (float32, [nz][ny][nx](3)):
+ * compressed from a whole lattice; from a decomposed one (collective)
+ * uncompressed, each rank writing its own sites into the datasets rank 0
+ * reserved, with the same values. */
 rc_status lbm_snapshot_write(const lbm_t *lb, rc_h5_t *h, int velocity,
                              int density);
 /* DIR/run.xmf: a temporal collection of the snapshots at `steps`. */

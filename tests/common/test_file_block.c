@@ -2,7 +2,9 @@
  * this build on one process): an array at a byte offset written as the
  * blocks of two decompositions (rows cut in x, so runs are not merged; and
  * whole rows and planes, merged) and an empty block, read back whole and
- * block by block bitwise; the bytes before the offset untouched; a read
+ * block by block bitwise; the bytes before the offset untouched; the same
+ * for 4-byte elements (field snapshots are floats) through rc_par_file_*,
+ * whose blocks then land at float offsets, not double ones; a read
  * past the end of a truncated file and a missing file are RC_EIO naming
  * the path. */
 #include <fcntl.h>
@@ -53,10 +55,10 @@ int main(void) {
         const long s[3] = {zc[i], yc[j], xc[k]}, c[3] = {zc[i + 1] - zc[i], yc[j + 1] - yc[j],
                                                           xc[k + 1] - xc[k]};
         pack(a, s, c, buf, 0);
-        CHECK(rc_file_block_move(&fb, 1, OFF, full, s, c, buf) == RC_OK, "%s", rc_last_error());
+        CHECK(rc_file_block_move(&fb, 1, OFF, sizeof(double), full, s, c, buf) == RC_OK, "%s", rc_last_error());
       }
   const long s0[3] = {1, 1, 1}, c0[3] = {0, 2, 2};
-  CHECK(rc_file_block_move(&fb, 1, OFF, full, s0, c0, NULL) == RC_OK, "an empty block");
+  CHECK(rc_file_block_move(&fb, 1, OFF, sizeof(double), full, s0, c0, NULL) == RC_OK, "an empty block");
   CHECK(pread(fd, back, sizeof back, OFF) == (ssize_t)sizeof back, "read back");
   CHECK(memcmp(back, a, sizeof a) == 0, "the array bitwise from blocks cut in x");
   unsigned char h2[OFF];
@@ -66,20 +68,42 @@ int main(void) {
   const long bs[3][3] = {{1, 0, 0}, {0, 2, 0}, {2, 1, 3}}, bc[3][3] = {{2, NY, NX}, {3, 2, NX}, {2, 3, 2}};
   for (int b = 0; b < 3; b++) {
     memset(buf, 0, sizeof buf);
-    CHECK(rc_file_block_move(&fb, 0, OFF, full, bs[b], bc[b], buf) == RC_OK, "%s", rc_last_error());
+    CHECK(rc_file_block_move(&fb, 0, OFF, sizeof(double), full, bs[b], bc[b], buf) == RC_OK, "%s", rc_last_error());
     CHECK(pack(a, bs[b], bc[b], buf, 1) == 0, "block %d read back bitwise", b);
   }
   /* the same through rc_par_file_* (one process) */
   rc_par_file_t *f = NULL;
   CHECK(rc_par_file_open(path, 0, &f) == RC_OK, "%s", rc_last_error());
   memset(buf, 0, sizeof buf);
-  CHECK(rc_par_file_block(f, 0, OFF, full, bs[2], bc[2], buf) == RC_OK, "%s", rc_last_error());
+  CHECK(rc_par_file_block(f, 0, OFF, sizeof(double), full, bs[2], bc[2], buf) == RC_OK, "%s", rc_last_error());
   CHECK(pack(a, bs[2], bc[2], buf, 1) == 0, "rc_par_file_block reads the block");
   CHECK(rc_par_file_close(f) == RC_OK, "%s", rc_last_error());
+  /* floats after the doubles: written as two blocks of whole planes, read
+   * back as a part-row block */
+  const long long offf = OFF + (long long)sizeof a;
+  float af[N], bf[N];
+  for (int i = 0; i < N; i++) af[i] = (float)a[i];
+  CHECK(rc_par_file_open(path, 1, &f) == RC_OK, "%s", rc_last_error());
+  const long p0[3] = {0, 0, 0}, pc0[3] = {1, NY, NX}, p1[3] = {1, 0, 0}, pc1[3] = {NZ - 1, NY, NX};
+  CHECK(rc_par_file_block(f, 1, offf, sizeof(float), full, p0, pc0, af) == RC_OK &&
+            rc_par_file_block(f, 1, offf, sizeof(float), full, p1, pc1, af + NY * NX) == RC_OK,
+        "%s", rc_last_error());
+  CHECK(rc_par_file_close(f) == RC_OK, "%s", rc_last_error());
+  CHECK(pread(fd, back, sizeof back, OFF) == (ssize_t)sizeof back && memcmp(back, a, sizeof a) == 0,
+        "the doubles before the floats kept");
+  CHECK(rc_file_block_move(&fb, 0, offf, sizeof(float), full, bs[2], bc[2], bf) == RC_OK, "%s",
+        rc_last_error());
+  int badf = 0;
+  long m = 0;
+  for (long z = bs[2][0]; z < bs[2][0] + bc[2][0]; z++)
+    for (long y = bs[2][1]; y < bs[2][1] + bc[2][1]; y++)
+      for (long x = bs[2][2]; x < bs[2][2] + bc[2][2]; x++, m++)
+        badf += memcmp(&bf[m], &af[(z * NY + y) * NX + x], sizeof(float)) != 0;
+  CHECK(badf == 0, "float block read back bitwise (%d differ)", badf);
   /* truncated: the last plane is gone */
   CHECK(ftruncate(fd, OFF + (long)sizeof(double) * (N - NY * NX)) == 0, "truncate");
   const long sl[3] = {3, 0, 0}, cl[3] = {1, 1, 1};
-  CHECK(rc_file_block_move(&fb, 0, OFF, full, sl, cl, buf) == RC_EIO &&
+  CHECK(rc_file_block_move(&fb, 0, OFF, sizeof(double), full, sl, cl, buf) == RC_EIO &&
             strstr(rc_last_error(), path),
         "a read past the end: %s", rc_last_error());
   close(fd);

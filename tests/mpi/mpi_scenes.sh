@@ -7,7 +7,11 @@
 #   guard: an unstable scene on 1, 2, 4 ranks: exit 3 at the same step,
 #     the same line, the checkpoint kept
 #   restart: 2 ranks stop at step 175 (odd), 3 and 1 ranks continue to
-#     300; both must be bitwise the uninterrupted run on 1 rank
+#     300; both must be bitwise the uninterrupted run on 1 rank; the serial
+#     build continues it too (the seal's CRC, combined from the ranks'
+#     shares, is the whole file's); a copy with 4 bytes overwritten in the
+#     middle (rank 1's share of the CRC on 3 ranks) is refused on 3 ranks:
+#     exit 2, one line
 #   refuse: bad rank counts and grids, a 4-point stencil reaching past a
 #     thin subdomain: exit 2 with one line
 #   squeeze: the fluid-free [squeeze] scene on 1, 2, 3 ranks: contact.csv
@@ -146,7 +150,26 @@ case "$mode" in
     # line of one rank (the serial lattice's words) and the last checkpoint
     guard_same g "$scenes/../../cli/scenes/unstable.ini" ;;
   restart)
-    restart_same "" shear 175 2:1,1,2 3:3,1,1 1:1,1,1 ;;
+    restart_same "" shear 175 2:1,1,2 3:3,1,1 1:1,1,1
+    serial=${RHEOCAP_SERIAL:-}
+    if [[ -n $serial && -x $serial ]]; then
+      nice -n 10 "$serial" run "$scenes/shear.ini" --restart "$out/first/checkpoint.h5" \
+        -o "$out/contserial" -q >"$out/contserial.log" 2>&1 ||
+        { echo "FAIL: the serial build refused a 2-rank checkpoint:"; cat "$out/contserial.log"; fail=1; }
+      trajectory_same whole contserial
+    else
+      echo "serial restart skipped: no serial binary (RHEOCAP_SERIAL='$serial')"
+    fi
+    bad=$out/damaged.h5
+    cp "$out/first/checkpoint.h5" "$bad"
+    printf '\xff\xff\xff\xff' | dd of="$bad" bs=1 seek=$(($(stat -c %s "$bad") / 2)) conv=notrunc status=none
+    nice -n 10 "${mpirun[@]}" -np 3 "$rheocap" run "$scenes/shear.ini" --restart "$bad" \
+      -o "$out/contbad" -q >"$out/contbad.log" 2>&1
+    rc=$?
+    if ((rc != 2)) || [[ $(wc -l <"$out/contbad.log") != 1 ]] || ! grep -q "damaged" "$out/contbad.log"; then
+      echo "FAIL: a damaged checkpoint on 3 ranks: exit $rc (want 2), one line naming the damage:"
+      cat "$out/contbad.log"; fail=1
+    fi ;;
   refuse)
     s=$scenes/shear.ini
     expect2() { # NAME NP WANT-IN-LINE ARGS...
