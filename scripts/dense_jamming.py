@@ -10,7 +10,8 @@ chosen by name, no intermediate file made by hand):
   q      fit powerlaw: eta_rel_bulk ~ Ca^q at the three largest Ca of each
          phi_eff >= --phic-min (fig_visc; paper q ~ -0.5), one fit per phi_eff
   p      fit hb per phi_eff >= --phic-min on sigma-hat = Ca* (ca_eff) against
-         Ca (eq_HB; paper p = 0.56 +- 0.05); its group table holds sigma_y
+         Ca (eq_HB; paper p = 0.56 +- 0.05); its group table holds sigma_y;
+         a phi_eff with fewer than 4 Ca is left out of it and named
   phi_c, n   fit yield on those sigma_y (sec_yieldstress; paper 0.66, 2.5 +- 0.5)
   c      fit contact on the same sigma_y with the squeeze scene's dE table
          (data/scenes/squeeze.ini, run here unless --squeeze; paper c ~ 4.7,
@@ -75,15 +76,22 @@ def value(j, par):
 where = f"phi_eff_nominal>={phic_min:g}"
 rows = []  # (quantity, paper, ours, note)
 
-# q: the shear-thinning exponent at the largest Ca of each jammed phi
-hbtab = os.path.join(work, "hb_groups.csv")
-hb = fit("hb", "hb", record, "--columns", "ca,ca_eff,ca_eff_err", "--where", where,
-         "--group", "phi_eff_nominal", "--group-table", hbtab)
-# q per jammed phi over its three largest Ca (the window starts at the third)
-cas = {}
+cas = {}  # the Ca of each jammed phi_eff
 for r in rc_record.record_rows(record):
     if float(r["phi_eff_nominal"]) >= phic_min - 1e-9:
         cas.setdefault(r["phi_eff_nominal"], []).append(float(r["ca"]))
+# Herschel-Bulkley per jammed phi with enough Ca for its 3 parameters (a
+# phi with fewer is left out of the grouped fit by --where and named below)
+HB_MIN = 4
+short = sorted((phi for phi in cas if len(cas[phi]) < HB_MIN), key=float)
+hbtab = os.path.join(work, "hb_groups.csv")
+hb = fit("hb", "hb", record, "--columns", "ca,ca_eff,ca_eff_err", "--where", where,
+         *[a for phi in short for a in ("--where", f"phi_eff_nominal!={phi}")],
+         "--group", "phi_eff_nominal", "--group-table", hbtab)
+for phi in short:
+    rows.append(("p", PAPER["p"], "-", f"phi_eff {phi}: {len(cas[phi])} Ca, the hb fit needs "
+                 f"{HB_MIN}; left out of the fit"))
+# q per jammed phi over its three largest Ca (the window starts at the third)
 if not cas:
     fit("powerlaw", "powerlaw", record, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
         "--where", where)  # keeps rheocap's reason
