@@ -13,6 +13,18 @@
  * checkpoint of another format is refused rather than read wrong. */
 enum { CHECKPOINT_FORMAT = 2 };
 
+/* Where the ranks write their sites: rank 0's temporary file (its name
+ * carries rank 0's process id) and the reserved datasets' first bytes. */
+typedef struct {
+  long long off[2];
+  char tmp[4200];
+} where_t;
+
+/* Collective: every rank gets rank 0's. */
+static rc_status where_from_root(where_t *w) {
+  return rc_par_agree(rc_par_bcast(w, sizeof *w, 0));
+}
+
 static void snapshot_path(char *buf, size_t n, const lbm_t *lb, const char *field) {
   snprintf(buf, n, "/snapshots/%010ld/%s", lbm_time(lb), field);
 }
@@ -24,10 +36,7 @@ static void snapshot_path(char *buf, size_t n, const lbm_t *lb, const char *fiel
 static rc_status snapshot_blocks(const lbm_t *lb, rc_h5_t *h, int velocity, int density) {
   const lbm_params_t *p = lbm_params(lb);
   const size_t dims[4] = {(size_t)p->nz, (size_t)p->ny, (size_t)p->nx, 3};
-  struct {
-    long long off[2]; /* velocity, density; -1: not asked */
-    char tmp[4200];   /* rank 0's temporary run.h5 */
-  } at = {{-1, -1}, ""};
+  where_t at = {{-1, -1}, ""}; /* velocity, density; -1: not asked */
   char path[128];
   rc_status st = RC_OK;
   if (velocity) {
@@ -40,7 +49,7 @@ static rc_status snapshot_blocks(const lbm_t *lb, rc_h5_t *h, int velocity, int 
   }
   rc_h5_tmp_name(h, at.tmp, sizeof at.tmp);
   st = rc_par_agree(st);
-  if (st == RC_OK) st = rc_par_agree(rc_par_bcast(&at, sizeof at, 0));
+  if (st == RC_OK) st = where_from_root(&at);
   if (st == RC_OK) st = lbm_moments_file(lb, at.tmp, at.off[0], at.off[1]);
   return st;
 }
@@ -134,7 +143,7 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
    * every rank writes its own sites into it (MPI-IO under mpirun), and
    * rank 0 seals it.  No rank ever holds the whole lattice. */
   rc_h5_t *h = NULL;
-  long long offset = -1;
+  where_t at = {{-1, -1}, ""}; /* the populations */
   rc_status st = rc_h5_create(path, &h);
   const int created = st == RC_OK;
   if (st == RC_OK) st = rc_provenance_h5(h, s, NULL);
@@ -146,21 +155,18 @@ rc_status lbm_checkpoint_write(const lbm_t *lb, const char *path,
   const size_t nid = 9;
   if (st == RC_OK) st = rc_h5_write_double(h, "/lattice/identity", 1, &nid, id, 0);
   const size_t dims[2] = {19, (size_t)n};
-  if (st == RC_OK) st = rc_h5_reserve_double(h, "/lattice/populations", 2, dims, &offset);
+  if (st == RC_OK) st = rc_h5_reserve_double(h, "/lattice/populations", 2, dims, &at.off[0]);
   if (st == RC_OK && ts->n > 0) st = rc_series_write_h5(ts, h, "/timeseries");
   if (st == RC_OK && cells) st = lbm_cells_state_write(cells, h);
   if (st == RC_OK && bulk) st = lbm_bulk_state_write(bulk, h);
-  char tmp[4200];
   if (st != RC_OK)
     rc_h5_abort(h); /* NULL-safe; removes the temporary file */
   else
-    st = rc_h5_close_unsealed(h, tmp, sizeof tmp); /* frees h */
+    st = rc_h5_close_unsealed(h, at.tmp, sizeof at.tmp); /* frees h */
   st = rc_par_agree(st);
-  /* rank 0's names: the temporary file's carries its process id */
-  if (st == RC_OK) st = rc_par_agree(rc_par_bcast(&offset, sizeof offset, 0));
-  if (st == RC_OK) st = rc_par_agree(rc_par_bcast(tmp, sizeof tmp, 0));
-  if (st == RC_OK) st = lbm_state_write_file(lb, tmp, offset);
-  if (st == RC_OK) st = rc_h5_seal_commit_all(path, tmp);
+  if (st == RC_OK) st = where_from_root(&at);
+  if (st == RC_OK) st = lbm_state_write_file(lb, at.tmp, at.off[0]);
+  if (st == RC_OK) st = rc_h5_seal_commit_all(path, at.tmp);
   else if (created) rc_h5_remove_unsealed(path); /* a failed file never reaches its name */
   return st;
 }
