@@ -56,6 +56,11 @@ rc_status lbm_init(lbm_t *lb, const double *rho, const double *u);
  * step, node and the parameter to change; the state is left as it is. */
 rc_status lbm_step(lbm_t *lb, long n);
 
+/* Collective: the largest |rho - 1| and |u| the step guards met since the
+ * previous call (or creation), over all ranks; then reset.  What a run
+ * that finished had left of the limits max_density_dev, max_velocity. */
+rc_status lbm_peaks_take(lbm_t *lb, double *drho, double *speed);
+
 long lbm_time(const lbm_t *lb);
 long lbm_nodes(const lbm_t *lb);
 const lbm_params_t *lbm_params(const lbm_t *lb);

@@ -36,8 +36,15 @@ struct lbm_s {
   double wall_top[3], wall_bot[3];
   long wall_steps;
   lbm_reduce_t last;
+  double peak_drho, peak_u2; /* the guards' largest |rho - 1|, |u|^2 since lbm_peaks_take */
   lbm_dist_t *dist; /* NULL unless the lattice is cut over MPI ranks */
 };
+
+/* A step's reductions into the peaks lbm_peaks_take reports. */
+static inline void lbm_peaks_note(lbm_t *lb, const lbm_reduce_t *r) {
+  if (r->drhomax > lb->peak_drho) lb->peak_drho = r->drhomax;
+  if (r->umax2 > lb->peak_u2) lb->peak_u2 = r->umax2;
+}
 
 static inline long lbm_idx(const lbm_t *lb, int x, int y, int z) {
   return x + (long)lb->p.nx * (y + (long)lb->p.ny * z);

@@ -351,6 +351,7 @@ rc_status lbm_step(lbm_t *lb, long n) {
     lb->wall_steps++;
     lb->t++;
     lb->last = r;
+    lbm_peaks_note(lb, &r);
     lb->vel_time = -1;
     if (fuse) {
       lbm_velocity_walls(lb, lb->vel[0], lb->vel[1], lb->vel[2]);
@@ -363,6 +364,27 @@ rc_status lbm_step(lbm_t *lb, long n) {
       return guard_trip(lb);
     }
   }
+  return RC_OK;
+}
+
+rc_status lbm_peaks_take(lbm_t *lb, double *drho, double *speed) {
+  /* non-negative doubles order as their bit patterns do: an exact max
+   * over ranks through the integer reduction */
+  const double v[2] = {lb->peak_drho, lb->peak_u2};
+  long b[2];
+  for (int i = 0; i < 2; i++) {
+    memcpy(&b[i], &v[i], sizeof b[i]);
+    b[i] = -b[i];
+  }
+  lb->peak_drho = lb->peak_u2 = 0;
+  if (lb->dist) RC_TRY(rc_par_min_long(b, 2));
+  double w[2];
+  for (int i = 0; i < 2; i++) {
+    b[i] = -b[i];
+    memcpy(&w[i], &b[i], sizeof w[i]);
+  }
+  *drho = w[0];
+  *speed = sqrt(w[1]);
   return RC_OK;
 }
 

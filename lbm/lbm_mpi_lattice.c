@@ -263,6 +263,7 @@ rc_status lbm_mpi_step(lbm_t *lb, long n) {
     lb->wall_steps++;
     lb->t++;
     lb->last = r;
+    lbm_peaks_note(lb, &r);
     lb->vel_time = -1;
     /* one reduction a step decides for all ranks at the same step: a
      * failed exchange (bit 1) or a tripped guard (bit 0) anywhere */

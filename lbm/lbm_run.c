@@ -227,6 +227,21 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
   add_avg(root, "eta_rel", rel);
   rc_json_number_or_null(root, "sigma_xz_fluid_final", sig[2]);
   rc_json_number_or_null(root, "mass_relative_drift", mass_drift);
+  /* how close the run came to its guards' limits, over every step */
+  cJSON *peaks = cJSON_AddObjectToObject(root, "guard_peaks");
+  const char *const peak_col[2] = {"max_density_dev", "max_speed"};
+  const double limit[2] = {lbm_params(lb)->max_density_dev, lbm_params(lb)->max_velocity};
+  const char *const peak_name[2] = {"density_deviation", "speed"};
+  for (int k = 0; k < 2; k++) {
+    const int c = rc_series_col(ts, peak_col[k]);
+    double m = 0;
+    for (long i = 0; c >= 0 && i < ts->n; i++)
+      if (rc_series_get(ts, i, c) > m) m = rc_series_get(ts, i, c);
+    char lim[48];
+    snprintf(lim, sizeof lim, "%s_limit", peak_name[k]);
+    cJSON_AddNumberToObject(peaks, peak_name[k], m);
+    cJSON_AddNumberToObject(peaks, lim, limit[k]);
+  }
   if (isfinite(pois_err)) cJSON_AddNumberToObject(root, "poiseuille_l2_error", pois_err);
   cJSON *units = cJSON_AddObjectToObject(root, "units");
   cJSON_AddStringToObject(units, "all", "lattice units: dx = dt = rho0 = 1");
@@ -237,6 +252,9 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
                                : "mean of top and bottom wall tractions from momentum exchange");
   cJSON_AddStringToObject(units, "eta_rel", "sigma_xz_wall / (eta0 shear_rate)");
   cJSON_AddStringToObject(units, "_err", "standard error from 10-block averaging");
+  cJSON_AddStringToObject(units, "guard_peaks",
+                          "largest |rho - 1| and |u| (l.u.) over every step's sites, the "
+                          "limits of the checks that stop a run beside them");
   if (isfinite(pois_err))
     cJSON_AddStringToObject(units, "poiseuille_l2_error",
                             "relative L2 distance of the final mean profile from the parabola");
@@ -443,8 +461,9 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   /* time-series columns: the walls', the glue's, then the cells' */
   const int nglue = glue ? lbm_glue_ncolumns() : 0;
   const int nbase = 4 + nglue, ncell_cols = cells ? lbm_cells_ncolumns(cells) : 0;
-  const char **names = malloc(sizeof(char *) * (size_t)(nbase + ncell_cols));
-  double *row = malloc(sizeof(double) * (size_t)(nbase + ncell_cols));
+  const int npeak = nbase + ncell_cols, ncol = npeak + 2; /* the guards' peaks last */
+  const char **names = malloc(sizeof(char *) * (size_t)ncol);
+  double *row = malloc(sizeof(double) * (size_t)ncol);
   rc_series_t ts = {0};
   if (!names || !row) st = rc_error(RC_ENOMEM, "out of memory");
   if (st == RC_OK) {
@@ -454,7 +473,9 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     names[3] = "sigma_xz_bottom";
     for (int i = 0; i < nglue; i++) names[4 + i] = lbm_glue_column(i);
     for (int i = 0; i < ncell_cols; i++) names[nbase + i] = lbm_cells_column(cells, i);
-    st = rc_series_init(&ts, nbase + ncell_cols, names);
+    names[npeak] = "max_density_dev";
+    names[npeak + 1] = "max_speed";
+    st = rc_series_init(&ts, ncol, names);
   }
   rc_h5_t *h = NULL;
   long *snaps = NULL, *csnaps = NULL;
@@ -527,6 +548,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     }
     if (st == RC_OK && cells) st = lbm_cells_sample(cells, row + nbase);
     if (st == RC_OK && bulk) st = lbm_bulk_sample(bulk, lb);
+    if (st == RC_OK) st = lbm_peaks_take(lb, &row[npeak], &row[npeak + 1]);
     if (st == RC_OK) st = rc_series_append(&ts, row);
     const int final = t == d.steps;
     const int snap_now = final || (out.snap_every > 0 && t % out.snap_every < chunk);
