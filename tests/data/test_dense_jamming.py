@@ -5,8 +5,10 @@
 
 The record has the campaign's columns; at phi_eff 0.70-0.90 the stress
 follows Herschel-Bulkley, sigma-hat = sigma_y(phi) + 2 Ca^0.55 with
-sigma_y = 3 (phi - 0.62)^2.5, 1 % errors; two fluid phi below.  The script
-must recover p (each phi), phi_c and n from the record alone, report c from
+sigma_y = 3 (phi - 0.62)^2.5, 1 % errors; two fluid phi below, and a
+jammed phi (0.95) with only 2 Ca, as a campaign has while it runs.  The
+script must recover p (each phi with enough Ca), phi_c and n from the record
+alone, leave the short phi out of the grouped fit and say so, report c from
 the example dE table, say why a fit it cannot make failed, and write the
 JSON it was asked for."""
 import json, os, subprocess, sys, tempfile
@@ -26,8 +28,8 @@ rec = os.path.join(d, "rheology.csv")
 with open(rec, "w") as f:
     f.write("# synthetic campaign record (test_dense_jamming.py)\n")
     f.write("phi_eff_nominal,phi_eff,ca,ca_eff,ca_eff_err,eta_rel_bulk,eta_rel_bulk_err,commit\n")
-    for phi in (0.3, 0.5, 0.7, 0.75, 0.8, 0.85, 0.9):
-        for ca in (1e-3, 3e-3, 1e-2, 3e-2, 1e-1):
+    for phi in (0.3, 0.5, 0.7, 0.75, 0.8, 0.85, 0.9, 0.95):
+        for ca in (1e-3, 3e-3, 1e-2, 3e-2, 1e-1) if phi < 0.95 else (1e-2, 3e-2):
             sy = 3 * (phi - 0.62) ** 2.5 if phi > 0.62 else 0.0
             s = sy + 2 * ca ** 0.55 if phi > 0.62 else ca * (1 + 10 * phi) * ca ** -0.2
             f.write(f"{phi},{phi + 0.001},{ca},{s:.8g},{0.01 * s:.4g},{s / ca:.8g},{0.01 * s / ca:.4g},abc1234\n")
@@ -52,9 +54,11 @@ def num(cell):
         return None
 
 
-ps = [num(r[2]) for r in table.get("p", [])]
+ps = [num(r[2]) for r in table.get("p", []) if r[2] != "-"]
 check(len(ps) == 5 and all(v is not None and abs(v - 0.55) < 0.02 for v in ps),
-      f"p of each of the 5 jammed phi within 0.02 of 0.55: {ps}")
+      f"p of each of the 5 jammed phi with 5 Ca within 0.02 of 0.55: {ps}")
+check(any("0.95" in r[3] and "left out" in r[3] for r in table.get("p", [])),
+      "the phi with 2 Ca is named as left out of the hb fit")
 phic = [num(r[2]) for r in table.get("phi_c", [])]
 check(len(phic) == 1 and phic[0] is not None and abs(phic[0] - 0.62) < 0.02,
       f"phi_c from fit yield within 0.02 of 0.62: {phic}")
