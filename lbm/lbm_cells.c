@@ -504,9 +504,13 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     char held[96] = ""; /* held forces are one more cause */
     if (c->force_every > 1)
       snprintf(held, sizeof held, "lower [cells] force_every (now %ld), or ", c->force_every);
+    /* a wider stencil lowers a node's mobility per step: the dense box at
+     * r = 9 whose node oscillated with 2 points ran with 3 (docs/dense.md) */
+    const char *wider = c->stencil == LBM_STENCIL_2 ? ", or a wider [ibm] stencil (3)" : "";
     return rc_error(st, "%s (with cells, also %sa membrane too stiff for the explicit coupling: "
-                    "%slower [membrane] kappa_s / kappa_alpha or raise capillary_number)",
-                    rc_last_error(), c->force_every > 1 ? "forces held too long or " : "", held);
+                    "%slower [membrane] kappa_s / kappa_alpha or raise capillary_number%s)",
+                    rc_last_error(), c->force_every > 1 ? "forces held too long or " : "", held,
+                    wider);
   }
   RC_TRY(st);
   RC_TRY(lbm_ibm_interpolate_plan(lb, c->plan, c->u));
