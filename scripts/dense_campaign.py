@@ -8,7 +8,10 @@ the record data/dense/rheology.csv (the campaign format of docs/dense.md:
 `#` provenance lines, one row per point with the commit of the binary that
 made it, read from its summary.json) and their summaries under
 data/dense/summaries/campaign/.  Points already in the record are skipped,
-so the script resumes where a previous session stopped.
+so the script resumes where a previous session stopped.  A point a guard
+stops (exit 3) gets a row in data/dense/rheology_stops.csv (the step,
+strain and check, rheocap's line, the commit) and is tried again on the
+next call.
 
   /usr/bin/python3 scripts/dense_campaign.py [--commit SHA | --allow-dirty] [--list]
 
@@ -47,7 +50,7 @@ the 5 % density check (docs/dense.md).  It freezes build/rheocap before the firs
 Run from the repository root; one point at a time, 2 OpenMP threads
 (RC_THREADS).
 """
-import fcntl, json, os, shutil, subprocess, sys, time
+import fcntl, json, os, re, shutil, subprocess, sys, time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import campaign_row
@@ -77,6 +80,8 @@ THREADS = os.environ.get("RC_THREADS", "2")
 # summaries and work folder, named by it
 SCALE = "" if (R, BOX) == (6.0, (40, 40, 80)) else f"_r{R:g}_{BOX[0]}x{BOX[1]}x{BOX[2]}"
 RECORD = f"data/dense/rheology{SCALE}.csv"
+# points a guard stopped: what stopped them, where, with which binary
+STOPS = f"data/dense/rheology{SCALE}_stops.csv"
 KEEP_REL = f"summaries/campaign{SCALE}"
 KEEP = f"data/dense/{KEEP_REL}"
 WORK = f"out/dense_campaign{SCALE}"
@@ -202,6 +207,35 @@ def ramp_args(ca):
     return ["--set", f"membrane.ramp_strain={RAMP:g}", "--set", f"membrane.ramp_start={start:.6g}"]
 
 
+STOP_COLUMNS = ("phi_eff_nominal,ca_nominal,kappa_s,shear_rate,glue_stiffness,ks_max,"
+                "step,strain,check,wall_seconds,commit,summary,message")
+
+
+def record_stop(phi, ca, msg, seconds, ident):
+    """One row of STOPS for a point a guard stopped (exit 3): the step and
+    strain it reached and the check that tripped, parsed from rheocap's one
+    line, which is kept whole (commas as semicolons: one CSV field)."""
+    m = re.search(r"at step (\d+)", msg)
+    step = int(m.group(1)) if m else -1
+    c = re.search(r"unstable: (.+?) (?:check )?tripped", msg)
+    check = c.group(1).replace(",", ";") if c else "other"
+    if not os.path.exists(STOPS):
+        with open(STOPS, "w") as f:
+            f.write(f"# dense-suspension campaign points stopped by a guard (exit 3), r = {R:g}, box "
+                    f"{BOX[0]} x {BOX[1]} x {BOX[2]}: the settings of scripts/dense_campaign.py's record "
+                    f"{RECORD}; a stopped run writes no summary, so: no summary kept\n"
+                    "# step: where the guard tripped; strain: step x shear_rate; check: the guard; "
+                    "message: rheocap's line (commas as semicolons)\n"
+                    "# produced by scripts/dense_campaign.py; commit: of the frozen binary that ran it\n"
+                    + STOP_COLUMNS + "\n")
+    g = f"{float(GLUE):g}" if GLUE else "scene"
+    strain = f"{step * rate(ca):.4g}" if step >= 0 else ""
+    rc_record.keep_diff(ident, STOPS)
+    with open(STOPS, "a") as f:
+        f.write(f"{phi:g},{ca:g},{kappa_s(ca):.6g},{rate(ca):.6g},{g},{KS_MAX:g},{step},{strain},"
+                f"{check},{seconds:.0f},{rc_record.cite_ident(ident)},,{msg.replace(',', ';')}\n")
+
+
 def main():
     rc_record.help_if_asked()
     todo = [(phi, ca) for phi in PHIS for ca in CAS]
@@ -231,9 +265,12 @@ def main():
             "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none"],
             capture_output=True, text=True, env=env)
         if r.returncode != 0:
+            msg = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ""
             print(f"phi_eff {phi:g} Ca {ca:g}: exit {r.returncode} after {time.time() - t0:.0f} s: "
-                  f"{r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ''}", flush=True)
-            continue  # not recorded: docs/dense.md and the stability map say why
+                  f"{msg}", flush=True)
+            if r.returncode == 3:  # a guard: kept in the stops record, retried on the next call
+                record_stop(phi, ca, msg, time.time() - t0, ident)
+            continue
         s = json.load(open(f"{out}/summary.json"))
         rc_record.check_point(s, ident)  # the frozen binary made it
         rc_record.keep_diff(ident, RECORD)
