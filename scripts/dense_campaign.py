@@ -22,6 +22,10 @@ Scale (environment, defaults in brackets):
                            cell count]; another r or box (the resolution
                            check: RC_CAMPAIGN_R=9 RC_CAMPAIGN_BOX=60x60x120) has
                            its own record data/dense/rheology_r9_60x60x120.csv
+  RC_CAMPAIGN_STENCIL=2    [ibm] stencil [2, the paper's]; 3 or 4 (a lower node
+                           mobility: past the explicit coupling's limit at large
+                           Ca, docs/dense.md) has its own packings and record
+                           (..._s3.csv): the stencil is part of the model
   RC_CAMPAIGN_STRAIN=4     strain per point [4], of which
   RC_CAMPAIGN_TRANSIENT=1  [1] are discarded; errors from block averages
   RC_CAMPAIGN_PHI=...      comma list [0.3,0.5,0.66,0.75,0.85,0.9]
@@ -75,10 +79,15 @@ ETA0 = 1 / 6  # dense.ini's tau = 1
 # against rho c_s^2 = 1/3, or the density check trips (docs/dense.md)
 KS_MAX = float(os.environ.get("RC_CAMPAIGN_KS_MAX", f"{0.04 * R / 6:g}"))
 THREADS = os.environ.get("RC_THREADS", "2")
+STENCIL = int(os.environ.get("RC_CAMPAIGN_STENCIL", "2"))
+if STENCIL not in (2, 3, 4):
+    print(f"dense_campaign.py: RC_CAMPAIGN_STENCIL={STENCIL}: allowed 2, 3, 4", file=sys.stderr)
+    sys.exit(2)
 # the campaign's scale (r = 6, 40 x 40 x 80) has the record the docs and
 # fits read; another scale (the resolution check) has its own record,
 # summaries and work folder, named by it
 SCALE = "" if (R, BOX) == (6.0, (40, 40, 80)) else f"_r{R:g}_{BOX[0]}x{BOX[1]}x{BOX[2]}"
+SCALE += f"_s{STENCIL}" if STENCIL != 2 else ""
 RECORD = f"data/dense/rheology{SCALE}.csv"
 # points a guard stopped: what stopped them, where, with which binary
 STOPS = f"data/dense/rheology{SCALE}_stops.csv"
@@ -95,11 +104,13 @@ PACK_STIFFEN = 10
 def scale_args(phi):
     return (["--set", f"walls.glue_stiffness={float(GLUE):g}"] if GLUE else []) + ["--set", f"box.nx={BOX[0]}", "--set", f"box.ny={BOX[1]}", "--set", f"box.nz={BOX[2]}",
             "--set", f"capsule.radius={R:g}", "--set", f"walls.shear_rate={RATE:.6g}",
-            "--set", f"cells.volume_fraction_effective={phi:g}"]
+            "--set", f"cells.volume_fraction_effective={phi:g}"] + (
+                ["--set", f"ibm.stencil={STENCIL}"] if STENCIL != 2 else [])
 
 
 def header():
     return (f"# dense-suspension rheology: data/scenes/dense.ini at r = {R:g} l.u. (812-node RBCs), "
+            f"{STENCIL}-point IBM stencil, "
             f"box {BOX[0]} x {BOX[1]} x {BOX[2]} between walls, glued layers as in the scene (K_g in column glue_stiffness)\n"
             f"# shear rate {RATE:.6g} (particle Re {RATE * R * R * 6:.3g}), kappa_s = eta0 rate r / Ca, "
             f"from 2026-12-22 on with the rate lowered where kappa_s would pass RC_CAMPAIGN_KS_MAX ({KS_MAX:g} here; tab_param; the row's shear_rate and kappa_s), "
