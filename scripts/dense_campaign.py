@@ -229,7 +229,7 @@ def record_stop(phi, ca, msg, seconds, ident):
     m = re.search(r"at step (\d+)", msg)
     step = int(m.group(1)) if m else -1
     c = re.search(r"unstable: (.+?) (?:check )?tripped", msg)
-    check = c.group(1).replace(",", ";") if c else "other"
+    check = c.group(1).replace(",", ";") if c else ("NaN" if "not finite" in msg else "other")
     if not os.path.exists(STOPS):
         with open(STOPS, "w") as f:
             f.write(f"# dense-suspension campaign points stopped by a guard (exit 3), r = {R:g}, box "
