@@ -35,6 +35,8 @@ rc_status rc_par_agree(rc_status st);
 rc_status rc_par_bcast_status(rc_status st, int root);
 rc_status rc_par_max_int(int *v, int n);
 rc_status rc_par_min_long(long *v, int n);
+/* Element-wise maximum: exact, in any order (for values that are not NaN). */
+rc_status rc_par_max_double(double *v, int n);
 /* Exact sums of fixed-point accumulators (element-wise, flags OR-ed). */
 rc_status rc_par_sum_fix(rc_fixsum_t *v, int n);
 rc_status rc_par_bcast(void *buf, size_t bytes, int root);

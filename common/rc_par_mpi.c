@@ -95,6 +95,12 @@ rc_status rc_par_max_int(int *v, int n) {
   return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allreduce(MAX)");
 }
 
+rc_status rc_par_max_double(double *v, int n) {
+  if (!g_init) return RC_OK;
+  int e = MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allreduce(MAX)");
+}
+
 rc_status rc_par_min_long(long *v, int n) {
   if (!g_init) return RC_OK;
   int e = MPI_Allreduce(MPI_IN_PLACE, v, n, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);

@@ -28,6 +28,11 @@ rc_status rc_par_max_int(int *v, int n) {
   (void)n;
   return RC_OK;
 }
+rc_status rc_par_max_double(double *v, int n) {
+  (void)v;
+  (void)n;
+  return RC_OK;
+}
 rc_status rc_par_min_long(long *v, int n) {
   (void)v;
   (void)n;

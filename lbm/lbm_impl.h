@@ -40,6 +40,17 @@ struct lbm_s {
   lbm_dist_t *dist; /* NULL unless the lattice is cut over MPI ranks */
 };
 
+/* Density and velocity of site (x, y, z) of a block, in the block's own
+ * coordinates (a whole lattice: global; a subdomain: local). */
+typedef void (*lbm_site_moments_fn)(const lbm_t *lb, int x, int y, int z, double *rho,
+                                    double u[3]);
+/* Collective: lbm_moments_file for the block lo[3], n[3] (x, y, z) of the
+ * box, whose sites `site` gives: floats packed z, y, x into the datasets'
+ * blocks, one collective transfer per field. */
+rc_status lbm_moments_block_file(const lbm_t *lb, const char *path, long long off_u,
+                                 long long off_rho, const int lo[3], const int n[3],
+                                 lbm_site_moments_fn site);
+
 /* A step's reductions into the peaks lbm_peaks_take reports. */
 static inline void lbm_peaks_note(lbm_t *lb, const lbm_reduce_t *r) {
   if (r->drhomax > lb->peak_drho) lb->peak_drho = r->drhomax;

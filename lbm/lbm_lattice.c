@@ -217,30 +217,43 @@ void lbm_moments(const lbm_t *lb, double *rho, double *u) {
       }
 }
 
+rc_status lbm_moments_block_file(const lbm_t *lb, const char *path, long long off_u,
+                                 long long off_rho, const int lo[3], const int n[3],
+                                 lbm_site_moments_fn site) {
+  const long m = (long)n[0] * n[1] * n[2];
+  float *u = malloc(sizeof(float) * (size_t)(3 * m + 1));
+  float *rho = malloc(sizeof(float) * (size_t)(m + 1));
+  rc_status st = rc_par_agree(u && rho ? RC_OK : rc_error(RC_ENOMEM, "snapshot: out of memory"));
+  long k = 0;
+  for (int z = 0; st == RC_OK && z < n[2]; z++)
+    for (int y = 0; y < n[1]; y++)
+      for (int x = 0; x < n[0]; x++, k++) {
+        double r, v[3];
+        site(lb, x, y, z, &r, v);
+        rho[k] = (float)r;
+        for (int a = 0; a < 3; a++) u[3 * k + a] = (float)v[a];
+      }
+  /* the velocity's components make x three times as long */
+  const long fu[3] = {lb->p.nz, lb->p.ny, 3L * lb->p.nx}, su[3] = {lo[2], lo[1], 3L * lo[0]},
+             cu[3] = {n[2], n[1], 3L * n[0]};
+  const long fr[3] = {lb->p.nz, lb->p.ny, lb->p.nx}, sr[3] = {lo[2], lo[1], lo[0]},
+             cr[3] = {n[2], n[1], n[0]};
+  rc_par_file_t *f = NULL;
+  if (st == RC_OK) st = rc_par_agree(rc_par_file_open(path, 1, &f));
+  if (st == RC_OK && off_u >= 0)
+    st = rc_par_agree(rc_par_file_block(f, 1, off_u, sizeof(float), fu, su, cu, u));
+  if (st == RC_OK && off_rho >= 0)
+    st = rc_par_agree(rc_par_file_block(f, 1, off_rho, sizeof(float), fr, sr, cr, rho));
+  const rc_status sc = f ? rc_par_agree(rc_par_file_close(f)) : RC_OK;
+  free(u);
+  free(rho);
+  return st != RC_OK ? st : sc;
+}
+
 rc_status lbm_moments_file(const lbm_t *lb, const char *path, long long off_u, long long off_rho) {
   if (lb->dist) return lbm_mpi_moments_file(lb, path, off_u, off_rho);
-  const long n = lb->n;
-  double *rho = malloc(sizeof(double) * (size_t)n), *u = malloc(sizeof(double) * 3 * (size_t)n);
-  float *buf = malloc(sizeof(float) * 3 * (size_t)n);
-  rc_status st = rho && u && buf ? RC_OK : rc_error(RC_ENOMEM, "snapshot: out of memory");
-  rc_par_file_t *f = NULL;
-  if (st == RC_OK) st = rc_par_file_open(path, 1, &f);
-  if (st == RC_OK) lbm_moments(lb, rho, u);
-  const long fu[3] = {lb->p.nz, lb->p.ny, 3L * lb->p.nx}, fr[3] = {lb->p.nz, lb->p.ny, lb->p.nx};
-  const long zero[3] = {0, 0, 0};
-  if (st == RC_OK && off_u >= 0) {
-    for (long k = 0; k < 3 * n; k++) buf[k] = (float)u[k];
-    st = rc_par_file_block(f, 1, off_u, sizeof(float), fu, zero, fu, buf);
-  }
-  if (st == RC_OK && off_rho >= 0) {
-    for (long k = 0; k < n; k++) buf[k] = (float)rho[k];
-    st = rc_par_file_block(f, 1, off_rho, sizeof(float), fr, zero, fr, buf);
-  }
-  const rc_status sc = rc_par_file_close(f);
-  free(rho);
-  free(u);
-  free(buf);
-  return st != RC_OK ? st : sc;
+  const int lo[3] = {0, 0, 0}, n[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
+  return lbm_moments_block_file(lb, path, off_u, off_rho, lo, n, lbm_node_moments);
 }
 
 double lbm_mass(const lbm_t *lb) {
@@ -368,23 +381,11 @@ rc_status lbm_step(lbm_t *lb, long n) {
 }
 
 rc_status lbm_peaks_take(lbm_t *lb, double *drho, double *speed) {
-  /* non-negative doubles order as their bit patterns do: an exact max
-   * over ranks through the integer reduction */
-  const double v[2] = {lb->peak_drho, lb->peak_u2};
-  long b[2];
-  for (int i = 0; i < 2; i++) {
-    memcpy(&b[i], &v[i], sizeof b[i]);
-    b[i] = -b[i];
-  }
+  double v[2] = {lb->peak_drho, lb->peak_u2}; /* never NaN: lbm_peaks_note compares */
   lb->peak_drho = lb->peak_u2 = 0;
-  if (lb->dist) RC_TRY(rc_par_min_long(b, 2));
-  double w[2];
-  for (int i = 0; i < 2; i++) {
-    b[i] = -b[i];
-    memcpy(&w[i], &b[i], sizeof w[i]);
-  }
-  *drho = w[0];
-  *speed = sqrt(w[1]);
+  if (lb->dist) RC_TRY(rc_par_max_double(v, 2));
+  *drho = v[0];
+  *speed = sqrt(v[1]);
   return RC_OK;
 }
 

@@ -441,33 +441,6 @@ rc_status lbm_mpi_moments(const lbm_t *lb, double *rho, double *u) {
 
 rc_status lbm_mpi_moments_file(const lbm_t *lb, const char *path, long long off_u,
                                long long off_rho) {
-  const lbm_dist_t *d = lb->dist;
-  const long nown = (long)d->n[0] * d->n[1] * d->n[2];
-  float *u = malloc(sizeof(float) * (size_t)(3 * nown + 1));
-  float *rho = malloc(sizeof(float) * (size_t)(nown + 1));
-  rc_status st = rc_par_agree(u && rho ? RC_OK : rc_error(RC_ENOMEM, "snapshot: out of memory"));
-  long m = 0;
-  for (int z = 0; st == RC_OK && z < d->n[2]; z++)
-    for (int y = 0; y < d->n[1]; y++)
-      for (int x = 0; x < d->n[0]; x++, m++) {
-        double r, v[3];
-        node_moments(lb, x, y, z, &r, v);
-        rho[m] = (float)r;
-        for (int a = 0; a < 3; a++) u[3 * m + a] = (float)v[a];
-      }
-  /* the velocity's components make x three times as long */
-  const long fu[3] = {lb->p.nz, lb->p.ny, 3L * lb->p.nx},
-             su[3] = {d->lo[2], d->lo[1], 3L * d->lo[0]}, cu[3] = {d->n[2], d->n[1], 3L * d->n[0]};
-  const long fr[3] = {lb->p.nz, lb->p.ny, lb->p.nx}, sr[3] = {d->lo[2], d->lo[1], d->lo[0]},
-             cr[3] = {d->n[2], d->n[1], d->n[0]};
-  rc_par_file_t *f = NULL;
-  if (st == RC_OK) st = rc_par_agree(rc_par_file_open(path, 1, &f));
-  if (st == RC_OK && off_u >= 0)
-    st = rc_par_agree(rc_par_file_block(f, 1, off_u, sizeof(float), fu, su, cu, u));
-  if (st == RC_OK && off_rho >= 0)
-    st = rc_par_agree(rc_par_file_block(f, 1, off_rho, sizeof(float), fr, sr, cr, rho));
-  const rc_status sc = f ? rc_par_agree(rc_par_file_close(f)) : RC_OK;
-  free(u);
-  free(rho);
-  return st != RC_OK ? st : sc;
+  return lbm_moments_block_file(lb, path, off_u, off_rho, lb->dist->lo, lb->dist->n,
+                                node_moments);
 }

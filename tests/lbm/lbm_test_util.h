@@ -3,8 +3,24 @@
 #define LBM_TEST_UTIL_H
 
 #include <math.h>
+#include <stdlib.h>
 
 #include "lbm.h"
+
+/* An equilibrium state of random density 1 +- drho/2 and velocity
+ * components +- du/2 at every node (srand(seed), then rand in node order). */
+static inline void lbm_test_random_state(lbm_t *lb, unsigned seed, double drho, double du) {
+  const long n = lbm_nodes(lb);
+  double *rho = malloc(sizeof(double) * (size_t)n), *u = malloc(sizeof(double) * 3 * (size_t)n);
+  srand(seed);
+  for (long k = 0; k < n; k++) {
+    rho[k] = 1.0 + drho * ((double)rand() / RAND_MAX - 0.5);
+    for (int a = 0; a < 3; a++) u[3 * k + a] = du * ((double)rand() / RAND_MAX - 0.5);
+  }
+  lbm_init(lb, rho, u);
+  free(rho);
+  free(u);
+}
 
 /* Steps needed for the slowest diffusive mode of a gap H to decay by
  * `factor` (e.g. 1e-13): ln(1/factor) H^2 / (pi^2 nu). */

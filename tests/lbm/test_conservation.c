@@ -7,19 +7,6 @@
 #include "lbm_test_util.h"
 #include "rc_test.h"
 
-static void random_state(lbm_t *lb, unsigned seed) {
-  const long n = lbm_nodes(lb);
-  double *rho = malloc(sizeof(double) * (size_t)n), *u = malloc(sizeof(double) * 3 * (size_t)n);
-  srand(seed);
-  for (long k = 0; k < n; k++) {
-    rho[k] = 1.0 + 0.001 * ((double)rand() / RAND_MAX - 0.5);
-    for (int a = 0; a < 3; a++) u[3 * k + a] = 0.01 * ((double)rand() / RAND_MAX - 0.5);
-  }
-  lbm_init(lb, rho, u);
-  free(rho);
-  free(u);
-}
-
 int main(void) {
   lbm_params_t p;
   lbm_params_default(&p);
@@ -33,7 +20,7 @@ int main(void) {
   p.force[1] = -2e-7;
   lbm_t *lb;
   CHECK(lbm_create(&p, &lb) == RC_OK, "%s", rc_last_error());
-  random_state(lb, 7);
+  lbm_test_random_state(lb, 7, 0.001, 0.01);
   const double m0 = lbm_mass(lb);
   CHECK(lbm_step(lb, 10000) == RC_OK, "%s", rc_last_error());
   CHECK_REL(lbm_mass(lb), m0, 1e-12, "mass after 1e4 steps with walls");
@@ -44,7 +31,7 @@ int main(void) {
   p.collision = LBM_TRT;
   p.force[2] = 3e-7;
   CHECK(lbm_create(&p, &lb) == RC_OK, "%s", rc_last_error());
-  random_state(lb, 11);
+  lbm_test_random_state(lb, 11, 0.001, 0.01);
   double p0[3], p1[3];
   lbm_momentum(lb, p0);
   const double m1 = lbm_mass(lb);

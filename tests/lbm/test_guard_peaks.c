@@ -11,19 +11,6 @@
 #include "lbm_test_util.h"
 #include "rc_test.h"
 
-static void random_state(lbm_t *lb, unsigned seed) {
-  const long n = lbm_nodes(lb);
-  double *rho = malloc(sizeof(double) * (size_t)n), *u = malloc(sizeof(double) * 3 * (size_t)n);
-  srand(seed);
-  for (long k = 0; k < n; k++) {
-    rho[k] = 1.0 + 0.004 * ((double)rand() / RAND_MAX - 0.5);
-    for (int a = 0; a < 3; a++) u[3 * k + a] = 0.02 * ((double)rand() / RAND_MAX - 0.5);
-  }
-  lbm_init(lb, rho, u);
-  free(rho);
-  free(u);
-}
-
 /* 400 steps with the given limits: the step's status and the peaks. */
 static rc_status run(double dmax, double umax, double *drho, double *speed) {
   lbm_params_t p;
@@ -38,7 +25,7 @@ static rc_status run(double dmax, double umax, double *drho, double *speed) {
   p.max_velocity = umax;
   lbm_t *lb;
   if (lbm_create(&p, &lb) != RC_OK) return RC_EINTERNAL;
-  random_state(lb, 3);
+  lbm_test_random_state(lb, 3, 0.004, 0.02);
   const rc_status st = lbm_step(lb, 400);
   lbm_peaks_take(lb, drho, speed);
   lbm_free(lb);
@@ -61,7 +48,7 @@ int main(void) {
   p.nx = p.ny = p.nz = 6;
   lbm_t *lb;
   CHECK(lbm_create(&p, &lb) == RC_OK, "%s", rc_last_error());
-  random_state(lb, 5);
+  lbm_test_random_state(lb, 5, 0.004, 0.02);
   CHECK(lbm_step(lb, 20) == RC_OK, "%s", rc_last_error());
   lbm_peaks_take(lb, &d, &s);
   CHECK(d > 0 && s > 0, "a periodic box has peaks");

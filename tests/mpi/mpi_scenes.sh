@@ -101,6 +101,20 @@ guard_same() { # NAME SCENE ARGS...
   done
   echo "$name stop line: $(cat "$out/${name}1.line")"
 }
+# A refused run: exit 2 on NP ranks, one line holding WANT.
+expect2() { # NAME NP WANT-IN-LINE ARGS...
+  local name=$1 np=$2 want=$3
+  shift 3
+  nice -n 10 "${mpirun[@]}" -np "$np" "$rheocap" run "$@" -o "$out/$name" -q >"$out/$name.log" 2>&1
+  local rc=$? lines
+  lines=$(wc -l <"$out/$name.log")
+  if ((rc != 2)) || ((lines != 1)) || ! grep -q -- "$want" "$out/$name.log"; then
+    echo "FAIL: $name: exit $rc (want 2), $lines lines (want 1), '$want' in:"
+    cat "$out/$name.log"; fail=1
+  else
+    echo "ok: $name: $(cat "$out/$name.log")"
+  fi
+}
 # A run stopped at step STOP on one grid, continued on others: each
 # continuation bitwise the uninterrupted 1-rank run.
 restart_same() { # NAME SCENE STOP FIRST CONT...   (np:dims each)
@@ -163,28 +177,9 @@ case "$mode" in
     bad=$out/damaged.h5
     cp "$out/first/checkpoint.h5" "$bad"
     printf '\xff\xff\xff\xff' | dd of="$bad" bs=1 seek=$(($(stat -c %s "$bad") / 2)) conv=notrunc status=none
-    nice -n 10 "${mpirun[@]}" -np 3 "$rheocap" run "$scenes/shear.ini" --restart "$bad" \
-      -o "$out/contbad" -q >"$out/contbad.log" 2>&1
-    rc=$?
-    if ((rc != 2)) || [[ $(wc -l <"$out/contbad.log") != 1 ]] || ! grep -q "damaged" "$out/contbad.log"; then
-      echo "FAIL: a damaged checkpoint on 3 ranks: exit $rc (want 2), one line naming the damage:"
-      cat "$out/contbad.log"; fail=1
-    fi ;;
+    expect2 contbad 3 "damaged: the contents' CRC-32" "$scenes/shear.ini" --restart "$bad" ;;
   refuse)
     s=$scenes/shear.ini
-    expect2() { # NAME NP WANT-IN-LINE ARGS...
-      local name=$1 np=$2 want=$3
-      shift 3
-      nice -n 10 "${mpirun[@]}" -np "$np" "$rheocap" run "$@" -o "$out/$name" -q >"$out/$name.log" 2>&1
-      local rc=$? lines
-      lines=$(wc -l <"$out/$name.log")
-      if ((rc != 2)) || ((lines != 1)) || ! grep -q -- "$want" "$out/$name.log"; then
-        echo "FAIL: $name: exit $rc (want 2), $lines lines (want 1), '$want' in:"
-        cat "$out/$name.log"; fail=1
-      else
-        echo "ok: $name: $(cat "$out/$name.log")"
-      fi
-    }
     expect2 thin_auto 3 "smallest allowed" "$s" --set box.nx=4 --set box.ny=4 --set box.nz=4
     expect2 thin_dims 2 "smallest allowed subdomain is 2" "$s" --set parallel.dims=1,1,2 --set box.nz=3
     expect2 grid_product 2 "makes 3 subdomains" "$s" --set parallel.dims=3,1,1
