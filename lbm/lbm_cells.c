@@ -250,6 +250,8 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   c->use_term[MEM_TERM_VOLUME] = c->k.kappa_v > 0;
   if (st == RC_OK) st = alloc_arrays(c);
   if (st == RC_OK) st = lbm_ibm_plan_create(c->stencil, &c->plan);
+  /* under MPI a rank spreads and interpolates only the cells near it */
+  if (st == RC_OK) lbm_ibm_plan_groups(c->plan, c->ncell, c->off);
   if (st == RC_OK) {
     memcpy(c->x, xp, sizeof(double) * 3 * (size_t)c->nnode);
     /* every MPI rank holds every cell and moves it by the same arithmetic:
@@ -416,6 +418,39 @@ rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb) {
   return lbm_ibm_prepare(lb, c->stencil);
 }
 
+/* Under MPI each rank computes the membrane forces of its block [i0, i1)
+ * of the items (the batches, then the single cells, of one rank: the same
+ * bits), and the repulsion on the nodes of those cells, [lo, hi). */
+static void own_items(const lbm_cells_t *c, int *i0, int *i1, int *lo, int *hi) {
+  const int nb = c->nbatch, batched = nb * MEM_BATCH < c->ncell ? nb * MEM_BATCH : c->ncell;
+  const int items = nb + (c->ncell - batched);
+  const int nr = rc_par_size(), r = rc_par_rank();
+  *i0 = (int)((long)items * r / nr);
+  *i1 = (int)((long)items * (r + 1) / nr);
+  *lo = *i0 < nb ? *i0 * MEM_BATCH : batched + (*i0 - nb);
+  *hi = *i1 < nb ? *i1 * MEM_BATCH : batched + (*i1 - nb);
+}
+
+/* Pair and wall repulsion on the nodes of cells [k0, k1), with their
+ * stresslets into s_int (eq_mem_force_int). */
+static rc_status repulsion(lbm_cells_t *c, int k0, int k1, long t) {
+  rc_status st = RC_OK;
+  if (c->pairs) {
+    st = mem_pairs_compute_range(c->pairs, c->ncell, c->off, c->x, c->f, c->s_int, k0, k1, NULL);
+    if (st != RC_OK)
+      return rc_error(st, "unstable: %s at step %ld; lower [walls] shear_rate or raise [cells] "
+                      "kappa_int", rc_last_error(), t);
+  }
+  if (c->use_wall && k1 > k0) {
+    st = mem_wall_compute(&c->wall, k1 - k0, c->off + k0, c->x, c->f, c->s_int + 9 * (size_t)k0,
+                          NULL);
+    if (st != RC_OK)
+      return rc_error(st, "unstable: %s at step %ld; raise [cells] kappa_wall or lower "
+                      "[walls] shear_rate", rc_last_error(), t);
+  }
+  return RC_OK;
+}
+
 rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   rc_status st = RC_OK;
   const long t = lbm_time(lb);
@@ -423,22 +458,20 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
 #define PHASE(ph)                                                                        \
   (t1 = rc_wtime(), u1 = rc_cputime(), c->timing[ph] += t1 - t0, c->cpu[ph] += u1 - u0, \
    t0 = t1, u0 = u1)
+  const int nr = rc_par_size(), r = rc_par_rank();
+  int i0, i1, own_lo, own_hi;
+  own_items(c, &i0, &i1, &own_lo, &own_hi);
   /* forces held for force_every steps: the stresslets are sampled when
    * they are computed (nacc counts those steps) */
   if (c->steps % c->force_every == 0) {
     if (c->ramp_steps > 0) ramp_apply(c, t);
     const int nb = c->nbatch, batched = nb * MEM_BATCH < c->ncell ? nb * MEM_BATCH : c->ncell;
-    const int items = nb + (c->ncell - batched);
-    /* Under MPI each rank computes its block of the items (the same
-     * batches and single cells as one rank, so the same bits); the others'
-     * forces stay +0.0 here and arrive in one exact merge, and so do
-     * their stresslet sums (lbm_cells_replicas_sync).  Everything after
-     * the merge runs on every rank on the whole state. */
-    const int nr = rc_par_size(), r = rc_par_rank();
-    const int i0 = (int)((long)items * r / nr), i1 = (int)((long)items * (r + 1) / nr);
-    /* the cells of those items, a contiguous range */
-    const int own_lo = i0 < nb ? i0 * MEM_BATCH : batched + (i0 - nb);
-    const int own_hi = i1 < nb ? i1 * MEM_BATCH : batched + (i1 - nb);
+    /* Under MPI each rank computes the forces on the nodes of its cells
+     * (own_items): membrane, then repulsion (each node sums its own
+     * partners, from the replicated positions), as one rank would.  The
+     * others' forces stay +0.0 here and arrive in one exact merge, and so
+     * do their stresslet sums (lbm_cells_replicas_sync).  What follows
+     * the merge (the glue, the move) runs on every rank on the whole state. */
     if (nr > 1) memset(c->f, 0, sizeof(double) * 3 * (size_t)c->nnode);
 /* threads only pay off for many nodes: a parallel region per step costs
  * tens of microseconds, and far more on a loaded machine */
@@ -451,36 +484,34 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
       }
     }
     PHASE(LBM_CELLS_MEMBRANE);
-    /* a cell's failure is found on its rank only: the line names it */
-    if (st != RC_OK && nr > 1) st = rc_error(st, "rank %d: %s", r, rc_last_error());
-    st = rc_par_agree(st);
-    if (st != RC_OK) return st;
+    rc_status sr = RC_OK;
+    if (st == RC_OK && (c->pairs || c->use_wall)) {
+      memset(c->s_int + 9 * (size_t)own_lo, 0, sizeof(double) * 9 * (size_t)(own_hi - own_lo));
+      sr = repulsion(c, own_lo, own_hi, t);
+    }
+    PHASE(LBM_CELLS_PAIRS);
+    /* one collective tells every rank of a failure anywhere (and none
+     * waits in the merge for a rank that stopped) */
+    int failed[2] = {st != RC_OK, sr != RC_OK};
+    if (nr > 1) RC_TRY(rc_par_max_int(failed, 2));
+    if (failed[0]) {
+      /* a cell's membrane failure is found on its rank only: the line names it */
+      if (st != RC_OK && nr > 1) st = rc_error(st, "rank %d: %s", r, rc_last_error());
+      return rc_par_agree(st); /* the lowest failing rank's line */
+    }
+    if (failed[1]) {
+      /* a rank sees only its cells' pairs: every rank takes them all again
+       * for the one-rank message (the run stops here) */
+      if (nr > 1) sr = repulsion(c, 0, c->ncell, t);
+      return sr != RC_OK ? sr : rc_error(RC_EINTERNAL, "the repulsion failed on a rank but not on "
+                                         "all cells (a bug: please report it with the scene)");
+    }
     RC_TRY(rc_par_merge_owned(c->f, 3 * (long)c->nnode));
     PHASE(LBM_CELLS_EXCHANGE);
-    if (c->pairs || c->use_wall) {
-      memset(c->s_int, 0, sizeof(double) * 9 * (size_t)c->ncell);
-      if (c->pairs) {
-        mem_pairs_stats_t ps;
-        st = mem_pairs_compute(c->pairs, c->ncell, c->off, c->x, c->f, c->s_int, &ps);
-        if (st != RC_OK) {
-          return rc_error(st, "unstable: %s at step %ld; lower [walls] shear_rate or raise [cells] "
-                          "kappa_int", rc_last_error(), t);
-        }
-      }
-      if (c->use_wall) {
-        st = mem_wall_compute(&c->wall, c->ncell, c->off, c->x, c->f, c->s_int, NULL);
-        if (st != RC_OK) {
-          return rc_error(st, "unstable: %s at step %ld; raise [cells] kappa_wall or lower "
-                          "[walls] shear_rate", rc_last_error(), t);
-        }
-      }
-      /* every rank has every cell's pair stresslet, but only the owner
-       * sums it: each stresslet sum then has one rank's bits to merge,
-       * even where the pair loop's threads differ between ranks */
-      if (own_hi > own_lo)
-        RC_TRY(mem_stress_add_tensors(c->acc + own_lo, MEM_MECH_INT, own_hi - own_lo,
-                                      c->s_int + 9 * (size_t)own_lo));
-    }
+    /* each cell's interaction stresslet is summed by its rank alone */
+    if ((c->pairs || c->use_wall) && own_hi > own_lo)
+      RC_TRY(mem_stress_add_tensors(c->acc + own_lo, MEM_MECH_INT, own_hi - own_lo,
+                                    c->s_int + 9 * (size_t)own_lo));
     c->nacc++;
   }
   if (c->glue) RC_TRY(lbm_glue_step(c->glue, t, c->x, c->f, c->steps % c->force_every == 0));
@@ -544,12 +575,15 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   }
   c->steps++;
   if (c->steps % c->check_every == 0) {
-    int first = c->ncell; /* the lowest cell that fails, its message again below */
+    /* each rank its cells; the lowest failing cell over the ranks, whose
+     * message every rank then words from the replicated positions */
+    long first = c->ncell;
 #pragma omp parallel for schedule(static) reduction(min : first) if (c->nnode >= 16384)
-    for (int k = 0; k < c->ncell; k++)
+    for (int k = own_lo; k < own_hi; k++)
       if (mem_mesh_check_state(c->mesh, c->x + 3 * c->off[k], 0, k) != RC_OK && k < first) first = k;
+    RC_TRY(rc_par_min_long(&first, 1));
     if (first < c->ncell) {
-      st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0, first);
+      st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0, (int)first);
       return rc_error(st,
                       "unstable: triangle check tripped at step %ld, %s; lower "
                       "[walls] shear_rate or raise the moduli / lower [membrane] "

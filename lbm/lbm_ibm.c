@@ -164,6 +164,9 @@ void lbm_ibm_plan_free(lbm_ibm_plan_t *p) {
 
 rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *x, long n) {
   const int two = p->s == LBM_STENCIL_2;
+  if (p->ngroup > 0 && p->goff[p->ngroup] != n)
+    return rc_error(RC_EINTERNAL, "immersed boundary: %ld points, but the groups hold %d", n,
+                    p->goff[p->ngroup]);
   if (n > p->cap) {
     if (two) {
       stencil2_t *s2 = realloc(p->s2, sizeof(stencil2_t) * (size_t)n);
@@ -180,9 +183,24 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
     p->cap = n;
   }
   p->n = n;
+  /* groups out of this rank's reach: their points marked away first */
+  long skipped = 0;
+  if (lb->dist && p->ngroup > 0) {
+#pragma omp parallel for schedule(static) reduction(+ : skipped) if (n > 20000)
+    for (int g = 0; g < p->ngroup; g++) {
+      const long m0 = p->goff[g], m1 = p->goff[g + 1];
+      const int away = !lbm_ibm_mpi_reaches(lb, p->s, x + 3 * m0, m1 - m0);
+      skipped += away;
+      memset(p->part + m0, away ? PART_AWAY : PART_LOW, (size_t)(m1 - m0));
+    }
+  } else {
+    memset(p->part, PART_LOW, (size_t)n);
+  }
+  p->skipped = skipped;
   long first = n;
 #pragma omp parallel for schedule(static) reduction(min : first) if (n > 20000)
   for (long m = 0; m < n; m++) {
+    if (p->part[m] == PART_AWAY) continue;
     if (two) {
       if (!stencil2_at(lb, x + 3 * m, &p->s2[m], &p->part[m])) {
         if (m < first) first = m;
@@ -202,6 +220,13 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
   stencil_t tmp;
   return first < n ? stencil_at(lb, p->s, x + 3 * first, first, &tmp) : RC_OK;
 }
+
+void lbm_ibm_plan_groups(lbm_ibm_plan_t *p, int ngroup, const int *off) {
+  p->ngroup = off ? ngroup : 0;
+  p->goff = off;
+}
+
+long lbm_ibm_plan_skipped(const lbm_ibm_plan_t *p) { return p->skipped; }
 
 long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p) { return p->first_bad; }
 

@@ -40,6 +40,18 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
 /* The lowest point the last update failed on (non-finite, or outside the
  * walls), or -1: callers name the cell and node. */
 long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p);
+/* The points come in groups (the cells): group g is points [off[g],
+ * off[g + 1]) of every update, off[ngroup] = n; off stays the caller's
+ * (NULL, 0: none, the default).  On a lattice cut over MPI ranks an
+ * update then leaves out each group none of whose stencils can reach this
+ * rank's sites (by the group's bounding box): this rank neither spreads
+ * nor interpolates those points (their velocity here is +0.0 until the
+ * merge hands every rank the owner's), so its work follows the cells near
+ * it instead of all of them.  The sums are unchanged: a left-out point
+ * adds nothing to this rank's sites, and its velocity is another rank's. */
+void lbm_ibm_plan_groups(lbm_ibm_plan_t *p, int ngroup, const int *off);
+/* Groups the last update left out on this rank (0 without MPI). */
+long lbm_ibm_plan_skipped(const lbm_ibm_plan_t *p);
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f);
 rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u);
 /* Zeroes the force field where the plan's stencils touch it (all of it

@@ -31,7 +31,10 @@ struct lbm_ibm_plan_s {
   long first_bad; /* lowest point whose stencil failed in the last update, or -1 */
   stencil_t *st;  /* general stencils (3 and 4 points) */
   stencil2_t *s2; /* 2 points */
-  unsigned char *part; /* per point: PART_LOW, PART_HIGH or PART_SPLIT (z halves) */
+  unsigned char *part; /* per point: PART_LOW, PART_HIGH, PART_SPLIT (z halves) or PART_AWAY */
+  int ngroup;          /* lbm_ibm_plan_groups: 0 for none */
+  const int *goff;
+  long skipped;        /* groups the last update left out */
 };
 
 /* The scatter runs the points whose stencil lies in the lower z half and
@@ -40,6 +43,9 @@ struct lbm_ibm_plan_s {
  * node sums its contributions in the same order whatever the thread
  * count. */
 enum { PART_LOW = 0, PART_HIGH = 1, PART_SPLIT = 2 };
+/* A point of a group the update left out (lbm_ibm_plan_groups): no
+ * stencil, no spreading, no interpolation on this rank. */
+enum { PART_AWAY = 3 };
 
 /* The stencils touch a good part of the lattice: whole-field passes (one
  * memset, one velocity-field sweep) beat point-by-point work. */
@@ -55,5 +61,10 @@ static inline int lbm_ibm_plan_covers(const lbm_ibm_plan_t *p, const lbm_t *lb) 
 rc_status lbm_ibm_mpi_clear(lbm_t *lb);
 rc_status lbm_ibm_mpi_spread(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f);
 rc_status lbm_ibm_mpi_interpolate(lbm_t *lb, const lbm_ibm_plan_t *p, double *u);
+/* 1 if a stencil s of any of the n points at x could touch one of this
+ * rank's sites (conservative: the points' bounding box grown by the
+ * stencil's reach), or if a position is not finite or past the
+ * walls (so that every rank meets the same failure); 0 if none can. */
+int lbm_ibm_mpi_reaches(const lbm_t *lb, lbm_stencil s, const double *x, long n);
 
 #endif

@@ -12,6 +12,7 @@
  * layer above them (lbm_mpi_field.c), in the serial stencil order; every
  * other rank leaves +0.0, and one bitwise-OR reduction hands every value
  * to every rank (the cells' state is replicated). */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -43,6 +44,7 @@ static void mark_rows(const lbm_t *lb, const lbm_ibm_plan_t *p) {
     return;
   }
   for (long m = 0; m < p->n; m++) {
+    if (p->part[m] == PART_AWAY) continue;
     const int w = p->s == LBM_STENCIL_2 ? 2 : p->st[m].width;
     for (int c = 0; c < w; c++)
       for (int b = 0; b < w; b++) {
@@ -59,6 +61,49 @@ static void mark_rows(const lbm_t *lb, const lbm_ibm_plan_t *p) {
         if (ly >= 0 && lz >= 0) d->frow[(long)lz * d->n[1] + ly] = 1;
       }
   }
+}
+
+/* Does [a0, a1] (global sites along an axis of N, wrapped when periodic,
+ * else clamped into the walls' [0, N)) meet the interior [lo, lo + n)? */
+static int meets(long a0, long a1, int N, int periodic, int lo, int n) {
+  const long hi = lo + n;
+  if (!periodic) {
+    if (a0 < 0) a0 = 0;
+    if (a1 > N - 1) a1 = N - 1;
+    return a0 < hi && a1 >= lo;
+  }
+  if (a1 - a0 + 1 >= N) return 1;
+  const long s = ((a0 % N) + N) % N, e = s + (a1 - a0);
+  return (s < hi && e >= lo) || e - N >= lo;
+}
+
+int lbm_ibm_mpi_reaches(const lbm_t *lb, lbm_stencil s, const double *x, long n) {
+  const lbm_dist_t *d = lb->dist;
+  if (!d || n <= 0) return 1;
+  const int N[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
+  if (d->n[0] == N[0] && d->n[1] == N[1] && d->n[2] == N[2]) return 1; /* one rank: all */
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; a++) lo[a] = hi[a] = x[a];
+  for (long m = 0; m < n; m++)
+    for (int a = 0; a < 3; a++) {
+      const double v = x[3 * m + a];
+      if (!isfinite(v)) return 1;
+      if (v < lo[a]) lo[a] = v;
+      if (v > hi[a]) hi[a] = v;
+    }
+  for (int a = 0; a < 3; a++) {
+    const int periodic = a < 2 || !lb->p.walls;
+    /* a stencil's failure (every weight beyond a wall: z <= -1 or z >= N
+     * for 2 points, further out for 3 and 4) is every rank's */
+    if (!periodic && (lo[a] <= -1 || hi[a] >= N[a])) return 1;
+    /* a stencil's sites: floor(x), floor(x) + 1 for 2 points; within
+     * floor(x) - 1 .. floor(x) + 2 for 3 (round(x) -+ 1) and 4 */
+    const long below = s == LBM_STENCIL_2 ? 0 : 1, above = s == LBM_STENCIL_2 ? 1 : 2;
+    if (!meets((long)floor(lo[a]) - below, (long)floor(hi[a]) + above, N[a], periodic, d->lo[a],
+               d->n[a]))
+      return 0;
+  }
+  return 1;
 }
 
 static inline void add(lbm_dist_t *d, int gx, int ly, int lz, double w, const double *f) {
@@ -105,7 +150,8 @@ rc_status lbm_ibm_mpi_spread(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f
    * then the straddling ones, whichever threads ran the halves */
   for (int split = 0; split < 2; split++)
     for (long m = 0; m < p->n; m++)
-      if ((p->part[m] == PART_SPLIT) == split) spread_one(lb, p, m, f + 3 * m);
+      if (p->part[m] != PART_AWAY && (p->part[m] == PART_SPLIT) == split)
+        spread_one(lb, p, m, f + 3 * m);
   return RC_OK;
 }
 
@@ -185,6 +231,10 @@ rc_status lbm_ibm_mpi_interpolate(lbm_t *lb, const lbm_ibm_plan_t *p, double *u)
   RC_TRY(lbm_mpi_velocity(lb, (int)p->s - 1, lbm_ibm_plan_covers(p, lb)));
   long mine = 0, bad = 0;
   for (long m = 0; m < p->n; m++) {
+    if (p->part[m] == PART_AWAY) { /* another rank's */
+      u[3 * m] = u[3 * m + 1] = u[3 * m + 2] = 0.0;
+      continue;
+    }
     const int r = interpolate_one(lb, p, m, u + 3 * m);
     mine += r > 0;
     bad += r < 0;

@@ -604,7 +604,7 @@ static void cell_forces_from_list(const mem_pairs_t *p, int k, const double *x,
 
 /* The pair forces from the list, OpenMP over cells (a node's row is summed
  * by one thread, in order: the same bits for every thread count). */
-static void pairs_from_list(mem_pairs_t *p, int ncell, const double *x,
+static void pairs_from_list(mem_pairs_t *p, int k0, int k1, const double *x,
                             double *f, double *s_int, int nthr, mem_pairs_stats_t *st,
                             mem_pairs_stats_t *bad) {
   mem_pairs_stats_t *tst = p->tstat, *tbad = p->tstat + nthr;
@@ -623,7 +623,7 @@ static void pairs_from_list(mem_pairs_t *p, int ncell, const double *x,
 #ifdef _OPENMP
 #pragma omp for schedule(static)
 #endif
-    for (int k = 0; k < ncell; k++) {
+    for (int k = k0; k < k1; k++) {
       double s9[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
       cell_forces_from_list(p, k, x, f, s_int ? s9 : NULL, &lst, &lbad);
       if (s_int) {
@@ -865,8 +865,17 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
 rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
                             const double *x, double *f, double *s_int,
                             mem_pairs_stats_t *stats) {
+  return mem_pairs_compute_range(p, ncell, off, x, f, s_int, 0, ncell > 0 ? ncell : 0, stats);
+}
+
+rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, const double *x,
+                                  double *f, double *s_int, int k0, int k1,
+                                  mem_pairs_stats_t *stats) {
   if (p == NULL)
     return rc_error(RC_EINPUT, "mem_pairs_compute: handle is NULL");
+  if (k0 < 0 || k1 < k0 || k1 > (ncell > 0 ? ncell : 0))
+    return rc_error(RC_EINPUT, "mem_pairs_compute: cell range [%d, %d) outside [0, %d)", k0, k1,
+                    ncell);
   mem_pairs_stats_t st, bad;
   stats_reset(&st);
   stats_reset(&bad);
@@ -882,7 +891,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
 #ifdef _OPENMP
   nthr = p->par.nthreads > 0 ? p->par.nthreads : omp_get_max_threads();
 #endif
-  if (nthr > ncell) nthr = ncell;
+  if (nthr > k1 - k0) nthr = k1 - k0 > 0 ? k1 - k0 : 1;
   if (p->tstat_cap < nthr) {
     free(p->tstat);
     p->tstat_cap = 0;
@@ -891,7 +900,7 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
       return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d threads", nthr);
     p->tstat_cap = nthr;
   }
-  pairs_from_list(p, ncell, x, f, s_int, nthr, &st, &bad);
+  pairs_from_list(p, k0, k1, x, f, s_int, nthr, &st, &bad);
   if (stats) *stats = st;
   if (bad.npairs > 0) return too_close(&bad, off);
   return RC_OK;

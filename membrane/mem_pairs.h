@@ -86,6 +86,17 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
                             const double *x, double *f, double *s_int,
                             mem_pairs_stats_t *stats);
 
+/* mem_pairs_compute for the nodes of cells [k0, k1) only: their forces
+ * and stresslets (the other cells' f and s_int are not touched), their
+ * pairs in the stats and errors.  The list still covers every cell, and
+ * each node sums its own partners in list order, so a cell's results are
+ * bitwise those of the whole call, whatever range holds it.  Under MPI a
+ * rank takes the cells whose membrane forces it computes.  0 <= k0 <= k1
+ * <= ncell. */
+rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, const double *x,
+                                  double *f, double *s_int, int k0, int k1,
+                                  mem_pairs_stats_t *stats);
+
 /* How many times the neighbour list has been built (0 for NULL). */
 long mem_pairs_builds(const mem_pairs_t *p);
 

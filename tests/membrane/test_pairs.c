@@ -140,6 +140,32 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
   CHECK(memcmp(fg[0], fg[1], nf * sizeof(double)) == 0 &&
             memcmp(fg[1], fg[2], nf * sizeof(double)) == 0,
         "%s: forces identical for 1, 2 and 3 threads", what);
+  /* Cell ranges computed one by one (MPI ranks taking their cells): each
+   * range's nodes and stresslets bitwise those of the whole call, the
+   * others' untouched, the pair counts adding up to the whole's */
+  if (c->ncell >= 3) {
+    double *fr = calloc(nf, sizeof(double)), *sr = calloc(ns, sizeof(double));
+    const int cut[4] = {0, c->ncell / 3, c->ncell / 3 + 1, c->ncell};
+    long npr = 0;
+    for (int r = 0; r < 3; r++) {
+      mem_pairs_stats_t sn;
+      CHECK(mem_pairs_compute_range(h, c->ncell, c->off, c->x, fr, sr, cut[r], cut[r + 1], &sn) ==
+                RC_OK, "%s, range %d: %s", what, r, rc_last_error());
+      npr += sn.npairs;
+      const size_t a = 3 * (size_t)c->off[cut[r + 1]];
+      int rest_zero = 1;
+      for (size_t i = a; i < nf; i++) rest_zero &= fr[i] == 0.0;
+      CHECK(rest_zero, "%s: range %d wrote past its cells", what, r);
+    }
+    CHECK(memcmp(fr, f1, nf * sizeof(double)) == 0 && memcmp(sr, s1, ns * sizeof(double)) == 0,
+          "%s: forces and stresslets of 3 cell ranges bitwise the whole call's", what);
+    CHECK(npr == st1.npairs, "%s: %ld pairs over the ranges, %ld in the whole call", what, npr,
+          st1.npairs);
+    CHECK(mem_pairs_compute_range(h, c->ncell, c->off, c->x, fr, sr, 2, 1, NULL) == RC_EINPUT,
+          "%s: a reversed range is refused", what);
+    free(fr);
+    free(sr);
+  }
   for (int t = 0; t < 3; t++) free(fg[t]);
   free(f1);
   free(f2);

@@ -156,7 +156,26 @@ static void points(const lbm_params_t *p, long n, double *x, double *f) {
   }
 }
 
-static void ibm(const lbm_params_t *base, const int dims[3], lbm_stencil sten, long npts) {
+/* Groups of 4 points (cells) clustered within 0.6 l.u. of centres spread
+ * like points(): small enough that many groups are out of a rank's reach. */
+static void clusters(const lbm_params_t *p, long n, double *x, double *f) {
+  points(p, n / 4, x, f);
+  for (long g = n / 4 - 1; g >= 0; g--)
+    for (int j = 3; j >= 0; j--) {
+      const long k = 4 * g + j;
+      for (int a = 0; a < 3; a++) {
+        x[3 * k + a] = x[3 * g + a] + 0.6 * sin(1.7 * (double)(k + 3 * a));
+        f[3 * k + a] = f[3 * g + a] * (1 + 0.1 * j);
+      }
+    }
+  for (long k = 0; k < n; k++) /* within the walls' half cells */
+    x[3 * k + 2] = fmin(fmax(x[3 * k + 2], -0.49), p->nz - 0.51);
+}
+
+/* npts points, one after the other as groups of 4 if `grouped` (the
+ * distributed plan then leaves out the groups out of each rank's reach) */
+static void ibm(const lbm_params_t *base, const int dims[3], lbm_stencil sten, long npts,
+                int grouped) {
   lbm_params_t ps = *base, pd = *base;
   ps.force_field = pd.force_field = 1;
   pd.distributed = 1;
@@ -170,12 +189,20 @@ static void ibm(const lbm_params_t *base, const int dims[3], lbm_stencil sten, l
   double *bs = malloc(sizeof(double) * 19 * n), *bd = malloc(sizeof(double) * 19 * n);
   char what[512];
   state(&ps, rho, u);
-  points(&ps, npts, x, f);
+  int *goff = malloc(sizeof(int) * (size_t)(npts / 4 + 1));
+  for (long g = 0; g <= npts / 4; g++) goff[g] = (int)(4 * g);
+  if (grouped) clusters(&ps, npts, x, f);
+  else points(&ps, npts, x, f);
+  long skipped = 0;
   rc_status st = lbm_create(&ps, &s);
   if (st == RC_OK) st = lbm_create(&pd, &d);
   if (st == RC_OK) st = lbm_ibm_plan_create(sten, &qs);
   if (st == RC_OK) st = lbm_ibm_plan_create(sten, &qd);
   if (st == RC_OK) st = lbm_ibm_prepare(d, sten);
+  if (st == RC_OK && grouped) {
+    lbm_ibm_plan_groups(qs, (int)(npts / 4), goff); /* the serial lattice ignores them */
+    lbm_ibm_plan_groups(qd, (int)(npts / 4), goff);
+  }
   snprintf(what, sizeof what, "ibm %d points, stencil %d: create (%s)", (int)npts, (int)sten,
            rc_last_error());
   check(st == RC_OK, what, dims);
@@ -189,6 +216,8 @@ static void ibm(const lbm_params_t *base, const int dims[3], lbm_stencil sten, l
     rc_status b = step ? lbm_ibm_clear_plan(d, qd) : lbm_ibm_clear(d);
     if (a == RC_OK) a = lbm_ibm_plan_update(qs, s, x, npts);
     if (b == RC_OK) b = lbm_ibm_plan_update(qd, d, x, npts);
+    skipped += lbm_ibm_plan_skipped(qd);
+    check(lbm_ibm_plan_skipped(qs) == 0, "the serial lattice leaves no group out", dims);
     if (a == RC_OK) a = lbm_ibm_spread_plan(s, qs, f);
     if (b == RC_OK) b = lbm_ibm_spread_plan(d, qd, f);
     if (a == RC_OK) a = lbm_step(s, 1);
@@ -209,6 +238,21 @@ static void ibm(const lbm_params_t *base, const int dims[3], lbm_stencil sten, l
     check(!memcmp(us, ud, sizeof(double) * 3 * npts), what, dims);
     for (long k = 0; k < 3 * npts; k++) x[k] += 200 * us[k]; /* move them across sites */
   }
+  /* the groups' reach is tested: with 150 groups a cut grid leaves some
+   * out somewhere (with 10, a 5-site cut may reach them all) */
+  if (grouped && st == RC_OK && npts >= 600) {
+    int cut = 0;
+    for (int a = 0; a < 3; a++) cut |= dims[a] > 1;
+    long any = skipped;
+    rc_par_min_long(&any, 1); /* the fewest any rank left out */
+    long most = -skipped;
+    rc_par_min_long(&most, 1);
+    snprintf(what, sizeof what, "ibm %d grouped points, stencil %d: groups left out per rank "
+             "%ld .. %ld over 5 steps (some expected on a cut grid)", (int)npts, (int)sten, any,
+             -most);
+    check(cut ? -most > 0 : skipped == 0, what, dims);
+  }
+  free(goff);
   lbm_ibm_plan_free(qs);
   lbm_ibm_plan_free(qd);
   lbm_free(s);
@@ -288,9 +332,11 @@ int main(int argc, char **argv) {
           if ((dims[0] > 1 && p.nx / dims[0] < w) || (dims[1] > 1 && p.ny / dims[1] < w) ||
               (dims[2] > 1 && p.nz / dims[2] < w))
             continue;
-          ibm(&p, dims, stens[k], 5);
-          ibm(&p, dims, stens[k], 600);
-          grids += 2;
+          ibm(&p, dims, stens[k], 5, 0);
+          ibm(&p, dims, stens[k], 600, 0);
+          ibm(&p, dims, stens[k], 40, 1);
+          ibm(&p, dims, stens[k], 600, 1);
+          grids += 4;
         }
   }
   if (rc_par_is_root())
