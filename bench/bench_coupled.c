@@ -87,6 +87,12 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   for (int ph = 0; ph < LBM_CELLS_NPHASES; ph++)
     printf("%s_%s_cpu_ms_per_step %.3f\n", name, lbm_cells_phase_name(ph),
            1e3 * (cafter[ph] - cbefore[ph]) / (double)steps);
+  double share_f, share_s;
+  lbm_cells_rank_work(cells, &share_f, &share_s);
+  /* the work that divides, counted (not timed): the cells whose forces
+   * this rank computes, the nodes within its reach */
+  printf("%s_forces_share %.4f\n", name, share_f);
+  printf("%s_spread_share %.4f\n", name, share_s);
   printf("%s_ms_per_step %.3f\n", name, 1e3 * tc);
   if (ms) *ms = 1e3 * tc;
   printf("%s_ratio %.3f\n", name, tc / tf);

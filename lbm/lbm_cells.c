@@ -101,6 +101,7 @@ struct lbm_cells_s {
   int ncol, ncell_cols;
   double timing[LBM_CELLS_NPHASES]; /* wall seconds per phase, summed */
   double cpu[LBM_CELLS_NPHASES];    /* the process's CPU seconds per phase */
+  long work_steps, work_spread;      /* steps, and the nodes this rank spread in them */
   lbm_placement_t placed;            /* how the cells were placed, the packer's report */
   char (*colnames)[32];
   lbm_glue_t *glue; /* not owned: glued wall layers (lbm_glue.c), or NULL */
@@ -528,6 +529,10 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
                     "or lower [walls] shear_rate", rc_last_error(), k, bad - c->off[k], t);
   }
   RC_TRY(lbm_ibm_spread_plan(lb, c->plan, c->f));
+  long away;
+  lbm_ibm_plan_skipped(c->plan, &away);
+  c->work_spread += c->nnode - away;
+  c->work_steps++;
   PHASE(LBM_CELLS_SPREAD);
   st = lbm_step(lb, 1);
   PHASE(LBM_CELLS_FLUID);
@@ -602,6 +607,13 @@ void lbm_cells_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
 
 void lbm_cells_cpu_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
   for (int i = 0; i < LBM_CELLS_NPHASES; i++) t[i] = c->cpu[i];
+}
+
+void lbm_cells_rank_work(const lbm_cells_t *c, double *forces, double *spread) {
+  int i0, i1, lo, hi;
+  own_items(c, &i0, &i1, &lo, &hi);
+  *forces = c->ncell > 0 ? (double)(hi - lo) / c->ncell : 0;
+  *spread = c->work_steps > 0 ? (double)c->work_spread / ((double)c->work_steps * c->nnode) : 0;
 }
 
 const char *lbm_cells_phase_name(int phase) {

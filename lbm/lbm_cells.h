@@ -66,6 +66,11 @@ void lbm_cells_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]);
  * rank's busy wait in a collective counts too). */
 void lbm_cells_cpu_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]);
 const char *lbm_cells_phase_name(int phase);
+/* This rank's share of the cell work (1 and 1 on one rank): the cells
+ * whose membrane forces and repulsion it computes, over all; and the
+ * nodes it spread and interpolated (the cells within its reach), over all,
+ * averaged over the steps since creation. */
+void lbm_cells_rank_work(const lbm_cells_t *c, double *forces, double *spread);
 int lbm_cells_count(const lbm_cells_t *c);
 /* Glued wall layers: the step adds g's spring forces to the node forces
  * (on force steps, held with them) and the checkpoint holds its state; g

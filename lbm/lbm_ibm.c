@@ -184,19 +184,21 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
   }
   p->n = n;
   /* groups out of this rank's reach: their points marked away first */
-  long skipped = 0;
+  long skipped = 0, skipped_points = 0;
   if (lb->dist && p->ngroup > 0) {
-#pragma omp parallel for schedule(static) reduction(+ : skipped) if (n > 20000)
+#pragma omp parallel for schedule(static) reduction(+ : skipped, skipped_points) if (n > 20000)
     for (int g = 0; g < p->ngroup; g++) {
       const long m0 = p->goff[g], m1 = p->goff[g + 1];
       const int away = !lbm_ibm_mpi_reaches(lb, p->s, x + 3 * m0, m1 - m0);
       skipped += away;
+      skipped_points += away ? m1 - m0 : 0;
       memset(p->part + m0, away ? PART_AWAY : PART_LOW, (size_t)(m1 - m0));
     }
   } else {
     memset(p->part, PART_LOW, (size_t)n);
   }
   p->skipped = skipped;
+  p->skipped_points = skipped_points;
   long first = n;
 #pragma omp parallel for schedule(static) reduction(min : first) if (n > 20000)
   for (long m = 0; m < n; m++) {
@@ -226,7 +228,10 @@ void lbm_ibm_plan_groups(lbm_ibm_plan_t *p, int ngroup, const int *off) {
   p->goff = off;
 }
 
-long lbm_ibm_plan_skipped(const lbm_ibm_plan_t *p) { return p->skipped; }
+long lbm_ibm_plan_skipped(const lbm_ibm_plan_t *p, long *points) {
+  if (points) *points = p->skipped_points;
+  return p->skipped;
+}
 
 long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p) { return p->first_bad; }
 

@@ -50,8 +50,9 @@ long lbm_ibm_plan_first_bad(const lbm_ibm_plan_t *p);
  * it instead of all of them.  The sums are unchanged: a left-out point
  * adds nothing to this rank's sites, and its velocity is another rank's. */
 void lbm_ibm_plan_groups(lbm_ibm_plan_t *p, int ngroup, const int *off);
-/* Groups the last update left out on this rank (0 without MPI). */
-long lbm_ibm_plan_skipped(const lbm_ibm_plan_t *p);
+/* Groups the last update left out on this rank (0 without MPI), and in
+ * *points (may be NULL) the points they hold. */
+long lbm_ibm_plan_skipped(const lbm_ibm_plan_t *p, long *points);
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f);
 rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u);
 /* Zeroes the force field where the plan's stencils touch it (all of it

@@ -34,7 +34,7 @@ struct lbm_ibm_plan_s {
   unsigned char *part; /* per point: PART_LOW, PART_HIGH, PART_SPLIT (z halves) or PART_AWAY */
   int ngroup;          /* lbm_ibm_plan_groups: 0 for none */
   const int *goff;
-  long skipped;        /* groups the last update left out */
+  long skipped, skipped_points; /* groups the last update left out, their points */
 };
 
 /* The scatter runs the points whose stencil lies in the lower z half and

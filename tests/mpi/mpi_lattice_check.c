@@ -216,8 +216,8 @@ static void ibm(const lbm_params_t *base, const int dims[3], lbm_stencil sten, l
     rc_status b = step ? lbm_ibm_clear_plan(d, qd) : lbm_ibm_clear(d);
     if (a == RC_OK) a = lbm_ibm_plan_update(qs, s, x, npts);
     if (b == RC_OK) b = lbm_ibm_plan_update(qd, d, x, npts);
-    skipped += lbm_ibm_plan_skipped(qd);
-    check(lbm_ibm_plan_skipped(qs) == 0, "the serial lattice leaves no group out", dims);
+    skipped += lbm_ibm_plan_skipped(qd, NULL);
+    check(lbm_ibm_plan_skipped(qs, NULL) == 0, "the serial lattice leaves no group out", dims);
     if (a == RC_OK) a = lbm_ibm_spread_plan(s, qs, f);
     if (b == RC_OK) b = lbm_ibm_spread_plan(d, qd, f);
     if (a == RC_OK) a = lbm_step(s, 1);
