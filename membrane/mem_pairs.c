@@ -64,6 +64,9 @@ struct mem_pairs_s {
   int base;                 /* off[0] of the listed cells */
   int *boff;                /* ncell + 1 of the listed cells */
   int lncell, boff_cap;
+  int lk0, lk1;             /* the list's rows are complete for cells [lk0, lk1) */
+  int own0, own1, bwhole;   /* during a build: local nodes of those cells; all cells */
+  unsigned char *gown;      /* ncg: the grid cell holds a node of those cells */
   double *xb;               /* 3 * cap: positions at the build */
   int *row;                 /* cap + 1: first neighbour of each local node */
   int *ccap;                /* cap: capsule of each local node */
@@ -251,6 +254,7 @@ void mem_pairs_free(mem_pairs_t *p) {
   if (p == NULL) return;
   free(p->start);
   free(p->cursor);
+  free(p->gown);
   free_node_buffers(p);
   free(p->tstat);
   free(p->cbox);
@@ -266,7 +270,8 @@ static rc_status reserve(mem_pairs_t *p, size_t n) {
   if (p->start == NULL) {
     p->start = malloc((p->ncg + 1) * sizeof *p->start);
     p->cursor = malloc(p->ncg * sizeof *p->cursor);
-    if (p->start == NULL || p->cursor == NULL)
+    p->gown = malloc(p->ncg);
+    if (p->start == NULL || p->cursor == NULL || p->gown == NULL)
       return rc_error(RC_ENOMEM, "mem_pairs: no memory for a grid of %zu cells",
                       p->ncg);
   }
@@ -427,6 +432,12 @@ static rc_status build_layer(mem_pairs_t *p, int iz, double rl2) {
   const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
   const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
   const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
+  /* rows needed only for the nodes [own0, own1) (mem_pairs_compute_range):
+   * a pair is kept if one of its nodes is one of them, so those rows are
+   * the whole build's; grid cell pairs with none of them are skipped */
+  const int whole = p->bwhole;
+  const unsigned char *gown = p->gown;
+  const int o0 = p->own0 + p->base, o1 = p->own1 + p->base;
   int jz[3] = {0, 0, 0};
   const int mz = neighbours_1d(iz, nz, pz, jz);
   for (int iy = 0; iy < ny; iy++) {
@@ -445,15 +456,18 @@ static rc_status build_layer(mem_pairs_t *p, int iz, double rl2) {
           }
       for (int q = 0; q < nnb; q++) {
         const int cc = nb[q];
+        if (!whole && !gown[c] && !gown[cc]) continue;
         for (int a = start[c]; a < start[c + 1]; a++) {
           const double xa = sx[a], ya = sy[a], za = sz[a];
           const int ka = scap[a];
+          const int mine = whole || (sidx[a] >= o0 && sidx[a] < o1);
           const int b0 = (cc == c) ? a + 1 : start[cc];
           for (int b = b0; b < start[cc + 1]; b++) {
             if (scap[b] == ka) {
               b = srun[b] - 1;
               continue;
             }
+            if (!mine && !(sidx[b] >= o0 && sidx[b] < o1)) continue;
             double rx = min_image(xa - sx[b], Lx, px);
             double ry = min_image(ya - sy[b], Ly, py);
             double rz = min_image(za - sz[b], Lz, pz);
@@ -727,9 +741,9 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
  * the build (then no pair can have come from beyond cutoff + skin to
  * within the cutoff).  Also the check for non-finite positions. */
 static rc_status list_current(const mem_pairs_t *p, int ncell, const int *off, const double *x,
-                              int *ok) {
+                              int k0, int k1, int *ok) {
   const size_t n = (size_t)(off[ncell] - off[0]);
-  int same = p->listed && ncell == p->lncell &&
+  int same = p->listed && ncell == p->lncell && k0 >= p->lk0 && k1 <= p->lk1 &&
              memcmp(off, p->boff, (size_t)(ncell + 1) * sizeof *off) == 0;
   const double lim = 0.25 * p->skin * p->skin;
   double worst = 0.0;
@@ -758,10 +772,15 @@ static rc_status list_current(const mem_pairs_t *p, int ncell, const int *off, c
 
 /* A new list: bin the candidate nodes (count, prefix sum, stable
  * scatter), collect the pairs within cutoff + skin, sort them into rows. */
-static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const double *x) {
+/* A new list whose rows are complete for the nodes of cells [k0, k1). */
+static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const double *x, int k0,
+                            int k1) {
   const mem_pairs_params_t *par = &p->par;
   const int base = off[0];
   const size_t n = (size_t)(off[ncell] - base);
+  p->bwhole = k0 == 0 && k1 == ncell;
+  p->own0 = off[k0] - base;
+  p->own1 = off[k1] - base;
   int all = 1;
   RC_TRY(candidates(p, ncell, off, x, &all));
   const unsigned char *cand = p->cand;
@@ -775,6 +794,7 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
   }
   double *wb = p->wbuf;
   for (size_t c = 0; c <= ncg; c++) start[c] = 0;
+  if (!p->bwhole) memset(p->gown, 0, ncg);
   for (int k = 0; k < ncell; k++) {
     for (int i = off[k]; i < off[k + 1]; i++) {
       p->ccap[i - base] = k;
@@ -788,6 +808,7 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
       int c = ic[0] + nx * (ic[1] + ny * ic[2]);
       gcell[i - base] = c;
       start[c + 1]++;
+      if (k >= k0 && k < k1) p->gown[c] = 1;
     }
   }
   for (size_t c = 0; c < ncg; c++) {
@@ -857,6 +878,8 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
   memcpy(p->boff, off, (size_t)(ncell + 1) * sizeof *off);
   memcpy(p->xb, x + 3 * (size_t)base, 3 * n * sizeof(double));
   p->lncell = ncell;
+  p->lk0 = k0;
+  p->lk1 = k1;
   p->listed = 1;
   p->nbuild++;
   return RC_OK;
@@ -885,8 +908,8 @@ rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, con
   const size_t n = (size_t)(off[ncell] - off[0]);
   RC_TRY(reserve(p, n));
   int ok = 0;
-  RC_TRY(list_current(p, ncell, off, x, &ok));
-  if (!ok) RC_TRY(list_build(p, ncell, off, x));
+  RC_TRY(list_current(p, ncell, off, x, k0, k1, &ok));
+  if (!ok) RC_TRY(list_build(p, ncell, off, x, k0, k1));
   int nthr = 1;
 #ifdef _OPENMP
   nthr = p->par.nthreads > 0 ? p->par.nthreads : omp_get_max_threads();

@@ -88,9 +88,11 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
 
 /* mem_pairs_compute for the nodes of cells [k0, k1) only: their forces
  * and stresslets (the other cells' f and s_int are not touched), their
- * pairs in the stats and errors.  The list still covers every cell, and
- * each node sums its own partners in list order, so a cell's results are
- * bitwise those of the whole call, whatever range holds it.  Under MPI a
+ * pairs in the stats and errors.  The list is searched for the partners
+ * of those nodes only (every cell's nodes are binned: any can be a
+ * partner), and rebuilt when a call asks for cells beyond the listed
+ * ones; each node sums its own partners in sorted order, so a cell's
+ * results are bitwise those of the whole call, whatever range holds it.  Under MPI a
  * rank takes the cells whose membrane forces it computes.  0 <= k0 <= k1
  * <= ncell. */
 rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, const double *x,

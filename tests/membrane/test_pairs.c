@@ -144,12 +144,15 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
    * range's nodes and stresslets bitwise those of the whole call, the
    * others' untouched, the pair counts adding up to the whole's */
   if (c->ncell >= 3) {
+    /* a fresh handle: the first list is then searched for one range only */
+    mem_pairs_t *hr = NULL;
+    CHECK(mem_pairs_create(par, &hr) == RC_OK, "create: %s", rc_last_error());
     double *fr = calloc(nf, sizeof(double)), *sr = calloc(ns, sizeof(double));
     const int cut[4] = {0, c->ncell / 3, c->ncell / 3 + 1, c->ncell};
     long npr = 0;
     for (int r = 0; r < 3; r++) {
       mem_pairs_stats_t sn;
-      CHECK(mem_pairs_compute_range(h, c->ncell, c->off, c->x, fr, sr, cut[r], cut[r + 1], &sn) ==
+      CHECK(mem_pairs_compute_range(hr, c->ncell, c->off, c->x, fr, sr, cut[r], cut[r + 1], &sn) ==
                 RC_OK, "%s, range %d: %s", what, r, rc_last_error());
       npr += sn.npairs;
       const size_t a = 3 * (size_t)c->off[cut[r + 1]];
@@ -161,8 +164,18 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
           "%s: forces and stresslets of 3 cell ranges bitwise the whole call's", what);
     CHECK(npr == st1.npairs, "%s: %ld pairs over the ranges, %ld in the whole call", what, npr,
           st1.npairs);
-    CHECK(mem_pairs_compute_range(h, c->ncell, c->off, c->x, fr, sr, 2, 1, NULL) == RC_EINPUT,
+    CHECK(mem_pairs_compute_range(hr, c->ncell, c->off, c->x, fr, sr, 2, 1, NULL) == RC_EINPUT,
           "%s: a reversed range is refused", what);
+    /* a list searched for one range only is not reused for all cells */
+    memset(fr, 0, nf * sizeof(double));
+    memset(sr, 0, ns * sizeof(double));
+    CHECK(mem_pairs_compute(hr, c->ncell, c->off, c->x, fr, sr, NULL) == RC_OK, "%s: %s", what,
+          rc_last_error());
+    CHECK(memcmp(fr, f1, nf * sizeof(double)) == 0 && memcmp(sr, s1, ns * sizeof(double)) == 0,
+          "%s: the whole call after range calls bitwise the first whole call", what);
+    CHECK(mem_pairs_builds(hr) == 4, "%s: %ld list builds for 3 ranges and the whole (4 expected)",
+          what, mem_pairs_builds(hr));
+    mem_pairs_free(hr);
     free(fr);
     free(sr);
   }
