@@ -1,9 +1,9 @@
 /* The cells' replicas under MPI (see lbm_cells.h).  Every rank holds every
  * cell and advances it by the same arithmetic on the same data.  The
- * membrane forces of a cell are computed by one rank and merged exactly
- * (lbm_cells.c), each node's velocity comes from exactly one rank
- * (lbm_ibm_mpi.c), and repulsion, glue, the move and the guards run on
- * every rank on the whole state.  The copies therefore stay bitwise one;
+ * membrane forces and the repulsion of a cell are computed by one rank
+ * and merged exactly (lbm_cells.c), each node's velocity comes from
+ * exactly one rank (lbm_ibm_mpi.c), and the glue, the move and the node
+ * guards run on every rank on the whole state.  The copies therefore stay bitwise one;
  * the check here makes a broken promise (a thread-count dependence, a
  * missed message) a loud stop instead of ranks that silently simulate
  * different cells.

@@ -2,8 +2,9 @@
  * lbm_ibm_impl.h), bitwise those of the serial lattice for any process
  * grid.
  *
- * Every rank holds every point and its stencil in global indices (the
- * plan does not know about ranks).  Spreading: each rank walks the points
+ * Every rank holds every point, and the stencils in global indices of
+ * the points within its reach (groups out of reach are left out by the
+ * plan's update, lbm_ibm_mpi_reaches).  Spreading: each rank walks the points
  * in the serial scatter's order (those within one z half in point order,
  * then those that straddle it) and adds only into its own sites, so each
  * site's sum has the serial terms in the serial order; no partial sum
