@@ -61,6 +61,8 @@ def fit(name, kind, data, *opts):
     p = subprocess.run([exe, "fit", kind, data] + list(opts), capture_output=True, text=True)
     if p.returncode != 0:
         why = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else f"exit {p.returncode}"
+        # the intermediate tables live in a temporary folder: name what they hold instead
+        why = why.replace(os.path.join(work, "hb_groups.csv"), "the hb fits' yield stresses")
         results[name] = {"failed": why, "command": ["fit", kind, data] + list(opts)}
         return None
     j = json.loads(p.stdout)
