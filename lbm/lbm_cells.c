@@ -41,6 +41,9 @@ static const rc_key_spec specs[] = {
     {"cells", "kappa_wall", RC_KEY_REAL, "0.001", 0, 1e3, 0, NULL, "l.u.",
      "node-wall repulsion (the law of eq_mem_force_int with the distance to the wall, "
      "cutoff 1 l.u.); needed when the walls are closer than a cell's diameter; 0: none"},
+    {"cells", "pair_guard", RC_KEY_REAL, "1e-6", 0, 1, RC_KEY_MIN_OPEN, NULL, "l.u.",
+     "repulsion guard: two nodes of different cells closer than this stop the run (exit 3; "
+     "the d^-2 repulsion diverges); raise it to stop where the cells begin to overlap"},
     {"cells", "check_every", RC_KEY_INT, "10", 1, 1e9, 0, NULL, "steps",
      "interval of the collapsed/folded-triangle check"},
     {"cells", "force_every", RC_KEY_INT, "1", 1, 100, 0, NULL, "steps",
@@ -296,8 +299,9 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
     }
     pp.origin[2] = -0.5;
     pp.kappa_int = kint;
+    st = rc_scene_get_real(s, "cells", "pair_guard", &pp.d_min);
     pp.nthreads = c->nnode >= 32768 ? 0 : 1;
-    st = mem_pairs_create(&pp, &c->pairs);
+    if (st == RC_OK) st = mem_pairs_create(&pp, &c->pairs);
   }
   if (st == RC_OK && lp->walls) { /* no walls: no wall pass */
     c->wall = mem_wall_params_default();
@@ -440,7 +444,7 @@ static rc_status repulsion(lbm_cells_t *c, int k0, int k1, long t) {
     st = mem_pairs_compute_range(c->pairs, c->ncell, c->off, c->x, c->f, c->s_int, k0, k1, NULL);
     if (st != RC_OK)
       return rc_error(st, "unstable: %s at step %ld; lower [walls] shear_rate or raise [cells] "
-                      "kappa_int", rc_last_error(), t);
+                      "kappa_int ([cells] pair_guard is the guard's distance)", rc_last_error(), t);
   }
   if (c->use_wall && k1 > k0) {
     st = mem_wall_compute(&c->wall, k1 - k0, c->off + k0, c->x, c->f, c->s_int + 9 * (size_t)k0,

@@ -167,15 +167,15 @@ static rc_status bad_position(int k, int i, const int *off, const double *x) {
                   i - off[k], k, i, x[3 * i], x[3 * i + 1], x[3 * i + 2]);
 }
 
-static rc_status too_close(const mem_pairs_stats_t *bad, const int *off) {
+static rc_status too_close(const mem_pairs_stats_t *bad, const int *off, double d_min) {
   const int k0 = bad->min_cell[0], k1 = bad->min_cell[1];
   const int i0 = bad->min_node[0], i1 = bad->min_node[1];
   return rc_error(RC_EUNSTABLE,
                   "mem_pairs: nodes of two cells overlap: node %d of cell %d "
                   "(global node %d) and node %d of cell %d (global node %d) "
-                  "are %.3g apart, below the guard d_min; the repulsion "
+                  "are %.3g apart, below the guard d_min %.3g; the repulsion "
                   "diverges as d^-2 (reduce the time step or raise kappa_int)",
-                  i0 - off[k0], k0, i0, i1 - off[k1], k1, i1, bad->min_dist);
+                  i0 - off[k0], k0, i0, i1 - off[k1], k1, i1, bad->min_dist, d_min);
 }
 
 static void stats_reset(mem_pairs_stats_t *s) {
@@ -925,7 +925,7 @@ rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, con
   }
   pairs_from_list(p, k0, k1, x, f, s_int, nthr, &st, &bad);
   if (stats) *stats = st;
-  if (bad.npairs > 0) return too_close(&bad, off);
+  if (bad.npairs > 0) return too_close(&bad, off, p->par.d_min);
   return RC_OK;
 }
 
@@ -965,7 +965,7 @@ rc_status mem_pairs_brute(const mem_pairs_params_t *params, int ncell,
     }
   }
   if (stats) *stats = st;
-  if (bad.npairs > 0) return too_close(&bad, off);
+  if (bad.npairs > 0) return too_close(&bad, off, params->d_min);
   return RC_OK;
 }
 

@@ -29,8 +29,8 @@
 #   signal: SIGUSR1 to mpirun stops 2 ranks at one sample (exit 4, one
 #     line, a checkpoint); the checkpoint continues on 3 ranks bitwise the
 #     uninterrupted run on 1 rank
-#   cells_guard: a cell scene's guards (the glue lag, the fluid's velocity
-#     check with cells) stop 1, 2 and 4 ranks at the same step, exit 3,
+#   cells_guard: a cell scene's guards (the glue lag, the pair guard, the
+#     fluid's velocity check with cells) stop 1, 2 and 4 ranks at the same step, exit 3,
 #     one line, the checkpoint kept
 set -uo pipefail
 mode=$1 rheocap=$2 same=$3 scenes=$4 out=$5
@@ -269,6 +269,10 @@ case "$mode" in
   cells_guard)
     # glued cells lag their wall too far (a guard on the replicated cells)
     guard_same glue "$scenes/multi.ini" --set walls.glue_stiffness=1.5 --set output.checkpoint_every=10
+    # two cells' nodes closer than the pair guard (at step 104): each rank has only its own
+    # cells' pairs, the line must still be the one-rank run's
+    guard_same pairs "$scenes/multi.ini" --set cells.pair_guard=0.97 --set run.steps=300 \
+      --set output.checkpoint_every=10
     # a membrane far too soft: the fluid's velocity check, with the cells' advice
     guard_same soft "$scenes/rbc_cross.ini" --set membrane.capillary_number=500 \
       --set walls.shear_rate=0.009 --set run.steps=600 --set output.checkpoint_every=50 ;;
