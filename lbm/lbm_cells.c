@@ -426,8 +426,13 @@ rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb) {
 /* Under MPI each rank computes the membrane forces of its block [i0, i1)
  * of the items (the batches, then the single cells, of one rank: the same
  * bits), and the repulsion on the nodes of those cells, [lo, hi). */
+/* The cells in the SIMD batches (the last batch may be part-filled). */
+static int batched_cells(const lbm_cells_t *c) {
+  return c->nbatch * MEM_BATCH < c->ncell ? c->nbatch * MEM_BATCH : c->ncell;
+}
+
 static void own_items(const lbm_cells_t *c, int *i0, int *i1, int *lo, int *hi) {
-  const int nb = c->nbatch, batched = nb * MEM_BATCH < c->ncell ? nb * MEM_BATCH : c->ncell;
+  const int nb = c->nbatch, batched = batched_cells(c);
   const int items = nb + (c->ncell - batched);
   const int nr = rc_par_size(), r = rc_par_rank();
   *i0 = (int)((long)items * r / nr);
@@ -470,7 +475,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
    * they are computed (nacc counts those steps) */
   if (c->steps % c->force_every == 0) {
     if (c->ramp_steps > 0) ramp_apply(c, t);
-    const int nb = c->nbatch, batched = nb * MEM_BATCH < c->ncell ? nb * MEM_BATCH : c->ncell;
+    const int nb = c->nbatch, batched = batched_cells(c);
     /* Under MPI each rank computes the forces on the nodes of its cells
      * (own_items): membrane, then repulsion (each node sums its own
      * partners, from the replicated positions), as one rank would.  The

@@ -183,9 +183,11 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
     p->cap = n;
   }
   p->n = n;
-  /* groups out of this rank's reach: their points marked away first */
+  /* groups out of this rank's reach: their points marked away first (the
+   * others' marks cleared; the loop below sets every part it reaches) */
   long skipped = 0, skipped_points = 0;
-  if (lb->dist && p->ngroup > 0) {
+  const int grouped = lb->dist && p->ngroup > 0;
+  if (grouped) {
 #pragma omp parallel for schedule(static) reduction(+ : skipped, skipped_points) if (n > 20000)
     for (int g = 0; g < p->ngroup; g++) {
       const long m0 = p->goff[g], m1 = p->goff[g + 1];
@@ -194,15 +196,13 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
       skipped_points += away ? m1 - m0 : 0;
       memset(p->part + m0, away ? PART_AWAY : PART_LOW, (size_t)(m1 - m0));
     }
-  } else {
-    memset(p->part, PART_LOW, (size_t)n);
   }
   p->skipped = skipped;
   p->skipped_points = skipped_points;
   long first = n;
 #pragma omp parallel for schedule(static) reduction(min : first) if (n > 20000)
   for (long m = 0; m < n; m++) {
-    if (p->part[m] == PART_AWAY) continue;
+    if (grouped && p->part[m] == PART_AWAY) continue;
     if (two) {
       if (!stencil2_at(lb, x + 3 * m, &p->s2[m], &p->part[m])) {
         if (m < first) first = m;

@@ -65,8 +65,7 @@ struct mem_pairs_s {
   int *boff;                /* ncell + 1 of the listed cells */
   int lncell, boff_cap;
   int lk0, lk1;             /* the list's rows are complete for cells [lk0, lk1) */
-  int own0, own1, bwhole;   /* during a build: local nodes of those cells; all cells */
-  unsigned char *gown;      /* ncg: the grid cell holds a node of those cells */
+  unsigned char *gown;      /* ncg, during a build for some cells: the grid cell holds one of their nodes */
   double *xb;               /* 3 * cap: positions at the build */
   int *row;                 /* cap + 1: first neighbour of each local node */
   int *ccap;                /* cap: capsule of each local node */
@@ -423,8 +422,11 @@ static inline void apply_pair(const mem_pairs_params_t *par, int gi, int gj,
 /* The candidate pairs found from the grid cells of layer iz (half stencil:
  * neighbour cells cc >= c only, so each unordered pair of grid cells once):
  * nodes of different capsules closer than the list range rl, appended to
- * the build buffer as local node indices. */
-static rc_status build_layer(mem_pairs_t *p, int iz, double rl2) {
+ * the build buffer as local node indices.  Unless `whole`, only the pairs
+ * with a node among the global nodes [o0, o1) (mem_pairs_compute_range):
+ * those nodes' rows are then the whole build's; grid cell pairs without
+ * one of them (gown) are skipped. */
+static rc_status build_layer(mem_pairs_t *p, int iz, double rl2, int whole, int o0, int o1) {
   const mem_pairs_params_t *par = &p->par;
   const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
   const int *start = p->start;
@@ -432,12 +434,7 @@ static rc_status build_layer(mem_pairs_t *p, int iz, double rl2) {
   const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
   const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
   const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
-  /* rows needed only for the nodes [own0, own1) (mem_pairs_compute_range):
-   * a pair is kept if one of its nodes is one of them, so those rows are
-   * the whole build's; grid cell pairs with none of them are skipped */
-  const int whole = p->bwhole;
   const unsigned char *gown = p->gown;
-  const int o0 = p->own0 + p->base, o1 = p->own1 + p->base;
   int jz[3] = {0, 0, 0};
   const int mz = neighbours_1d(iz, nz, pz, jz);
   for (int iy = 0; iy < ny; iy++) {
@@ -778,9 +775,7 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
   const mem_pairs_params_t *par = &p->par;
   const int base = off[0];
   const size_t n = (size_t)(off[ncell] - base);
-  p->bwhole = k0 == 0 && k1 == ncell;
-  p->own0 = off[k0] - base;
-  p->own1 = off[k1] - base;
+  const int whole = k0 == 0 && k1 == ncell;
   int all = 1;
   RC_TRY(candidates(p, ncell, off, x, &all));
   const unsigned char *cand = p->cand;
@@ -794,7 +789,7 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
   }
   double *wb = p->wbuf;
   for (size_t c = 0; c <= ncg; c++) start[c] = 0;
-  if (!p->bwhole) memset(p->gown, 0, ncg);
+  if (!whole) memset(p->gown, 0, ncg);
   for (int k = 0; k < ncell; k++) {
     for (int i = off[k]; i < off[k + 1]; i++) {
       p->ccap[i - base] = k;
@@ -808,7 +803,7 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
       int c = ic[0] + nx * (ic[1] + ny * ic[2]);
       gcell[i - base] = c;
       start[c + 1]++;
-      if (k >= k0 && k < k1) p->gown[c] = 1;
+      if (!whole && k >= k0 && k < k1) p->gown[c] = 1;
     }
   }
   for (size_t c = 0; c < ncg; c++) {
@@ -840,7 +835,7 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
   p->base = base;
   p->nbp = 0;
   const double rl = par->cutoff + p->skin;
-  for (int iz = 0; iz < p->ng[2]; iz++) RC_TRY(build_layer(p, iz, rl * rl));
+  for (int iz = 0; iz < p->ng[2]; iz++) RC_TRY(build_layer(p, iz, rl * rl, whole, off[k0], off[k1]));
   RC_TRY(build_rows(p, n));
   /* An entry whose plain difference is already the minimum image (all but
    * the pairs across a periodic face, for unwrapped cells) is used without
