@@ -24,10 +24,12 @@ MECHANISMS = ("shear", "bending", "area", "volume", "int")
 TEXT = ("motion_cell0", "commit", "summary")
 
 
-def row(path, rel_to, commit=None):
+def row(path, rel_to, commit=None, wall=None):
     """One row from the summary at PATH (its path written relative to
     REL_TO); COMMIT, if given, replaces the summary's own commit (a data
-    record cites the binary as scripts/rc_record.cite does)."""
+    record cites the binary as scripts/rc_record.cite does); WALL, if given,
+    replaces the summary's wall_seconds (a run resumed from a checkpoint:
+    the summary holds its last part's only)."""
     s = json.load(open(path))
     scene = s.get("scene", {})
     v = {k: s.get(k) for k in COLUMNS}
@@ -46,6 +48,8 @@ def row(path, rel_to, commit=None):
     v["summary"] = os.path.relpath(path, rel_to)
     if commit is not None:
         v["commit"] = commit
+    if wall is not None:
+        v["wall_seconds"] = wall
     out = []
     for k in COLUMNS:
         x = v[k]

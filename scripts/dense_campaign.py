@@ -11,7 +11,12 @@ data/dense/summaries/campaign/.  Points already in the record are skipped,
 so the script resumes where a previous session stopped.  A point a guard
 stops (exit 3) gets a row in data/dense/rheology_stops.csv (the step,
 strain and check, rheocap's line, the commit) and is tried again on the
-next call.
+next call.  A point also resumes mid-run: every run writes a checkpoint
+every 1/RC_CAMPAIGN_PARTS of its steps, and a point whose folder holds a
+checkpoint but no summary (its process was killed: a session's end) goes
+on from it (`rheocap run --restart`, bitwise the uninterrupted run); its
+wall_seconds is the sum over its parts, each earlier part counted from
+its start to its last checkpoint (the work after it is done again).
 
   /usr/bin/python3 scripts/dense_campaign.py [--commit SHA | --allow-dirty] [--list]
 
@@ -39,6 +44,8 @@ Scale (environment, defaults in brackets):
                            10x) and reach the point's geometrically; 0: none
                            (the points before 2026-12-22 had none: at Ca 0.001
                            the 81x jump tripped the density check at step 2)
+  RC_CAMPAIGN_PARTS=16     [16] checkpoints per point (the most work a killed
+                           process loses is one part)
   RC_CAMPAIGN_KS_MAX=K     [0.04 r/6] the largest kappa_s: below Ca = K r / (6 eta0
                            rate) the shear rate is lowered instead, as tab_param
                            does (kappa_s <= 0.2 at r = 9, the rate down to 5.6e-6)
@@ -96,6 +103,10 @@ KEEP = f"data/dense/{KEEP_REL}"
 WORK = f"out/dense_campaign{SCALE}"
 
 
+PARTS = int(os.environ.get("RC_CAMPAIGN_PARTS", "16"))
+if PARTS < 1:
+    print(f"dense_campaign.py: RC_CAMPAIGN_PARTS={PARTS}: allowed an integer >= 1", file=sys.stderr)
+    sys.exit(2)
 GLUE = os.environ.get("RC_CAMPAIGN_GLUE")
 RAMP = float(os.environ.get("RC_CAMPAIGN_RAMP", "0.5"))
 PACK_STIFFEN = 10
@@ -116,7 +127,8 @@ def header():
             f"from 2026-12-22 on with the rate lowered where kappa_s would pass RC_CAMPAIGN_KS_MAX ({KS_MAX:g} here; tab_param; the row's shear_rate and kappa_s), "
             "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), kappa_alpha = kappa_A = kappa_V = 1\n"
             f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
-            "the time series (summary.json *_err)\n"
+            "the time series (summary.json *_err); wall_seconds: a run resumed from its checkpoint "
+            "(RC_CAMPAIGN_PARTS) sums its parts\n"
             "# rows from 2026-12-22 on: kappa_s, kappa_b ramped from the packing's over the first "
             "RC_CAMPAIGN_RAMP strain of the transient (their summary's scene: membrane.ramp_*)\n"
             "# each phi_eff packed once by the same binary (rheocap pack; its acceptance figures are in "
@@ -218,6 +230,46 @@ def ramp_args(ca):
     return ["--set", f"membrane.ramp_strain={RAMP:g}", "--set", f"membrane.ramp_start={start:.6g}"]
 
 
+def checkpoint_every(ca):
+    """Steps between a point's checkpoints: PARTS per run."""
+    return max(1, round(STRAIN / rate(ca) / PARTS))
+
+
+PARTS_LOG = "parts.log"
+
+
+def parts_log(out, line):
+    """Appends LINE to OUT/parts.log: `start T` (Unix time) as a part
+    starts, `part S` (its wall seconds) once a later call resumes after it."""
+    os.makedirs(out, exist_ok=True)
+    with open(f"{out}/{PARTS_LOG}", "a") as f:
+        f.write(line + "\n")
+
+
+def resume_point(out):
+    """(earlier wall seconds, checkpoint to go on from or None) for the
+    point's folder OUT.  A folder with a checkpoint and no summary is a
+    killed run: it goes on from the checkpoint, and its last part counts
+    from its start to the checkpoint's time (the work after it is redone).
+    Anything else (no checkpoint, or a folder without a parts log, made by
+    a version before resuming) is cleared for a fresh run."""
+    ckpt = f"{out}/checkpoint.h5"
+    log = f"{out}/{PARTS_LOG}"
+    if (os.path.exists(ckpt) and os.path.exists(log)
+            and not os.path.exists(f"{out}/summary.json")):
+        words = open(log).read().split()
+        pairs = list(zip(words[0::2], words[1::2]))
+        done = sum(float(v) for k, v in pairs if k == "part")
+        starts = [float(v) for k, v in pairs if k == "start"]
+        if len(starts) > sum(1 for k, _ in pairs if k == "part"):  # the killed part's length
+            last = max(0.0, os.path.getmtime(ckpt) - starts[-1])
+            parts_log(out, f"part {last:.3f}")
+            done += last
+        return done, ckpt
+    rc_record.fresh_dir(out)
+    return 0.0, None
+
+
 STOP_COLUMNS = ("phi_eff_nominal,ca_nominal,kappa_s,shear_rate,glue_stiffness,ks_max,"
                 "step,strain,check,wall_seconds,commit,summary,message")
 
@@ -268,19 +320,27 @@ def main():
             print(f"phi_eff {phi:g} Ca {ca:g}: running in another process, skipped", flush=True)
             continue
         pack = ensure_packing(exe, phi, env)
-        out = rc_record.fresh_dir(f"{WORK}/phi{phi:g}_ca{ca:g}")
+        out = f"{WORK}/phi{phi:g}_ca{ca:g}"
+        earlier, restart = resume_point(out)
+        if restart:
+            print(f"phi_eff {phi:g} Ca {ca:g}: going on from {restart} ({earlier:.0f} s of earlier "
+                  f"parts)", flush=True)
         t0 = time.time()
+        parts_log(out, f"start {t0:.3f}")
         r = subprocess.run([exe, "run", SCENE, "-q", "-o", out] + scale_args(phi) + [
             "--set", f"membrane.capillary_number={ca:g}", "--set", f"run.strain={STRAIN:g}",
             "--set", f"run.transient_strain={TRANSIENT:g}", "--set", f"walls.shear_rate={rate(ca):.6g}"] + ramp_args(ca) + ["--set", "cells.placement=file",
-            "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none"],
+            "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none",
+            "--set", f"output.checkpoint_every={checkpoint_every(ca)}"]
+            + (["--restart", restart] if restart else []),
             capture_output=True, text=True, env=env)
         if r.returncode != 0:
             msg = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ""
             print(f"phi_eff {phi:g} Ca {ca:g}: exit {r.returncode} after {time.time() - t0:.0f} s: "
                   f"{msg}", flush=True)
             if r.returncode == 3:  # a guard: kept in the stops record, retried on the next call
-                record_stop(phi, ca, msg, time.time() - t0, ident)
+                record_stop(phi, ca, msg, earlier + time.time() - t0, ident)
+                rc_record.fresh_dir(out)  # a stopped point is tried afresh, not from its checkpoint
             continue
         s = json.load(open(f"{out}/summary.json"))
         rc_record.check_point(s, ident)  # the frozen binary made it
@@ -288,7 +348,8 @@ def main():
         keep = f"{KEEP_REL}/phi{phi:g}_ca{ca:g}.json"
         os.makedirs(KEEP, exist_ok=True)
         shutil.copyfile(f"{out}/summary.json", f"data/dense/{keep}")
-        line = campaign_row.row(f"data/dense/{keep}", "data/dense", rc_record.cite(s))
+        line = campaign_row.row(f"data/dense/{keep}", "data/dense", rc_record.cite(s),
+                                wall=earlier + s["wall_seconds"] if restart else None)
         if not os.path.exists(RECORD):
             os.makedirs(os.path.dirname(RECORD), exist_ok=True)
             with open(RECORD, "w") as f:
