@@ -14,6 +14,9 @@ add_executable(rc_mpi_same rc_mpi_same.c)
 target_include_directories(rc_mpi_same PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(rc_mpi_same PRIVATE rc_common)
 
+add_executable(rc_fold_cells rc_fold_cells.c)
+target_link_libraries(rc_fold_cells PRIVATE rc_common)
+
 add_executable(mpi_lattice_check mpi_lattice_check.c)
 target_link_libraries(mpi_lattice_check PRIVATE ${RC_TEST_LIBS} m)
 
@@ -32,6 +35,7 @@ foreach(mode shear periodic poiseuille hybrid guard restart refuse cells multi c
   add_test(NAME mpi_scene_${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_scenes.sh ${mode}
                    ${CMAKE_BINARY_DIR}/rheocap $<TARGET_FILE:rc_mpi_same>
+                   $<TARGET_FILE:rc_fold_cells>
                    ${CMAKE_CURRENT_SOURCE_DIR}/scenes ${CMAKE_CURRENT_BINARY_DIR}/out_${mode}
                    ${RC_MPIRUN})
   set_tests_properties(mpi_scene_${mode} PROPERTIES LABELS mpi TIMEOUT 600

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# mpi_scenes.sh MODE RHEOCAP SAME SCENES OUT MPIRUN...   (ctest label mpi)
+# mpi_scenes.sh MODE RHEOCAP SAME FOLD SCENES OUT MPIRUN...   (ctest label mpi)
 #   shear|periodic|poiseuille: the scene on 1-4 ranks and several process
 #     grids (shear also without mpirun); summary.json, run.h5 and
 #     checkpoint.h5 must be bitwise those of one rank (rc_mpi_same)
@@ -30,11 +30,12 @@
 #     line, a checkpoint); the checkpoint continues on 3 ranks bitwise the
 #     uninterrupted run on 1 rank
 #   cells_guard: a cell scene's guards (the glue lag, the pair guard, the
-#     fluid's velocity check with cells) stop 1, 2 and 4 ranks at the same step, exit 3,
-#     one line, the checkpoint kept
+#     fluid's velocity check with cells, the triangle check on a packing
+#     with two inverted triangles made by FOLD, rc_fold_cells) stop 1, 2
+#     and 4 ranks at the same step, exit 3, one line, the checkpoint kept
 set -uo pipefail
-mode=$1 rheocap=$2 same=$3 scenes=$4 out=$5
-shift 5
+mode=$1 rheocap=$2 same=$3 fold=$4 scenes=$5 out=$6
+shift 6
 mpirun=("$@")
 rm -rf "$out"
 mkdir -p "$out"
@@ -273,6 +274,20 @@ case "$mode" in
     # cells' pairs, the line must still be the one-rank run's
     guard_same pairs "$scenes/multi.ini" --set cells.pair_guard=0.97 --set run.steps=300 \
       --set output.checkpoint_every=10
+    # an inverted triangle in cells 5 and 17 (ranks 1 and 3 of 4, 0 and 1 of 2): each rank
+    # checks its own cells, the lowest failing cell (5) over the ranks is named; soft area
+    # and volume moduli, so that the fluid's guards do not trip first
+    nice -n 10 "${mpirun[@]}" -np 1 "$rheocap" pack "$scenes/multi.ini" -o "$out/pack" -q \
+      --set cells.placement=random --set capsule.radius=4 >"$out/pack.log" 2>&1 &&
+      "$fold" "$out/pack/packing.h5" "$out/folded" 5,17 0.5 ||
+      { echo "FAIL: the folded packing:"; cat "$out/pack.log"; fail=1; }
+    guard_same fold "$scenes/multi.ini" --set cells.placement=file \
+      --set cells.file="$out/folded/packing.h5" --set capsule.radius=4 --set run.steps=40 \
+      --set output.every=5 --set output.checkpoint_every=5 --set membrane.kappa_alpha=0.01 \
+      --set membrane.kappa_a=0.01 --set membrane.kappa_v=0.01 --set membrane.capillary_number=1
+    if ! grep -q "triangle check tripped at step 10, cell 5:" "$out/fold1.line"; then
+      echo "FAIL: fold: not the triangle check on cell 5 at step 10:"; cat "$out/fold1.line"; fail=1
+    fi
     # a membrane far too soft: the fluid's velocity check, with the cells' advice
     guard_same soft "$scenes/rbc_cross.ini" --set membrane.capillary_number=500 \
       --set walls.shear_rate=0.009 --set run.steps=600 --set output.checkpoint_every=50 ;;
