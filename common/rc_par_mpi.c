@@ -1,5 +1,6 @@
 /* rc_par.h over MPI (OpenMPI 4.1 on Debian 12). */
 #include <errno.h>
+#include <limits.h>
 #include <mpi.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -144,6 +145,25 @@ rc_status rc_par_merge_owned(double *v, long n) {
     if (e != MPI_SUCCESS) return mpi_fail(e, "MPI_Allreduce(BOR) of the owned values");
   }
   return RC_OK;
+}
+
+rc_status rc_par_share_blocks(double *v, const long *first) {
+  if (g_size == 1) return RC_OK;
+  /* 2^31 doubles are 16 GB of one array on every rank: past any memory */
+  if (first[g_size] > INT_MAX)
+    return rc_error(RC_ENOMEM, "%ld values to share between the ranks: more than one exchange "
+                    "takes (2^31 - 1)", first[g_size]);
+  int *cnt = malloc(sizeof(int) * 2 * (size_t)g_size);
+  if (!cnt) return rc_error(RC_ENOMEM, "out of memory");
+  int *dis = cnt + g_size;
+  for (int r = 0; r < g_size; r++) {
+    cnt[r] = (int)(first[r + 1] - first[r]);
+    dis[r] = (int)first[r];
+  }
+  const int e = MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, v, cnt, dis, MPI_UINT64_T,
+                               MPI_COMM_WORLD);
+  free(cnt);
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allgatherv of the ranks' blocks");
 }
 
 rc_status rc_par_bcast(void *buf, size_t bytes, int root) {

@@ -43,6 +43,11 @@ rc_status rc_par_sum_fix(rc_fixsum_t *v, int n) {
   (void)n;
   return RC_OK;
 }
+rc_status rc_par_share_blocks(double *v, const long *first) {
+  (void)v;
+  (void)first;
+  return RC_OK;
+}
 rc_status rc_par_merge_owned(double *v, long n) {
   (void)v;
   (void)n;

@@ -431,14 +431,36 @@ static int batched_cells(const lbm_cells_t *c) {
   return c->nbatch * MEM_BATCH < c->ncell ? c->nbatch * MEM_BATCH : c->ncell;
 }
 
-static void own_items(const lbm_cells_t *c, int *i0, int *i1, int *lo, int *hi) {
+static void rank_items(const lbm_cells_t *c, int r, int *i0, int *i1, int *lo, int *hi) {
   const int nb = c->nbatch, batched = batched_cells(c);
   const int items = nb + (c->ncell - batched);
-  const int nr = rc_par_size(), r = rc_par_rank();
+  const int nr = rc_par_size();
   *i0 = (int)((long)items * r / nr);
   *i1 = (int)((long)items * (r + 1) / nr);
   *lo = *i0 < nb ? *i0 * MEM_BATCH : batched + (*i0 - nb);
   *hi = *i1 < nb ? *i1 * MEM_BATCH : batched + (*i1 - nb);
+}
+
+static void own_items(const lbm_cells_t *c, int *i0, int *i1, int *lo, int *hi) {
+  rank_items(c, rc_par_rank(), i0, i1, lo, hi);
+}
+
+/* Every rank's forces from every other: each rank's cells are one block
+ * of nodes. */
+static rc_status share_forces(lbm_cells_t *c) {
+  const int nr = rc_par_size();
+  if (nr == 1) return RC_OK;
+  long *first = malloc(sizeof(long) * ((size_t)nr + 1));
+  if (!first) return rc_error(RC_ENOMEM, "out of memory");
+  for (int r = 0; r < nr; r++) {
+    int i0, i1, lo, hi;
+    rank_items(c, r, &i0, &i1, &lo, &hi);
+    first[r] = 3L * c->off[lo];
+    first[r + 1] = 3L * c->off[hi];
+  }
+  const rc_status st = rc_par_share_blocks(c->f, first);
+  free(first);
+  return st;
 }
 
 /* Pair and wall repulsion on the nodes of cells [k0, k1), with their
@@ -479,10 +501,10 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     /* Under MPI each rank computes the forces on the nodes of its cells
      * (own_items): membrane, then repulsion (each node sums its own
      * partners, from the replicated positions), as one rank would.  The
-     * others' forces stay +0.0 here and arrive in one exact merge, and so
-     * do their stresslet sums (lbm_cells_replicas_sync).  What follows
-     * the merge (the glue, the move) runs on every rank on the whole state. */
-    if (nr > 1) memset(c->f, 0, sizeof(double) * 3 * (size_t)c->nnode);
+     * others' forces arrive in one allgather of the ranks' blocks
+     * (share_forces), their stresslet sums in an exact merge at samples
+     * (lbm_cells_replicas_sync).  What follows the exchange (the glue, the
+     * move) runs on every rank on the whole state. */
 /* threads only pay off for many nodes: a parallel region per step costs
  * tens of microseconds, and far more on a loaded machine */
 #pragma omp parallel for schedule(dynamic) if (c->nnode >= 16384 && i1 - i0 > 1)
@@ -516,7 +538,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
       return sr != RC_OK ? sr : rc_error(RC_EINTERNAL, "the repulsion failed on a rank but not on "
                                          "all cells (a bug: please report it with the scene)");
     }
-    RC_TRY(rc_par_merge_owned(c->f, 3 * (long)c->nnode));
+    RC_TRY(share_forces(c));
     PHASE(LBM_CELLS_EXCHANGE);
     /* each cell's interaction stresslet is summed by its rank alone */
     if ((c->pairs || c->use_wall) && own_hi > own_lo)
