@@ -79,7 +79,12 @@ struct lbm_cells_s {
   int ncell, nper, nface, nnode;
   int *off;
   int *tri_all; /* all cells' triangles with node offsets, for output */
-  double *x, *f, *u, *fterm[MEM_NTERMS];
+  double *x, *f, *u;
+  /* the per-term forces of the cells past the batches (at most
+   * MEM_BATCH / 2 - 1 of them, from node fterm0 on), whose stresslets
+   * come from them; batched cells get theirs in the batch's work area */
+  double *fterm[MEM_NTERMS];
+  long fterm0;
   int nbatch;       /* batches of MEM_BATCH cells (mem_forces_batch_split), the last may be part-filled */
   int bthreads;     /* threads with a batch work area */
   size_t bstride;   /* doubles of one thread's work area */
@@ -110,20 +115,27 @@ struct lbm_cells_s {
   lbm_glue_t *glue; /* not owned: glued wall layers (lbm_glue.c), or NULL */
 };
 
+/* The cells in the SIMD batches (the last batch may be part-filled). */
+static int batched_cells(const lbm_cells_t *c) {
+  return c->nbatch * MEM_BATCH < c->ncell ? c->nbatch * MEM_BATCH : c->ncell;
+}
+
 static rc_status alloc_arrays(lbm_cells_t *c) {
   const size_t n3 = 3 * (size_t)c->nnode;
   c->x = calloc(n3, sizeof(double));
   c->f = calloc(n3, sizeof(double));
   c->u = calloc(n3, sizeof(double));
   int bad = !c->x || !c->f || !c->u;
-  for (int t = 0; t < MEM_NTERMS; t++)
-    if (c->use_term[t]) bad |= !(c->fterm[t] = calloc(n3, sizeof(double)));
   /* Dense scenes: the membrane forces of whole batches of cells in the
    * SIMD layout (bench coupled: 13.8 -> 4 ms per step at 233 cells).  A
    * lane costs about half a cell on the one-cell path, so the cells beyond
    * the last full batch fill one more batch (padded with copies) if they
    * are at least half of one, and take the one-cell path otherwise. */
   c->nbatch = c->ncell / MEM_BATCH + (c->ncell % MEM_BATCH >= MEM_BATCH / 2);
+  c->fterm0 = (long)batched_cells(c) * c->nper;
+  const size_t nt = 3 * ((size_t)c->nnode - (size_t)c->fterm0);
+  for (int t = 0; t < MEM_NTERMS; t++)
+    if (c->use_term[t] && nt > 0) bad |= !(c->fterm[t] = calloc(nt, sizeof(double)));
   if (c->nbatch > 0) {
     c->bthreads = omp_get_max_threads();
     c->bstride = 6 * MEM_BATCH * (size_t)c->nper + mem_forces_batch_work(c->mesh);
@@ -382,7 +394,8 @@ static const mem_mech_t term_mech[MEM_NTERMS] = {MEM_MECH_SHEAR, MEM_MECH_BENDIN
  * cell's forces are in cache. */
 static rc_status cell_forces(lbm_cells_t *c, int k) {
   double *ft[MEM_NTERMS];
-  for (int m = 0; m < MEM_NTERMS; m++) ft[m] = c->fterm[m] ? c->fterm[m] + 3 * c->off[k] : NULL;
+  for (int m = 0; m < MEM_NTERMS; m++)
+    ft[m] = c->fterm[m] ? c->fterm[m] + 3 * (c->off[k] - c->fterm0) : NULL;
   const double *xk = c->x + 3 * c->off[k];
   RC_TRY(mem_forces(c->mesh, &c->k, xk, c->f + 3 * c->off[k], ft, NULL, NULL));
   const int own[2] = {0, c->nper};
@@ -426,10 +439,6 @@ rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb) {
 /* Under MPI each rank computes the membrane forces of its block [i0, i1)
  * of the items (the batches, then the single cells, of one rank: the same
  * bits), and the repulsion on the nodes of those cells, [lo, hi). */
-/* The cells in the SIMD batches (the last batch may be part-filled). */
-static int batched_cells(const lbm_cells_t *c) {
-  return c->nbatch * MEM_BATCH < c->ncell ? c->nbatch * MEM_BATCH : c->ncell;
-}
 
 static void rank_items(const lbm_cells_t *c, int r, int *i0, int *i1, int *lo, int *hi) {
   const int nb = c->nbatch, batched = batched_cells(c);

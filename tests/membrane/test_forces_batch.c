@@ -5,7 +5,9 @@
  * that breaks down is named.  mem_forces_batch_split gives the same total
  * force and, per term, the stresslet of mem_stresslet_cells over that
  * term's own forces (area and volume by their closed forms) to 1e-12 of
- * sum |f||x - x0| of the term (what the sum's round-off scales with). */
+ * sum |f||x - x0| of the term (what the sum's round-off scales with).
+ * A cell's split forces and stresslets are bitwise independent of its lane
+ * and of the other cells in its batch. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,6 +80,56 @@ static void split(mem_mesh_t *m, const mem_moduli_t *k, const double *x, const d
   free(fc);
 }
 
+/* A cell's forces and stresslets do not depend on its lane or on the
+ * other cells of its batch, to the bit: the lanes reversed, and a batch of
+ * 3 cells whose unused lanes repeat the last (lbm_cells' part-filled
+ * batch), give each cell the bits it has in the full batch in cell order.
+ * Cells owned by position (mpi.md sec. 4) need this: a rank then batches
+ * whichever cells it owns, and the results must not depend on P. */
+static void lanes(mem_mesh_t *m, const mem_moduli_t *k, const double *const *xc,
+                  const char *what) {
+  const int n = mem_mesh_nnodes(m), L = MEM_BATCH;
+  const size_t s = 3 * (size_t)n;
+  double *xb = malloc(sizeof(double) * s * L), *fb = malloc(sizeof(double) * s * L);
+  double *fr = malloc(sizeof(double) * s * L), *back = malloc(sizeof(double) * s * L);
+  double *work = malloc(sizeof(double) * mem_forces_batch_work(m));
+  static double s0[MEM_BATCH][MEM_NTERMS][9], s1[MEM_BATCH][MEM_NTERMS][9];
+  const double *xs[MEM_BATCH];
+  double *fs[MEM_BATCH];
+  for (int j = 0; j < L; j++) {
+    xs[j] = xc[j];
+    fs[j] = back + j * s;
+  }
+  mem_batch_pack(m, xs, xb);
+  CHECK(mem_forces_batch_split(m, k, xb, fb, work, s0) == RC_OK, "%s", rc_last_error());
+  mem_batch_unpack(m, fb, fs);
+  for (int pass = 0; pass < 2; pass++) {
+    /* pass 0: lane j holds cell L-1-j; pass 1: cells 7, 2, 11 and then 11 repeated */
+    const int part[3] = {7, 2, 11};
+    for (int j = 0; j < L; j++) {
+      const int c = pass == 0 ? L - 1 - j : part[j < 3 ? j : 2];
+      xs[j] = xc[c];
+      fs[j] = fr + c * s;
+    }
+    mem_batch_pack(m, xs, xb);
+    CHECK(mem_forces_batch_split(m, k, xb, fb, work, s1) == RC_OK, "%s", rc_last_error());
+    mem_batch_unpack(m, fb, fs);
+    int same = 1;
+    for (int j = 0; j < (pass == 0 ? L : 3); j++) {
+      const int c = pass == 0 ? L - 1 - j : part[j];
+      same &= !memcmp(fr + c * s, back + c * s, sizeof(double) * s);
+      same &= !memcmp(s1[j], s0[c], sizeof s0[c]);
+    }
+    CHECK(same, "%s: a cell's forces or stresslets depend on its lane (%s)", what,
+          pass == 0 ? "lanes reversed" : "a batch of 3 cells");
+  }
+  free(xb);
+  free(fb);
+  free(fr);
+  free(back);
+  free(work);
+}
+
 static void compare(mem_mesh_t *m, const mem_moduli_t *k, const char *what) {
   const int n = mem_mesh_nnodes(m), L = MEM_BATCH;
   const size_t s = 3 * (size_t)n;
@@ -113,6 +165,7 @@ static void compare(mem_mesh_t *m, const mem_moduli_t *k, const char *what) {
   CHECK(dmax <= 1e-12 * fm, "%s: batch forces differ by %g", what, dmax / fm);
   CHECK(emax <= 1e-12, "%s: batch energies differ by %g", what, emax);
   split(m, k, x, xb, fb, f, what);
+  lanes(m, k, xc, what);
   /* A collapsed triangle in cell 5 of the batch is reported. */
   if (k->kappa_b != 0) {
     const int *t = mem_mesh_triangles(m);
