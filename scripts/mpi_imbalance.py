@@ -46,6 +46,10 @@ def main(argv):
         print(__doc__)
         return 0 if argv else 2
     path = argv[0]
+    if path.startswith("-"):
+        print(f"mpi_imbalance.py: unknown option {path!r}; the first argument is a packing.h5 "
+              "(see --help)", file=sys.stderr)
+        return 2
     tile = (1, 1)
     ranks = [2, 4, 8, 16, 27, 32, 64]
     i = 1
@@ -59,7 +63,12 @@ def main(argv):
         else:
             print(f"mpi_imbalance.py: unknown argument {argv[i]!r} (see --help)", file=sys.stderr)
             return 2
-    with h5py.File(path, "r") as f:
+    try:
+        f = h5py.File(path, "r")
+    except OSError as e:
+        print(f"mpi_imbalance.py: {path}: cannot be read as HDF5 ({e})", file=sys.stderr)
+        return 2
+    with f:
         g = f["cells"]
         ncell, nper = int(g.attrs["ncell"]), int(g.attrs["nper"])
         box = [int(g.attrs["nx"]), int(g.attrs["ny"]), int(g.attrs["nz"])]
