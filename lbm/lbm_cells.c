@@ -89,6 +89,7 @@ struct lbm_cells_s {
   int bthreads;     /* threads with a batch work area */
   size_t bstride;   /* doubles of one thread's work area */
   double *bwork;    /* packed positions, forces and scratch, per thread */
+  long *share;      /* under MPI: rank r's cells' forces are f[share[r] .. share[r + 1]) */
   double *s_int;
   int use_term[MEM_NTERMS];
   mem_pairs_t *pairs;
@@ -165,6 +166,7 @@ void lbm_cells_free(lbm_cells_t *c) {
   free(c->u);
   for (int t = 0; t < MEM_NTERMS; t++) free(c->fterm[t]);
   free(c->bwork);
+  free(c->share);
   free(c->s_int);
   free(c->phase);
   free(c->acc);
@@ -436,10 +438,9 @@ rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb) {
   return lbm_ibm_prepare(lb, c->stencil);
 }
 
-/* Under MPI each rank computes the membrane forces of its block [i0, i1)
+/* Under MPI rank r computes the membrane forces of its block [i0, i1)
  * of the items (the batches, then the single cells, of one rank: the same
  * bits), and the repulsion on the nodes of those cells, [lo, hi). */
-
 static void rank_items(const lbm_cells_t *c, int r, int *i0, int *i1, int *lo, int *hi) {
   const int nb = c->nbatch, batched = batched_cells(c);
   const int items = nb + (c->ncell - batched);
@@ -455,21 +456,21 @@ static void own_items(const lbm_cells_t *c, int *i0, int *i1, int *lo, int *hi) 
 }
 
 /* Every rank's forces from every other: each rank's cells are one block
- * of nodes. */
+ * of nodes, the same blocks at every step. */
 static rc_status share_forces(lbm_cells_t *c) {
   const int nr = rc_par_size();
   if (nr == 1) return RC_OK;
-  long *first = malloc(sizeof(long) * ((size_t)nr + 1));
-  if (!first) return rc_error(RC_ENOMEM, "out of memory");
-  for (int r = 0; r < nr; r++) {
-    int i0, i1, lo, hi;
-    rank_items(c, r, &i0, &i1, &lo, &hi);
-    first[r] = 3L * c->off[lo];
-    first[r + 1] = 3L * c->off[hi];
+  if (!c->share) {
+    if (!(c->share = malloc(sizeof(long) * ((size_t)nr + 1))))
+      return rc_error(RC_ENOMEM, "out of memory");
+    for (int r = 0; r < nr; r++) {
+      int i0, i1, lo, hi;
+      rank_items(c, r, &i0, &i1, &lo, &hi);
+      c->share[r] = 3L * c->off[lo];
+      c->share[r + 1] = 3L * c->off[hi];
+    }
   }
-  const rc_status st = rc_par_share_blocks(c->f, first);
-  free(first);
-  return st;
+  return rc_par_share_blocks(c->f, c->share);
 }
 
 /* Pair and wall repulsion on the nodes of cells [k0, k1), with their
