@@ -24,7 +24,8 @@ static const rc_key_spec run_specs[] = {
     {"output", "cells", RC_KEY_CHOICE, "final", 0, 0, 0, "none|final|all", "",
      "cell meshes into run.h5 + cells.xmf: none, the final state, or at every snapshot"},
     {"output", "checkpoint_every", RC_KEY_INT, "0", 0, 1e12, 0, NULL, "steps",
-     "checkpoint interval (0: none)"},
+     "checkpoint interval (0: none); written at samples: at the first [output] every step at or "
+     "after each multiple"},
 };
 
 rc_status run_register_specs(rc_scene_t *s) {
