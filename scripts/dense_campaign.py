@@ -20,6 +20,9 @@ its start to its last checkpoint (the work after it is done again).
 
   /usr/bin/python3 scripts/dense_campaign.py [--commit SHA | --allow-dirty] [--list]
 
+--list prints the points still to run, and for a point with a checkpoint
+whether it is running or will go on, and from which step (with h5py).
+
 Scale (environment, defaults in brackets):
   RC_CAMPAIGN_R=6          cell radius [6], 812-node cells
   RC_CAMPAIGN_BOX=40x40x80 the box [40x40x80: dense.ini's 60x60x120 at r = 9
@@ -270,6 +273,30 @@ def resume_point(out):
     return 0.0, None
 
 
+def progress(out, ca):
+    """For --list: how far a point killed mid-run got (its checkpoint's
+    step, read with h5py where it is installed), or ''."""
+    ckpt = f"{out}/checkpoint.h5"
+    if not os.path.exists(ckpt) or os.path.exists(f"{out}/summary.json"):
+        return ""
+    total = round(STRAIN / rate(ca))
+    running = False
+    if os.path.exists(f"{out}.lock"):
+        with open(f"{out}.lock") as lk:
+            try:
+                fcntl.flock(lk, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                fcntl.flock(lk, fcntl.LOCK_UN)
+            except OSError:
+                running = True
+    what = "running, last checkpoint at" if running else "goes on from"
+    try:
+        import h5py
+        with h5py.File(ckpt, "r") as f:
+            return f": {what} step {int(f.attrs['step'][0])} of {total}"
+    except Exception:  # no h5py, or a checkpoint being replaced: say what is known
+        return f": {what} its checkpoint ({total} steps in all)"
+
+
 STOP_COLUMNS = ("phi_eff_nominal,ca_nominal,kappa_s,shear_rate,glue_stiffness,ks_max,"
                 "step,strain,check,wall_seconds,commit,summary,message")
 
@@ -306,7 +333,8 @@ def main():
     todo = [(p, c) for p, c in todo if not is_done(p, c, done)]
     if "--list" in sys.argv:
         for p, c in todo:
-            print(f"phi_eff {p:g}  Ca {c:g}  (kappa_s {kappa_s(c):.4g}, shear rate {rate(c):.4g})")
+            print(f"phi_eff {p:g}  Ca {c:g}  (kappa_s {kappa_s(c):.4g}, shear rate {rate(c):.4g})"
+                  + progress(f"{WORK}/phi{p:g}_ca{c:g}", c))
         return
     exe, ident = rc_record.data_binary()  # frozen before the first point; exit 2 if refused
     env = dict(os.environ, OMP_NUM_THREADS=THREADS)
