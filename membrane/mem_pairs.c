@@ -767,9 +767,9 @@ static rc_status list_current(const mem_pairs_t *p, int ncell, const int *off, c
   return RC_OK;
 }
 
-/* A new list: bin the candidate nodes (count, prefix sum, stable
- * scatter), collect the pairs within cutoff + skin, sort them into rows. */
-/* A new list whose rows are complete for the nodes of cells [k0, k1). */
+/* A new list whose rows are complete for the nodes of cells [k0, k1):
+ * bin the candidate nodes (count, prefix sum, stable scatter), collect the
+ * pairs within cutoff + skin, sort them into rows. */
 static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const double *x, int k0,
                             int k1) {
   const mem_pairs_params_t *par = &p->par;

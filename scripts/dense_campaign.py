@@ -233,9 +233,14 @@ def ramp_args(ca):
     return ["--set", f"membrane.ramp_strain={RAMP:g}", "--set", f"membrane.ramp_start={start:.6g}"]
 
 
+def point_steps(ca):
+    """The steps of a point: STRAIN at its rate."""
+    return round(STRAIN / rate(ca))
+
+
 def checkpoint_every(ca):
     """Steps between a point's checkpoints: PARTS per run."""
-    return max(1, round(STRAIN / rate(ca) / PARTS))
+    return max(1, round(point_steps(ca) / PARTS))
 
 
 PARTS_LOG = "parts.log"
@@ -249,6 +254,13 @@ def parts_log(out, line):
         f.write(line + "\n")
 
 
+def killed(out):
+    """The checkpoint of a point whose run was killed (one there, no
+    summary yet), or None."""
+    ckpt = f"{out}/checkpoint.h5"
+    return ckpt if os.path.exists(ckpt) and not os.path.exists(f"{out}/summary.json") else None
+
+
 def resume_point(out):
     """(earlier wall seconds, checkpoint to go on from or None) for the
     point's folder OUT.  A folder with a checkpoint and no summary is a
@@ -256,10 +268,9 @@ def resume_point(out):
     from its start to the checkpoint's time (the work after it is redone).
     Anything else (no checkpoint, or a folder without a parts log, made by
     a version before resuming) is cleared for a fresh run."""
-    ckpt = f"{out}/checkpoint.h5"
+    ckpt = killed(out)
     log = f"{out}/{PARTS_LOG}"
-    if (os.path.exists(ckpt) and os.path.exists(log)
-            and not os.path.exists(f"{out}/summary.json")):
+    if ckpt and os.path.exists(log):
         words = open(log).read().split()
         pairs = list(zip(words[0::2], words[1::2]))
         done = sum(float(v) for k, v in pairs if k == "part")
@@ -276,10 +287,10 @@ def resume_point(out):
 def progress(out, ca):
     """For --list: how far a point killed mid-run got (its checkpoint's
     step, read with h5py where it is installed), or ''."""
-    ckpt = f"{out}/checkpoint.h5"
-    if not os.path.exists(ckpt) or os.path.exists(f"{out}/summary.json"):
+    ckpt = killed(out)
+    if not ckpt:
         return ""
-    total = round(STRAIN / rate(ca))
+    total = point_steps(ca)
     running = False
     if os.path.exists(f"{out}.lock"):
         with open(f"{out}.lock") as lk:

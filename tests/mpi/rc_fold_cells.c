@@ -45,18 +45,14 @@ int main(int argc, char **argv) {
   size_t n = 0;
   rc_status st = rc_h5_open_read(argv[1], &h);
   for (int i = 0; st == RC_OK && i < NATTR; i++) st = rc_h5_read_attr_double(h, "/cells", attrs[i], &a[i]);
+  size_t nt = 0;
   if (st == RC_OK) st = rc_h5_size(h, "/cells/positions", &n);
+  if (st == RC_OK) st = rc_h5_size(h, "/cells/triangles", &nt);
   double *x = st == RC_OK ? malloc(sizeof(double) * n) : NULL;
   if (st == RC_OK && !x) st = rc_error(RC_ENOMEM, "out of memory");
   if (st == RC_OK) st = rc_h5_read_double(h, "/cells/positions", x, n);
   rc_h5_close(h);
   const int ncell = (int)a[0];
-  size_t nt = 0;
-  if (st == RC_OK) {
-    st = rc_h5_open_read(argv[1], &h);
-    if (st == RC_OK) st = rc_h5_size(h, "/cells/triangles", &nt);
-    rc_h5_close(h);
-  }
   int *tri = st == RC_OK ? read_ints(argv[1], "/cells/triangles", nt) : NULL;
   if (st != RC_OK || !tri) {
     fprintf(stderr, "rc_fold_cells: %s: %s\n", argv[1], st != RC_OK ? rc_last_error() : "no triangles");
