@@ -34,6 +34,12 @@ Scale (environment, defaults in brackets):
                            mobility: past the explicit coupling's limit at large
                            Ca, docs/dense.md) has its own packings and record
                            (..._s3.csv): the stencil is part of the model
+  RC_CAMPAIGN_KALPHA=K     [membrane] kappa_alpha = kappa_a (local and global area
+                           moduli) [the scene's 1, the paper's]; a lower one (past
+                           the explicit coupling's limit at large Ca: a node's
+                           area stiffness times its IBM mobility, docs/dense.md;
+                           the paper finds the rheology insensitive to ka/kS) has
+                           its own record (..._ka0.25.csv) on the same packings
   RC_CAMPAIGN_STRAIN=4     strain per point [4], of which
   RC_CAMPAIGN_TRANSIENT=1  [1] are discarded; errors from block averages
   RC_CAMPAIGN_PHI=...      comma list [0.3,0.5,0.66,0.75,0.85,0.9]
@@ -93,11 +99,25 @@ STENCIL = int(os.environ.get("RC_CAMPAIGN_STENCIL", "2"))
 if STENCIL not in (2, 3, 4):
     print(f"dense_campaign.py: RC_CAMPAIGN_STENCIL={STENCIL}: allowed 2, 3, 4", file=sys.stderr)
     sys.exit(2)
+KALPHA = os.environ.get("RC_CAMPAIGN_KALPHA")
+try:
+    KALPHA = None if KALPHA is None else float(KALPHA)
+except ValueError:
+    KALPHA = -1.0
+if KALPHA is not None and not 0 < KALPHA <= 1e6:
+    print(f"dense_campaign.py: RC_CAMPAIGN_KALPHA={os.environ['RC_CAMPAIGN_KALPHA']}: allowed a "
+          "number in (0, 1e6]", file=sys.stderr)
+    sys.exit(2)
 # the campaign's scale (r = 6, 40 x 40 x 80) has the record the docs and
 # fits read; another scale (the resolution check) has its own record,
 # summaries and work folder, named by it
 SCALE = "" if (R, BOX) == (6.0, (40, 40, 80)) else f"_r{R:g}_{BOX[0]}x{BOX[1]}x{BOX[2]}"
 SCALE += f"_s{STENCIL}" if STENCIL != 2 else ""
+# the packer does not use the area moduli: a lower kappa_alpha shears the
+# same packings (the same starting boxes, so the two series differ only in
+# the moduli)
+PACK_WORK = f"out/dense_campaign{SCALE}"
+SCALE += f"_ka{KALPHA:g}" if KALPHA is not None else ""
 RECORD = f"data/dense/rheology{SCALE}.csv"
 # points a guard stopped: what stopped them, where, with which binary
 STOPS = f"data/dense/rheology{SCALE}_stops.csv"
@@ -122,14 +142,23 @@ def scale_args(phi):
                 ["--set", f"ibm.stencil={STENCIL}"] if STENCIL != 2 else [])
 
 
+def moduli_args():
+    """The area moduli of RC_CAMPAIGN_KALPHA (none: the scene's)."""
+    if KALPHA is None:
+        return []
+    return ["--set", f"membrane.kappa_alpha={KALPHA:g}", "--set", f"membrane.kappa_a={KALPHA:g}"]
+
+
 def header():
     return (f"# dense-suspension rheology: data/scenes/dense.ini at r = {R:g} l.u. (812-node RBCs), "
             f"{STENCIL}-point IBM stencil, "
             f"box {BOX[0]} x {BOX[1]} x {BOX[2]} between walls, glued layers as in the scene (K_g in column glue_stiffness)\n"
             f"# shear rate {RATE:.6g} (particle Re {RATE * R * R * 6:.3g}), kappa_s = eta0 rate r / Ca, "
             f"from 2026-12-22 on with the rate lowered where kappa_s would pass RC_CAMPAIGN_KS_MAX ({KS_MAX:g} here; tab_param; the row's shear_rate and kappa_s), "
-            "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), kappa_alpha = kappa_A = kappa_V = 1\n"
-            f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
+            "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), "
+            + (f"kappa_alpha = kappa_A = {KALPHA:g} (RC_CAMPAIGN_KALPHA; the paper's 1), kappa_V = 1\n"
+               if KALPHA is not None else "kappa_alpha = kappa_A = kappa_V = 1\n")
+            + f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
             "the time series (summary.json *_err); wall_seconds: a run resumed from its checkpoint "
             "(RC_CAMPAIGN_PARTS) sums its parts\n"
             "# rows from 2026-12-22 on: kappa_s, kappa_b ramped from the packing's over the first "
@@ -162,15 +191,15 @@ def pack_args(phi):
 def ensure_packing(exe, phi, env):
     """The packing of phi_eff `phi` (made once, by the frozen binary); its
     progress lines go to WORK/pack_phiX.log, so a long one can be watched."""
-    pack = f"{WORK}/pack_phi{phi:g}"
-    os.makedirs(WORK, exist_ok=True)
+    pack = f"{PACK_WORK}/pack_phi{phi:g}"
+    os.makedirs(PACK_WORK, exist_ok=True)
     lk = open(f"{pack}.lock", "w")
     fcntl.flock(lk, fcntl.LOCK_EX)  # another process packing it: wait, then use its packing
     if not os.path.exists(f"{pack}/packing.h5"):
         log = f"{pack}.log"
         print(f"packing phi_eff {phi:g} ... (progress: {log})", flush=True)
         rc_record.fresh_dir(pack)
-        os.makedirs(WORK, exist_ok=True)
+        os.makedirs(PACK_WORK, exist_ok=True)
         with open(log, "w") as f:
             subprocess.run([exe, "pack", SCENE, "-o", pack] + scale_args(phi) + pack_args(phi), check=True,
                            env=env, stdout=f, stderr=subprocess.STDOUT)
@@ -368,7 +397,8 @@ def main():
         parts_log(out, f"start {t0:.3f}")
         r = subprocess.run([exe, "run", SCENE, "-q", "-o", out] + scale_args(phi) + [
             "--set", f"membrane.capillary_number={ca:g}", "--set", f"run.strain={STRAIN:g}",
-            "--set", f"run.transient_strain={TRANSIENT:g}", "--set", f"walls.shear_rate={rate(ca):.6g}"] + ramp_args(ca) + ["--set", "cells.placement=file",
+            "--set", f"run.transient_strain={TRANSIENT:g}", "--set", f"walls.shear_rate={rate(ca):.6g}"]
+            + moduli_args() + ramp_args(ca) + ["--set", "cells.placement=file",
             "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none",
             "--set", f"output.checkpoint_every={checkpoint_every(ca)}"]
             + (["--restart", restart] if restart else []),
