@@ -92,7 +92,7 @@ static int kind_opts(const kind_t *k) {
 
 static void usage(FILE *fp) {
   fprintf(fp,
-          "usage: rheocap fit KIND DATA.csv [options]   -> JSON\n"
+          "usage: rheocap fit KIND DATA.csv [MORE.csv ...] [options]   -> JSON\n"
           "       rheocap fit KIND --help\n\nkinds:\n");
   for (int i = 0; i < NKINDS; i++)
     fprintf(fp, "  %-9s %s\n", kinds[i].name, kinds[i].summary);
@@ -103,7 +103,9 @@ static void usage(FILE *fp) {
           "campaign table data/dense/rheology.csv, docs/dense.md, is read as it\n"
           "is: e.g. fit hb rheology.csv --columns ca,ca_eff,ca_eff_err --where\n"
           "'phi_eff_nominal>=0.66' --group phi_eff_nominal).  An error column,\n"
-          "when present, weights the residuals.\n\n"
+          "when present, weights the residuals.  Several files with the same\n"
+          "header are read as one table, their rows in the order given (a record\n"
+          "kept as series, e.g. the campaign's kappa_alpha series).\n\n"
           "Every fit: GSL multifit_nlinear (trust region, Levenberg-Marquardt)\n"
           "from several starting points; standard errors are\n"
           "sqrt(diag((J^T W J)^-1) * chi2/dof).  The JSON holds params.NAME.value,\n"
@@ -145,7 +147,7 @@ static void usage(FILE *fp) {
 }
 
 static void kind_usage(FILE *fp, const kind_t *k) {
-  fprintf(fp, "usage: rheocap fit %s DATA.csv [options]   -> JSON\n\n%s\n",
+  fprintf(fp, "usage: rheocap fit %s DATA.csv [MORE.csv ...] [options]   -> JSON\n\n%s\n",
           k->name, k->help);
   fprintf(fp,
           "options:\n"
@@ -226,7 +228,10 @@ static rc_status parse_columns(const char *s, char *buf, size_t n,
 
 typedef struct {
   const kind_t *kind;
-  const char *data, *output, *table, *weights_s, *units_s, *columns_s;
+  const char *files[FIT_MAX_FILES]; /* DATA.csv [MORE.csv ...]: one table */
+  int nfiles;
+  char data[1024]; /* their names, for messages: "A + B" */
+  const char *output, *table, *weights_s, *units_s, *columns_s;
   const char *window_s, *group, *group_table;
   fit_where_t where[FIT_MAX_WHERE];
   int nwhere;
@@ -244,11 +249,12 @@ static rc_status parse_args(int argc, char **argv, args_t *a, int *help) {
       return RC_OK;
     }
     if (arg[0] != '-' || !arg[1]) {
-      if (a->data)
-        return rc_error(RC_EINPUT,
-                        "fit %s: one data file expected, got '%s' and '%s'",
-                        a->kind->name, a->data, arg);
-      a->data = arg;
+      if (a->nfiles == FIT_MAX_FILES)
+        return rc_error(RC_EINPUT, "fit %s: at most %d data files, got more ('%s')",
+                        a->kind->name, FIT_MAX_FILES, arg);
+      const size_t len = strlen(a->data);
+      snprintf(a->data + len, sizeof a->data - len, "%s%s", len ? " + " : "", arg);
+      a->files[a->nfiles++] = arg;
       continue;
     }
     /* --opt=value or --opt value */
@@ -342,7 +348,7 @@ static rc_status parse_args(int argc, char **argv, args_t *a, int *help) {
       a->o.degree = (int)d;
     }
   }
-  if (!a->data)
+  if (!a->nfiles)
     return rc_error(RC_EINPUT, "fit %s: no data file (rheocap fit %s "
                     "DATA.csv, see --help)", a->kind->name, a->kind->name);
   if (a->group_table && !a->group)
@@ -361,6 +367,8 @@ static cJSON *num_or_null(double v) {
 static rc_status add_echo(cJSON *root, const args_t *a, const char *const *cn,
                           int ncn) {
   cJSON_AddStringToObject(root, "input", a->data);
+  cJSON *in = cJSON_AddArrayToObject(root, "inputs");
+  for (int i = 0; in && i < a->nfiles; i++) cJSON_AddItemToArray(in, cJSON_CreateString(a->files[i]));
   cJSON_AddStringToObject(root, "rheocap_version", RHEOCAP_VERSION);
   cJSON *o = cJSON_AddObjectToObject(root, "options");
   if (!o) return rc_error(RC_ENOMEM, "out of memory");
@@ -419,13 +427,14 @@ static rc_status fit_subset(const args_t *a, const rc_csv_t *csv, const cols_t *
     st = rc_error(RC_ENOMEM, "out of memory");
   for (int i = 0; i < n && !st; i++) {
     const int r = rows[i];
-    line[i] = csv->lines[r];
+    line[i] = csv->lines[r]; /* of its own file: named by rc_csv_row_source */
     st = rc_csv_finite(csv, r, c->cx, &x[i]);
     if (!st) st = rc_csv_finite(csv, r, c->cy, &y[i]);
     if (!st && e) st = rc_csv_finite(csv, r, c->ce, &e[i]);
     if (!st && aux) st = rc_csv_finite(csv, r, c->ca, &aux[i]);
   }
-  jam_data d = {.n = n, .x = x, .y = y, .err = e, .aux = aux, .line = line,
+  /* rows from several files: the fit's messages count rows, not lines */
+  jam_data d = {.n = n, .x = x, .y = y, .err = e, .aux = aux, .line = a->nfiles > 1 ? NULL : line,
                 .source = a->data, .xname = c->xn, .yname = c->yn,
                 .errname = c->ce >= 0 ? c->en : NULL, .auxname = c->an};
   if (!st) {
@@ -532,7 +541,7 @@ static rc_status run_fit(const args_t *a) {
   /* Text columns (a commit, a summary path) are allowed: only the columns
    * a fit uses must be numbers, in the rows it uses. */
   rc_csv_t *csv = NULL;
-  RC_TRY(rc_csv_read_mixed(a->data, &csv));
+  RC_TRY(rc_csv_read_mixed_many(a->files, a->nfiles, &csv));
   c.cx = rc_csv_col(csv, c.xn);
   c.cy = rc_csv_col(csv, c.yn);
   c.ca = c.an ? rc_csv_col(csv, c.an) : -1;

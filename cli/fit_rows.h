@@ -8,7 +8,7 @@
 #include "rc_csv.h"
 #include "rc_status.h"
 
-enum { FIT_MAX_WHERE = 8 };
+enum { FIT_MAX_WHERE = 8, FIT_MAX_FILES = 16 };
 
 typedef enum { FIT_EQ, FIT_NE, FIT_LT, FIT_LE, FIT_GT, FIT_GE } fit_op;
 

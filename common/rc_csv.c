@@ -17,7 +17,14 @@ void rc_csv_free(rc_csv_t *t) {
   free(t->text);
   free(t->data);
   free(t->lines);
+  for (int i = 0; i < t->nsrc; i++) free(t->srcs[i]);
+  free(t->srcs);
+  free(t->src);
   free(t);
+}
+
+const char *rc_csv_row_source(const rc_csv_t *t, int row) {
+  return t->src ? t->srcs[t->src[row]] : t->path;
 }
 
 static char *trim(char *s) {
@@ -172,6 +179,84 @@ rc_status rc_csv_read_mixed(const char *path, rc_csv_t **out) {
   return csv_read(path, 1, out);
 }
 
+/* Moves the rows and comments of `m` (file number k) to the end of `t`. */
+static rc_status append(rc_csv_t *t, rc_csv_t *m, int k) {
+  if (m->ncols != t->ncols)
+    return rc_error(RC_EINPUT, "%s: %d columns, but %s has %d: tables read together need "
+                    "the same header", m->path, m->ncols, t->srcs[0], t->ncols);
+  for (int c = 0; c < t->ncols; c++)
+    if (strcmp(m->names[c], t->names[c]))
+      return rc_error(RC_EINPUT, "%s: column %d is '%s', but '%s' in %s: tables read together "
+                      "need the same header", m->path, c + 1, m->names[c], t->names[c],
+                      t->srcs[0]);
+  const size_t nc = (size_t)t->ncols, n = (size_t)t->nrows + (size_t)m->nrows;
+  const size_t cap = n ? n : 1;
+  double *d = realloc(t->data, cap * nc * sizeof *d);
+  if (d) t->data = d;
+  char **x = d ? realloc(t->text, cap * nc * sizeof *x) : NULL;
+  if (x) t->text = x;
+  int *l = x ? realloc(t->lines, cap * sizeof *l) : NULL;
+  if (l) t->lines = l;
+  int *sr = l ? realloc(t->src, cap * sizeof *sr) : NULL;
+  if (sr) t->src = sr;
+  char **cm = sr ? realloc(t->comments, ((size_t)t->ncomments + (size_t)m->ncomments + 1) *
+                                            sizeof *cm)
+                 : NULL;
+  if (!cm) return rc_error(RC_ENOMEM, "out of memory");
+  t->comments = cm;
+  const size_t at = (size_t)t->nrows * nc, add = (size_t)m->nrows * nc;
+  if (add) memcpy(t->data + at, m->data, add * sizeof *t->data);
+  for (size_t i = 0; i < add; i++) { /* the texts change owner */
+    t->text[at + i] = m->text ? m->text[i] : NULL;
+    if (m->text) m->text[i] = NULL;
+  }
+  for (int r = 0; r < m->nrows; r++) {
+    t->lines[t->nrows + r] = m->lines[r];
+    t->src[t->nrows + r] = k;
+  }
+  for (int i = 0; i < m->ncomments; i++) t->comments[t->ncomments++] = m->comments[i];
+  m->ncomments = 0;
+  t->nrows += m->nrows;
+  t->text_rows = t->nrows;
+  return RC_OK;
+}
+
+rc_status rc_csv_read_mixed_many(const char *const *paths, int n, rc_csv_t **out) {
+  if (n < 1) return rc_error(RC_EINPUT, "no table given");
+  rc_csv_t *t = NULL;
+  RC_TRY(csv_read(paths[0], 1, &t));
+  if (n == 1) {
+    *out = t;
+    return RC_OK;
+  }
+  rc_status st = RC_OK;
+  t->srcs = calloc((size_t)n, sizeof *t->srcs);
+  t->src = calloc((size_t)(t->nrows > 0 ? t->nrows : 1), sizeof *t->src);
+  if (!t->srcs || !t->src || !(t->srcs[0] = strdup(paths[0])))
+    st = rc_error(RC_ENOMEM, "out of memory");
+  else
+    t->nsrc = 1;
+  for (int k = 1; k < n && st == RC_OK; k++) {
+    rc_csv_t *m = NULL;
+    st = csv_read(paths[k], 1, &m);
+    if (st == RC_OK && !(t->srcs[k] = strdup(paths[k]))) st = rc_error(RC_ENOMEM, "out of memory");
+    if (st == RC_OK) {
+      t->nsrc = k + 1;
+      st = append(t, m, k);
+    }
+    rc_csv_free(m);
+  }
+  if (st != RC_OK) {
+    rc_csv_free(t);
+    return st;
+  }
+  size_t len = 0;
+  for (int k = 0; k < n && len + 1 < sizeof t->path; k++)
+    len += (size_t)snprintf(t->path + len, sizeof t->path - len, "%s%s", k ? " + " : "", paths[k]);
+  *out = t;
+  return RC_OK;
+}
+
 const char *rc_csv_text(const rc_csv_t *t, int row, int col) {
   return t->text ? t->text[(long)row * t->ncols + col] : NULL;
 }
@@ -180,8 +265,8 @@ rc_status rc_csv_finite(const rc_csv_t *t, int row, int col, double *v) {
   *v = rc_csv_get(t, row, col);
   if (isfinite(*v)) return RC_OK;
   const char *x = rc_csv_text(t, row, col);
-  return rc_error(RC_EINPUT, "%s:%d: column '%s': '%s' is not a finite number", t->path,
-                  t->lines[row], t->names[col], x ? x : "nan");
+  return rc_error(RC_EINPUT, "%s:%d: column '%s': '%s' is not a finite number",
+                  rc_csv_row_source(t, row), t->lines[row], t->names[col], x ? x : "nan");
 }
 
 rc_status rc_csv_check_finite(const rc_csv_t *t, int col) {

@@ -16,7 +16,10 @@ typedef struct {
                        field that is not a finite number (else NULL) */
   int text_rows;    /* rows allocated in text (internal) */
   int ncomments;
-  char path[1024];
+  char path[1024];  /* the file, or "A + B + ..." for several */
+  char **srcs;      /* rc_csv_read_mixed_many: the files, in order */
+  int *src;         /* ... and the file of each row (NULL: path) */
+  int nsrc;
 } rc_csv_t;
 
 rc_status rc_csv_read(const char *path, rc_csv_t **out);
@@ -27,7 +30,15 @@ rc_status rc_csv_read(const char *path, rc_csv_t **out);
  * rc_csv_check_finite, so a NaN where a number is needed is still an error
  * naming FILE:LINE, while other columns may hold anything. */
 rc_status rc_csv_read_mixed(const char *path, rc_csv_t **out);
+/* Several tables with the same header (the same columns, in the same
+ * order) read as one: their rows in the order given, their comments one
+ * after another, each row's file and line kept for messages
+ * (rc_csv_row_source).  A record kept in several files (the campaign's
+ * series, docs/dense.md) is fitted as one without a merged copy. */
+rc_status rc_csv_read_mixed_many(const char *const *paths, int n, rc_csv_t **out);
 void rc_csv_free(rc_csv_t *t); /* NULL-safe */
+/* The file a row came from (its line is t->lines[row]). */
+const char *rc_csv_row_source(const rc_csv_t *t, int row);
 /* The text of a field that is not a number (mixed tables), else NULL. */
 const char *rc_csv_text(const rc_csv_t *t, int row, int col);
 /* RC_EINPUT "FILE:LINE: column 'NAME': 'TEXT' is not a finite number" for

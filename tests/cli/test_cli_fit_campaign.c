@@ -43,6 +43,38 @@ static void expect_fail(const char *args, const char *fragment) {
   RC_CLI_CHECK_REFUSED(rc, out, args, fragment);
 }
 
+/* data/rheology_tiny.csv as two files, its comments and the rows up to
+ * the first phi 0.85 row in part1.csv, the header and the rest in
+ * part2.csv; and short.csv, a table of two other columns. */
+static void split_table(const char *d) {
+  char p[700], line[8192], header[8192] = "";
+  FILE *in = fopen("data/rheology_tiny.csv", "r"), *o1, *o2, *o3;
+  snprintf(p, sizeof p, "%s/part1.csv", d);
+  o1 = fopen(p, "w");
+  snprintf(p, sizeof p, "%s/part2.csv", d);
+  o2 = fopen(p, "w");
+  snprintf(p, sizeof p, "%s/short.csv", d);
+  o3 = fopen(p, "w");
+  CHECK(in && o1 && o2 && o3, "split the tiny table");
+  if (!in || !o1 || !o2 || !o3) exit(1);
+  int second = 0;
+  while (fgets(line, sizeof line, in)) {
+    if (line[0] != '#' && !header[0]) {
+      snprintf(header, sizeof header, "%s", line);
+      fputs(line, o1);
+      fputs(line, o2);
+      continue;
+    }
+    if (header[0] && !strncmp(line, "0.85,", 5)) second = 1;
+    fputs(line, second ? o2 : o1);
+  }
+  fputs("a,b\n1,2\n", o3);
+  fclose(in);
+  fclose(o1);
+  fclose(o2);
+  fclose(o3);
+}
+
 int main(void) {
   if (!getenv("RHEOCAP")) return 1;
   CHECK(mkdtemp(dir) != NULL, "mkdtemp");
@@ -106,6 +138,39 @@ int main(void) {
   snprintf(args, sizeof args, "fit yield %s --columns phi_eff_nominal,sigma_y,sigma_y_err", table);
   CHECK(run(args) == 2 && strstr(out, "2 data rows"),
         "yield reads the group table (two phi are too few to fit, as it says): %s", out);
+
+  /* one table kept as two files (a series per file): read as one, the
+   * same fits bit for bit; rows keep their own file and line in messages */
+  split_table(dir);
+  snprintf(args, sizeof args, "fit hb %s/part1.csv %s/part2.csv --columns ca,ca_eff,ca_eff_err "
+           "--where 'phi_eff_nominal>=0.66' --group phi_eff_nominal -o %s/two.json", dir, dir, dir);
+  CHECK(run(args) == 0, "fit hb on two files: %s", out);
+  char two[600];
+  snprintf(two, sizeof two, "%s/two.json", dir);
+  cJSON *j1 = NULL, *j2 = NULL;
+  if (rc_json_read_file(json, &j1) == RC_OK && rc_json_read_file(two, &j2) == RC_OK) {
+    const cJSON *g1 = cJSON_GetObjectItem(j1, "groups"), *g2 = cJSON_GetObjectItem(j2, "groups");
+    CHECK(cJSON_GetArraySize(g1) == 2 && cJSON_GetArraySize(g2) == 2, "two groups from two files");
+    for (int i = 0; i < 2; i++)
+      for (const char *const *pn = (const char *const[]){"sigma_y", "k", "p", NULL}; *pn; pn++) {
+        const cJSON *a = param(cJSON_GetArrayItem(g1, i), *pn, "value"),
+                    *b = param(cJSON_GetArrayItem(g2, i), *pn, "value");
+        CHECK(a && b && a->valuedouble == b->valuedouble, "group %d %s: one file %g, two %g", i,
+              *pn, a ? a->valuedouble : NAN, b ? b->valuedouble : NAN);
+      }
+    const cJSON *in = cJSON_GetObjectItem(j2, "inputs");
+    CHECK(cJSON_GetArraySize(in) == 2 && strstr(cJSON_GetArrayItem(in, 1)->valuestring, "part2"),
+          "both files echoed under inputs");
+  }
+  cJSON_Delete(j1);
+  cJSON_Delete(j2);
+  snprintf(args, sizeof args, "fit hb %s/part1.csv %s/part2.csv --columns ca,motion_cell0 "
+           "--where phi_eff_nominal=0.85", dir, dir);
+  char frag[700];
+  snprintf(frag, sizeof frag, "rheocap: %s/part2.csv:2: column 'motion_cell0'", dir);
+  expect_fail(args, frag); /* its own file, not "part1.csv + part2.csv" */
+  snprintf(args, sizeof args, "fit hb %s/part1.csv data/rheology_tiny.csv %s/short.csv", dir, dir);
+  expect_fail(args, "short.csv: 2 columns, but");
 
   /* other kinds, same selection */
   CHECK(run("fit powerlaw data/rheology_tiny.csv --columns ca,eta_rel_bulk,eta_rel_bulk_err "
