@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """The jamming analysis of the campaign record, the paper's numbers beside ours.
 
-  /usr/bin/python3 scripts/dense_jamming.py [RECORD.csv] [--rheocap EXE]
+  /usr/bin/python3 scripts/dense_jamming.py [RECORD.csv ...] [--rheocap EXE]
       [--squeeze TABLE.csv] [--phic-min PHI] [-o OUT.json]
 
-RECORD defaults to data/dense/rheology.csv (scripts/dense_campaign.py).
+RECORD defaults to data/dense/rheology.csv (scripts/dense_campaign.py);
+several records with the same columns (a campaign's series: another
+kappa_alpha, RC_CAMPAIGN_KALPHA) are fitted as one table (rheocap fit reads
+them together).
 Every number comes from a `rheocap fit` run on the record itself (columns
 chosen by name, no intermediate file made by hand):
   q      fit powerlaw: eta_rel_bulk ~ Ca^q at the three largest Ca of each
@@ -48,22 +51,25 @@ squeeze = option("--squeeze", None)
 phic_min = float(option("--phic-min", "0.66"))
 out_json = option("-o", None)
 args = [a for a in sys.argv[1:]]
-record = args[0] if args else "data/dense/rheology.csv"
-if not os.path.exists(record):
-    print(f"dense_jamming.py: {record}: no such record", file=sys.stderr)
-    sys.exit(2)
+records = args or ["data/dense/rheology.csv"]
+for record in records:
+    if not os.path.exists(record):
+        print(f"dense_jamming.py: {record}: no such record", file=sys.stderr)
+        sys.exit(2)
 work = tempfile.mkdtemp(prefix="rc_jamming_")
 results = {}
 
 
 def fit(name, kind, data, *opts):
-    """One `rheocap fit`; its JSON, or None with the reason kept."""
-    p = subprocess.run([exe, "fit", kind, data] + list(opts), capture_output=True, text=True)
+    """One `rheocap fit` of DATA (a file, or the list of records); its
+    JSON, or None with the reason kept."""
+    data = data if isinstance(data, list) else [data]
+    p = subprocess.run([exe, "fit", kind] + data + list(opts), capture_output=True, text=True)
     if p.returncode != 0:
         why = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else f"exit {p.returncode}"
         # the intermediate tables live in a temporary folder: name what they hold instead
         why = why.replace(os.path.join(work, "hb_groups.csv"), "the hb fits' yield stresses")
-        results[name] = {"failed": why, "command": ["fit", kind, data] + list(opts)}
+        results[name] = {"failed": why, "command": ["fit", kind] + data + list(opts)}
         return None
     j = json.loads(p.stdout)
     results[name] = j
@@ -79,7 +85,7 @@ where = f"phi_eff_nominal>={phic_min:g}"
 rows = []  # (quantity, paper, ours, note)
 
 cas = {}  # the Ca of each jammed phi_eff
-for r in rc_record.record_rows(record):
+for r in (r for record in records for r in rc_record.record_rows(record)):
     if float(r["phi_eff_nominal"]) >= phic_min - 1e-9:
         cas.setdefault(r["phi_eff_nominal"], []).append(float(r["ca"]))
 # Herschel-Bulkley per jammed phi with enough Ca for its 3 parameters (a
@@ -87,7 +93,7 @@ for r in rc_record.record_rows(record):
 HB_MIN = 4
 short = sorted((phi for phi in cas if len(cas[phi]) < HB_MIN), key=float)
 hbtab = os.path.join(work, "hb_groups.csv")
-hb = fit("hb", "hb", record, "--columns", "ca,ca_eff,ca_eff_err", "--where", where,
+hb = fit("hb", "hb", records, "--columns", "ca,ca_eff,ca_eff_err", "--where", where,
          *[a for phi in short for a in ("--where", f"phi_eff_nominal!={phi}")],
          "--group", "phi_eff_nominal", "--group-table", hbtab)
 for phi in short:
@@ -95,13 +101,13 @@ for phi in short:
                  f"{HB_MIN}; left out of the fit"))
 # q per jammed phi over its three largest Ca (the window starts at the third)
 if not cas:
-    fit("powerlaw", "powerlaw", record, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
+    fit("powerlaw", "powerlaw", records, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
         "--where", where)  # keeps rheocap's reason
     rows.append(("q", PAPER["q"], "-", results["powerlaw"]["failed"]))
 for phi in sorted(cas, key=float):
     top = sorted(cas[phi])[-3:]
     key = f"powerlaw phi_eff {phi}"
-    j = fit(key, "powerlaw", record, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
+    j = fit(key, "powerlaw", records, "--columns", "ca,eta_rel_bulk,eta_rel_bulk_err",
             "--where", f"phi_eff_nominal={phi}", "--window", f"{top[0] * (1 - 1e-9):.10g}:")
     # one "powerlaw" entry in the JSON, a fit per phi_eff under it
     results.setdefault("powerlaw", {"per_phi_eff": {}})["per_phi_eff"][phi] = results.pop(key)
@@ -146,7 +152,7 @@ if hb is not None:
 else:
     rows.append(("phi_c, n, c", "0.66, 2.5, 4.7", "-", "no sigma_y: " + results["hb"]["failed"]))
 
-col = fit("collapse", "collapse", record, "--columns", "phi_eff,ca,ca_eff,ca_eff_err")
+col = fit("collapse", "collapse", records, "--columns", "phi_eff,ca,ca_eff,ca_eff_err")
 if col is None:
     rows.append(("collapse", "phi_c 0.66", "-", results["collapse"]["failed"]))
 else:
@@ -154,7 +160,7 @@ else:
         v, e = value(col, par)
         rows.append((key, PAPER[key], f"{v:.3g} ± {e:.2g}", "Olsson-Teitel collapse of sigma-hat"))
 
-print(f"{record}: jamming fits (rheocap fit, phi_eff >= {phic_min:g} as jammed)\n")
+print(f"{' + '.join(records)}: jamming fits (rheocap fit, phi_eff >= {phic_min:g} as jammed)\n")
 print("| quantity | paper | rheocap | how / why not |")
 print("|---|---|---|---|")
 for q, paper, ours, note in rows:
@@ -162,5 +168,5 @@ for q, paper, ours, note in rows:
 if out_json:
     tmp = out_json + ".tmp"
     with open(tmp, "w") as f:
-        json.dump({"record": record, "phic_min": phic_min, "fits": results}, f, indent=1)
+        json.dump({"record": " + ".join(records), "records": records, "phic_min": phic_min, "fits": results}, f, indent=1)
     os.replace(tmp, out_json)
