@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """The paper's dense-suspension figures from the campaign record.
 
-  /usr/bin/python3 scripts/dense_campaign_figures.py [RECORD.csv] [OUTDIR] [--rheocap EXE]
+  /usr/bin/python3 scripts/dense_campaign_figures.py [RECORD.csv ...] [OUTDIR] [--rheocap EXE]
 
 RECORD defaults to data/dense/rheology.csv (scripts/dense_campaign.py),
-OUTDIR to docs/.  Writes, beside the paper's figure each stands for:
+OUTDIR to docs/.  Several records (a campaign's series, e.g. another
+kappa_alpha: RC_CAMPAIGN_KALPHA) are drawn together, the points of the
+second and later ones as open squares (the figures' titles name them).
+Writes, beside the paper's figure each stands for:
   dense_visc.png         eta_rel (bulk rate) against Ca, one curve per phi_eff,
                          and against phi_eff, one curve per Ca (fig_visc)
   dense_visc_caeff.png   eta_rel against Ca* = Ca eta_rel (fig_visc_Caeff)
@@ -39,8 +42,10 @@ exe = "build/rheocap"
 if "--rheocap" in sys.argv:
     exe = sys.argv[sys.argv.index("--rheocap") + 1]
     args = [a for a in args if a != exe]
-record = args[0] if args else "data/dense/rheology.csv"
-outdir = args[1] if len(args) > 1 else "docs"
+records = [a for a in args if a.endswith(".csv")] or ["data/dense/rheology.csv"]
+dirs = [a for a in args if not a.endswith(".csv")]
+outdir = dirs[0] if dirs else "docs"
+record = " + ".join(records)
 ETA0 = 1 / 6
 
 
@@ -57,7 +62,24 @@ def load(path):
     return rows
 
 
-rows = load(record)
+rows = []
+for i, path in enumerate(records):
+    for r in load(path):
+        r["_series"] = i
+        rows.append(r)
+HOLLOW = "open squares: " + ", ".join(os.path.basename(p) for p in records[1:]) if len(records) > 1 else ""
+
+
+def hollow(ax, rs, x, y, color):
+    """Overdraws the points of the second and later records as open squares."""
+    pts = [(a, b) for r, a, b in zip(rs, x, y) if r["_series"] > 0]
+    if pts:
+        ax.plot([a for a, _ in pts], [b for _, b in pts], "s", mfc="white", mec=color, ms=6, zorder=5)
+
+
+def titled(ax):
+    if HOLLOW:
+        ax.set_title(HOLLOW, fontsize=7)
 phis = sorted({r["phi_eff_nominal"] for r in rows})
 def series_key(r):
     """A Ca series: one nominal Ca, eta0 rate r / kappa_s; the key is 1/Ca
@@ -91,14 +113,19 @@ def label_ca(ks):
 fig, ax = plt.subplots(1, 2, figsize=(10, 4))
 for i, phi in enumerate(phis):
     rs = by_phi(phi)
+    c = cmap(i / max(1, len(phis) - 1))
     ax[0].errorbar([r["ca"] for r in rs], [eta(r)[0] for r in rs], [eta(r)[1] for r in rs],
-                   marker="o", color=cmap(i / max(1, len(phis) - 1)), label=f"phi_eff {phi:g}")
+                   marker="o", color=c, label=f"phi_eff {phi:g}")
+    hollow(ax[0], rs, [r["ca"] for r in rs], [eta(r)[0] for r in rs], c)
 ax[0].set(xscale="log", yscale="log", xlabel="Ca (bulk rate)", ylabel="eta / eta0")
+titled(ax[0])
 ax[0].legend(fontsize=7)
 for i, ks in enumerate(sorted(cas_all, reverse=True)):
     rs = by_series(ks)
+    c = cmap(i / max(1, len(cas_all) - 1))
     ax[1].errorbar([r["phi_eff"] for r in rs], [eta(r)[0] for r in rs], [eta(r)[1] for r in rs],
-                   marker="o", color=cmap(i / max(1, len(cas_all) - 1)), label=label_ca(ks))
+                   marker="o", color=c, label=label_ca(ks))
+    hollow(ax[1], rs, [r["phi_eff"] for r in rs], [eta(r)[0] for r in rs], c)
 ax[1].set(yscale="log", xlabel="phi_eff", ylabel="eta / eta0")
 ax[1].legend(fontsize=7)
 fig.tight_layout()
@@ -108,9 +135,12 @@ fig.savefig(os.path.join(outdir, "dense_visc.png"), dpi=110)
 fig, ax = plt.subplots(figsize=(5, 4))
 for i, phi in enumerate(phis):
     rs = by_phi(phi)
+    c = cmap(i / max(1, len(phis) - 1))
     ax.errorbar([r["ca_eff"] for r in rs], [eta(r)[0] for r in rs], [eta(r)[1] for r in rs],
-                marker="o", color=cmap(i / max(1, len(phis) - 1)), label=f"phi_eff {phi:g}")
+                marker="o", color=c, label=f"phi_eff {phi:g}")
+    hollow(ax, rs, [r["ca_eff"] for r in rs], [eta(r)[0] for r in rs], c)
 ax.set(xscale="log", yscale="log", xlabel="Ca* = Ca eta/eta0", ylabel="eta / eta0")
+titled(ax)
 ax.legend(fontsize=7)
 fig.tight_layout()
 fig.savefig(os.path.join(outdir, "dense_visc_caeff.png"), dpi=110)
@@ -123,8 +153,10 @@ fig, ax = plt.subplots(1, len(pick), figsize=(5 * len(pick), 4), squeeze=False)
 for j, ks in enumerate(pick):
     rs = by_series(ks)
     for m in mech:
-        ax[0][j].plot([r["phi_eff"] for r in rs], [r["share_" + m] for r in rs], marker="o", label=m)
-    ax[0][j].set(xlabel="phi_eff", ylabel="share of the particle shear stress", title=label_ca(ks))
+        ln = ax[0][j].plot([r["phi_eff"] for r in rs], [r["share_" + m] for r in rs], marker="o", label=m)
+        hollow(ax[0][j], rs, [r["phi_eff"] for r in rs], [r["share_" + m] for r in rs], ln[0].get_color())
+    ax[0][j].set(xlabel="phi_eff", ylabel="share of the particle shear stress",
+                 title=label_ca(ks) + (f" ({HOLLOW})" if HOLLOW else ""))
     ax[0][j].axhline(2 / 3, color="grey", lw=0.5)
     ax[0][j].legend(fontsize=7)
 fig.tight_layout()
@@ -134,13 +166,17 @@ fig.savefig(os.path.join(outdir, "dense_stress.png"), dpi=110)
 fig, ax = plt.subplots(1, 3, figsize=(13, 4))
 for i, ks in enumerate(sorted(cas_all, reverse=True)):
     rs = by_series(ks)
+    c = cmap(i / max(1, len(cas_all) - 1))
     for a, (k, name) in zip(ax, (("particle_pressure", "Pi"), ("N1", "N1"), ("N2", "N2"))):
-        a.errorbar([r["phi_eff"] for r in rs], [r[k] / (ETA0 * r["shear_rate"]) for r in rs],
+        y = [r[k] / (ETA0 * r["shear_rate"]) for r in rs]
+        a.errorbar([r["phi_eff"] for r in rs], y,
                    [r[k + "_err"] / (ETA0 * r["shear_rate"]) for r in rs], marker="o",
-                   color=cmap(i / max(1, len(cas_all) - 1)), label=label_ca(ks))
+                   color=c, label=label_ca(ks))
+        hollow(a, rs, [r["phi_eff"] for r in rs], y, c)
         a.set(xlabel="phi_eff", ylabel=f"{name} / (eta0 rate)")
         a.axhline(0, color="grey", lw=0.5)
 ax[0].legend(fontsize=7)
+titled(ax[1])
 fig.tight_layout()
 fig.savefig(os.path.join(outdir, "dense_normal.png"), dpi=110)
 
@@ -152,6 +188,7 @@ for i, ks in enumerate(sorted(cas_all, reverse=True)):
     c = cmap(i / max(1, len(cas_all) - 1))
     ax.errorbar([r["phi_eff"] for r in rs], [eta(r)[0] for r in rs], [eta(r)[1] for r in rs],
                 marker="o", ls="none", color=c, label=label_ca(ks) + " (simulated)")
+    hollow(ax, rs, [r["phi_eff"] for r in rs], [eta(r)[0] for r in rs], c)
     ca = sum(r["ca"] for r in rs) / len(rs)
     for model, ls in (("dilute", ":"), ("krieger", "-"), ("confined", "--")):
         p = subprocess.run([exe, "predict", "--model", model, "--ca", f"{ca:.6g}",
@@ -164,6 +201,7 @@ for i, ks in enumerate(sorted(cas_all, reverse=True)):
         ax.plot([float(v[0]) for v in pts], [float(v[2]) for v in pts], ls=ls, color=c, lw=0.8,
                 label=model if i == 0 else None)
 ax.set(yscale="log", xlabel="phi_eff", ylabel="eta / eta0", ylim=(1, None))
+titled(ax)
 ax.legend(fontsize=6)
 fig.tight_layout()
 fig.savefig(os.path.join(outdir, "dense_models.png"), dpi=110)
