@@ -11,7 +11,8 @@ data/dense/summaries/campaign/.  Points already in the record are skipped,
 so the script resumes where a previous session stopped.  A point a guard
 stops (exit 3) gets a row in data/dense/rheology_stops.csv (the step,
 strain and check, rheocap's line, the commit) and is tried again on the
-next call.  A point also resumes mid-run: every run writes a checkpoint
+next call; its folder, with the last good checkpoint rheocap's line names,
+is kept as out/.../phiX_caY.stopped/ for a probe.  A point also resumes mid-run: every run writes a checkpoint
 every 1/RC_CAMPAIGN_PARTS of its steps, and a point whose folder holds a
 checkpoint but no summary (its process was killed: a session's end) goes
 on from it (`rheocap run --restart`, bitwise the uninterrupted run); its
@@ -337,6 +338,23 @@ def progress(out, ca):
         return f": {what} its checkpoint ({total} steps in all)"
 
 
+def keep_stopped(out):
+    """Moves the folder of a point a guard stopped to OUT.stopped (an
+    earlier one there is replaced), without its unfinished run.h5.tmp*: the
+    point is tried afresh on the next call, while the last good checkpoint
+    that rheocap's line names (as OUT/checkpoint.h5) stays for a probe
+    (`rheocap run --restart OUT.stopped/checkpoint.h5` with the point's
+    command).  Returns the folder it kept."""
+    kept = out + ".stopped"
+    rc_record.fresh_dir(kept)
+    if os.path.isdir(out):
+        for name in os.listdir(out):
+            if name.startswith("run.h5.tmp"):
+                os.remove(os.path.join(out, name))
+        os.replace(out, kept)
+    return kept
+
+
 STOP_COLUMNS = ("phi_eff_nominal,ca_nominal,kappa_s,shear_rate,glue_stiffness,ks_max,"
                 "step,strain,check,wall_seconds,commit,summary,message")
 
@@ -409,7 +427,7 @@ def main():
                   f"{msg}", flush=True)
             if r.returncode == 3:  # a guard: kept in the stops record, retried on the next call
                 record_stop(phi, ca, msg, earlier + time.time() - t0, ident)
-                rc_record.fresh_dir(out)  # a stopped point is tried afresh, not from its checkpoint
+                keep_stopped(out)  # tried afresh next time; its last good checkpoint kept for a probe
             continue
         s = json.load(open(f"{out}/summary.json"))
         rc_record.check_point(s, ident)  # the frozen binary made it
