@@ -338,6 +338,17 @@ def progress(out, ca):
         return f": {what} its checkpoint ({total} steps in all)"
 
 
+def point_command(exe, phi, ca, out, pack):
+    """The `rheocap run` of point (phi_eff PHI, nominal Ca CA) into OUT on
+    the packing folder PACK (scripts/dense_probe.py runs it by hand)."""
+    return [exe, "run", SCENE, "-q", "-o", out] + scale_args(phi) + [
+        "--set", f"membrane.capillary_number={ca:g}", "--set", f"run.strain={STRAIN:g}",
+        "--set", f"run.transient_strain={TRANSIENT:g}", "--set", f"walls.shear_rate={rate(ca):.6g}"] \
+        + moduli_args() + ramp_args(ca) + ["--set", "cells.placement=file",
+        "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none",
+        "--set", f"output.checkpoint_every={checkpoint_every(ca)}"]
+
+
 def keep_stopped(out):
     """Moves the folder of a point a guard stopped to OUT.stopped (an
     earlier one there is replaced), without its unfinished run.h5.tmp*: the
@@ -413,14 +424,9 @@ def main():
                   f"parts)", flush=True)
         t0 = time.time()
         parts_log(out, f"start {t0:.3f}")
-        r = subprocess.run([exe, "run", SCENE, "-q", "-o", out] + scale_args(phi) + [
-            "--set", f"membrane.capillary_number={ca:g}", "--set", f"run.strain={STRAIN:g}",
-            "--set", f"run.transient_strain={TRANSIENT:g}", "--set", f"walls.shear_rate={rate(ca):.6g}"]
-            + moduli_args() + ramp_args(ca) + ["--set", "cells.placement=file",
-            "--set", f"cells.file={pack}/packing.h5", "--set", "output.cells=none",
-            "--set", f"output.checkpoint_every={checkpoint_every(ca)}"]
-            + (["--restart", restart] if restart else []),
-            capture_output=True, text=True, env=env)
+        r = subprocess.run(point_command(exe, phi, ca, out, pack)
+                           + (["--restart", restart] if restart else []),
+                           capture_output=True, text=True, env=env)
         if r.returncode != 0:
             msg = r.stderr.strip().splitlines()[-1] if r.stderr.strip() else ""
             print(f"phi_eff {phi:g} Ca {ca:g}: exit {r.returncode} after {time.time() - t0:.0f} s: "
