@@ -80,8 +80,8 @@ struct lbm_cells_s {
   int *off;
   int *tri_all; /* all cells' triangles with node offsets, for output */
   double *x, *f, *u;
-  /* the per-term forces of the cells past the batches (at most
-   * MEM_BATCH / 2 - 1 of them, from node fterm0 on), whose stresslets
+  /* the per-term forces of the cells on the one-cell path (a scene of
+   * fewer than MEM_BATCH / 2 cells; from node fterm0 on), whose stresslets
    * come from them; batched cells get theirs in the batch's work area */
   double *fterm[MEM_NTERMS];
   long fterm0;
@@ -129,10 +129,15 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
   int bad = !c->x || !c->f || !c->u;
   /* Dense scenes: the membrane forces of whole batches of cells in the
    * SIMD layout (bench coupled: 13.8 -> 4 ms per step at 233 cells).  A
-   * lane costs about half a cell on the one-cell path, so the cells beyond
-   * the last full batch fill one more batch (padded with copies) if they
-   * are at least half of one, and take the one-cell path otherwise. */
-  c->nbatch = c->ncell / MEM_BATCH + (c->ncell % MEM_BATCH >= MEM_BATCH / 2);
+   * lane costs about half a cell on the one-cell path, so a scene of at
+   * least MEM_BATCH / 2 cells puts every cell in a batch, the last one
+   * padded with copies, and fewer cells take the one-cell path.  One path
+   * for all the cells of a scene, whatever a rank holds: a cell's batched
+   * forces do not depend on its lane or its batch-mates
+   * (test_forces_batch), while the one-cell path's differ in the last
+   * bits, so cells may change rank (ownership by centroid, docs/scaling.md)
+   * without changing the run's bits. */
+  c->nbatch = c->ncell >= MEM_BATCH / 2 ? (c->ncell + MEM_BATCH - 1) / MEM_BATCH : 0;
   c->fterm0 = (long)batched_cells(c) * c->nper;
   const size_t nt = 3 * ((size_t)c->nnode - (size_t)c->fterm0);
   for (int t = 0; t < MEM_NTERMS; t++)
