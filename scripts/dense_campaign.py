@@ -41,6 +41,11 @@ Scale (environment, defaults in brackets):
                            area stiffness times its IBM mobility, docs/dense.md;
                            the paper finds the rheology insensitive to ka/kS) has
                            its own record (..._ka0.25.csv) on the same packings
+  RC_CAMPAIGN_KINT=K       [cells] kappa_int, the node-node repulsion of
+                           eq_mem_force_int [the scene's 0.001]; a stronger one
+                           (the paper's interaction share reaches ~20 % at its
+                           densest, the 0.001 record's 2.5 %: docs/dense.md) has
+                           its own record (..._kint0.01.csv) on the same packings
   RC_CAMPAIGN_STRAIN=4     strain per point [4], of which
   RC_CAMPAIGN_TRANSIENT=1  [1] are discarded; errors from block averages
   RC_CAMPAIGN_PHI=...      comma list [0.3,0.5,0.66,0.75,0.85,0.9]
@@ -100,15 +105,22 @@ STENCIL = int(os.environ.get("RC_CAMPAIGN_STENCIL", "2"))
 if STENCIL not in (2, 3, 4):
     print(f"dense_campaign.py: RC_CAMPAIGN_STENCIL={STENCIL}: allowed 2, 3, 4", file=sys.stderr)
     sys.exit(2)
-KALPHA = os.environ.get("RC_CAMPAIGN_KALPHA")
-try:
-    KALPHA = None if KALPHA is None else float(KALPHA)
-except ValueError:
-    KALPHA = -1.0
-if KALPHA is not None and not 0 < KALPHA <= 1e6:
-    print(f"dense_campaign.py: RC_CAMPAIGN_KALPHA={os.environ['RC_CAMPAIGN_KALPHA']}: allowed a "
-          "number in (0, 1e6]", file=sys.stderr)
-    sys.exit(2)
+def env_modulus(name):
+    """An optional positive number from the environment (None if unset);
+    exit 2 naming the variable otherwise."""
+    v = os.environ.get(name)
+    try:
+        x = None if v is None else float(v)
+    except ValueError:
+        x = -1.0
+    if x is not None and not 0 < x <= 1e6:
+        print(f"dense_campaign.py: {name}={v}: allowed a number in (0, 1e6]", file=sys.stderr)
+        sys.exit(2)
+    return x
+
+
+KALPHA = env_modulus("RC_CAMPAIGN_KALPHA")
+KINT = env_modulus("RC_CAMPAIGN_KINT")
 # the campaign's scale (r = 6, 40 x 40 x 80) has the record the docs and
 # fits read; another scale (the resolution check) has its own record,
 # summaries and work folder, named by it
@@ -119,6 +131,8 @@ SCALE += f"_s{STENCIL}" if STENCIL != 2 else ""
 # the moduli)
 PACK_WORK = f"out/dense_campaign{SCALE}"
 SCALE += f"_ka{KALPHA:g}" if KALPHA is not None else ""
+# nor the run's repulsion (the packer has its own, pack_cutoff)
+SCALE += f"_kint{KINT:g}" if KINT is not None else ""
 RECORD = f"data/dense/rheology{SCALE}.csv"
 # points a guard stopped: what stopped them, where, with which binary
 STOPS = f"data/dense/rheology{SCALE}_stops.csv"
@@ -144,10 +158,14 @@ def scale_args(phi):
 
 
 def moduli_args():
-    """The area moduli of RC_CAMPAIGN_KALPHA (none: the scene's)."""
-    if KALPHA is None:
-        return []
-    return ["--set", f"membrane.kappa_alpha={KALPHA:g}", "--set", f"membrane.kappa_a={KALPHA:g}"]
+    """The area moduli of RC_CAMPAIGN_KALPHA and the repulsion of
+    RC_CAMPAIGN_KINT (none: the scene's)."""
+    a = []
+    if KALPHA is not None:
+        a += ["--set", f"membrane.kappa_alpha={KALPHA:g}", "--set", f"membrane.kappa_a={KALPHA:g}"]
+    if KINT is not None:
+        a += ["--set", f"cells.kappa_int={KINT:g}"]
+    return a
 
 
 def header():
@@ -159,6 +177,7 @@ def header():
             "kappa_b = 2.47e-3 r^2 kappa_s (tab_param), "
             + (f"kappa_alpha = kappa_A = {KALPHA:g} (RC_CAMPAIGN_KALPHA; the paper's 1), kappa_V = 1\n"
                if KALPHA is not None else "kappa_alpha = kappa_A = kappa_V = 1\n")
+            + (f"# [cells] kappa_int = {KINT:g} (RC_CAMPAIGN_KINT; the scene's 0.001)\n" if KINT is not None else "")
             + f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
             "the time series (summary.json *_err); wall_seconds: a run resumed from its checkpoint "
             "(RC_CAMPAIGN_PARTS) sums its parts\n"
