@@ -64,7 +64,11 @@ struct mem_pairs_s {
   int base;                 /* off[0] of the listed cells */
   int *boff;                /* ncell + 1 of the listed cells */
   int lncell, boff_cap;
-  int lk0, lk1;             /* the list's rows are complete for cells [lk0, lk1) */
+  int lall;                 /* the list's rows are complete for every cell, */
+  unsigned char *lsel;      /* else for the cells k with lsel[k] (sel_cap) */
+  unsigned char *want;      /* sel_cap: the cells of the current call */
+  int *selbuf;              /* sel_cap: a range's cells, as a selection */
+  int sel_cap;
   unsigned char *gown;      /* ncg, during a build for some cells: the grid cell holds one of their nodes */
   double *xb;               /* 3 * cap: positions at the build */
   int *row;                 /* cap + 1: first neighbour of each local node */
@@ -259,6 +263,9 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->cbox);
   free(p->boff);
   free(p->act_off);
+  free(p->lsel);
+  free(p->want);
+  free(p->selbuf);
   free(p->col);
   free(p->bp);
   free(p);
@@ -423,10 +430,10 @@ static inline void apply_pair(const mem_pairs_params_t *par, int gi, int gj,
  * neighbour cells cc >= c only, so each unordered pair of grid cells once):
  * nodes of different capsules closer than the list range rl, appended to
  * the build buffer as local node indices.  Unless `whole`, only the pairs
- * with a node among the global nodes [o0, o1) (mem_pairs_compute_range):
- * those nodes' rows are then the whole build's; grid cell pairs without
- * one of them (gown) are skipped. */
-static rc_status build_layer(mem_pairs_t *p, int iz, double rl2, int whole, int o0, int o1) {
+ * with a node of a wanted cell (p->want, mem_pairs_compute_cells): those
+ * nodes' rows are then the whole build's; grid cell pairs without one of
+ * them (gown) are skipped. */
+static rc_status build_layer(mem_pairs_t *p, int iz, double rl2, int whole) {
   const mem_pairs_params_t *par = &p->par;
   const int nx = p->ng[0], ny = p->ng[1], nz = p->ng[2];
   const int *start = p->start;
@@ -434,7 +441,7 @@ static rc_status build_layer(mem_pairs_t *p, int iz, double rl2, int whole, int 
   const int px = par->periodic[0], py = par->periodic[1], pz = par->periodic[2];
   const double *sx = p->sx, *sy = p->sy, *sz = p->sz;
   const int *sidx = p->sidx, *scap = p->scap, *srun = p->srun;
-  const unsigned char *gown = p->gown;
+  const unsigned char *gown = p->gown, *want = p->want;
   int jz[3] = {0, 0, 0};
   const int mz = neighbours_1d(iz, nz, pz, jz);
   for (int iy = 0; iy < ny; iy++) {
@@ -457,14 +464,14 @@ static rc_status build_layer(mem_pairs_t *p, int iz, double rl2, int whole, int 
         for (int a = start[c]; a < start[c + 1]; a++) {
           const double xa = sx[a], ya = sy[a], za = sz[a];
           const int ka = scap[a];
-          const int mine = whole || (sidx[a] >= o0 && sidx[a] < o1);
+          const int mine = whole || want[ka];
           const int b0 = (cc == c) ? a + 1 : start[cc];
           for (int b = b0; b < start[cc + 1]; b++) {
             if (scap[b] == ka) {
               b = srun[b] - 1;
               continue;
             }
-            if (!mine && !(sidx[b] >= o0 && sidx[b] < o1)) continue;
+            if (!mine && !want[scap[b]]) continue;
             double rx = min_image(xa - sx[b], Lx, px);
             double ry = min_image(ya - sy[b], Ly, py);
             double rz = min_image(za - sz[b], Lz, pz);
@@ -615,7 +622,7 @@ static void cell_forces_from_list(const mem_pairs_t *p, int k, const double *x,
 
 /* The pair forces from the list, OpenMP over cells (a node's row is summed
  * by one thread, in order: the same bits for every thread count). */
-static void pairs_from_list(mem_pairs_t *p, int k0, int k1, const double *x,
+static void pairs_from_list(mem_pairs_t *p, int nsel, const int *sel, const double *x,
                             double *f, double *s_int, int nthr, mem_pairs_stats_t *st,
                             mem_pairs_stats_t *bad) {
   mem_pairs_stats_t *tst = p->tstat, *tbad = p->tstat + nthr;
@@ -634,7 +641,8 @@ static void pairs_from_list(mem_pairs_t *p, int k0, int k1, const double *x,
 #ifdef _OPENMP
 #pragma omp for schedule(static)
 #endif
-    for (int k = k0; k < k1; k++) {
+    for (int q = 0; q < nsel; q++) {
+      const int k = sel[q];
       double s9[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
       cell_forces_from_list(p, k, x, f, s_int ? s9 : NULL, &lst, &lbad);
       if (s_int) {
@@ -642,7 +650,7 @@ static void pairs_from_list(mem_pairs_t *p, int k0, int k1, const double *x,
         s9[3] = s9[1];
         s9[6] = s9[2];
         s9[7] = s9[5];
-        for (int q = 0; q < 9; q++) sk[q] += s9[q];
+        for (int m = 0; m < 9; m++) sk[m] += s9[m];
       }
     }
     tst[tid] = lst;
@@ -738,10 +746,11 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
  * the build (then no pair can have come from beyond cutoff + skin to
  * within the cutoff).  Also the check for non-finite positions. */
 static rc_status list_current(const mem_pairs_t *p, int ncell, const int *off, const double *x,
-                              int k0, int k1, int *ok) {
+                              int nsel, const int *sel, int *ok) {
   const size_t n = (size_t)(off[ncell] - off[0]);
-  int same = p->listed && ncell == p->lncell && k0 >= p->lk0 && k1 <= p->lk1 &&
+  int same = p->listed && ncell == p->lncell &&
              memcmp(off, p->boff, (size_t)(ncell + 1) * sizeof *off) == 0;
+  for (int q = 0; q < nsel && same && !p->lall; q++) same = p->lsel[sel[q]];
   const double lim = 0.25 * p->skin * p->skin;
   double worst = 0.0;
   int finite = 1;
@@ -767,15 +776,16 @@ static rc_status list_current(const mem_pairs_t *p, int ncell, const int *off, c
   return RC_OK;
 }
 
-/* A new list whose rows are complete for the nodes of cells [k0, k1):
- * bin the candidate nodes (count, prefix sum, stable scatter), collect the
- * pairs within cutoff + skin, sort them into rows. */
-static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const double *x, int k0,
-                            int k1) {
+/* A new list whose rows are complete for the nodes of the wanted cells
+ * (p->want, nsel of them): bin the candidate nodes (count, prefix sum,
+ * stable scatter), collect the pairs within cutoff + skin, sort them into
+ * rows. */
+static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const double *x,
+                            int nsel) {
   const mem_pairs_params_t *par = &p->par;
   const int base = off[0];
   const size_t n = (size_t)(off[ncell] - base);
-  const int whole = k0 == 0 && k1 == ncell;
+  const int whole = nsel == ncell;
   int all = 1;
   RC_TRY(candidates(p, ncell, off, x, &all));
   const unsigned char *cand = p->cand;
@@ -803,7 +813,7 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
       int c = ic[0] + nx * (ic[1] + ny * ic[2]);
       gcell[i - base] = c;
       start[c + 1]++;
-      if (!whole && k >= k0 && k < k1) p->gown[c] = 1;
+      if (!whole && p->want[k]) p->gown[c] = 1;
     }
   }
   for (size_t c = 0; c < ncg; c++) {
@@ -835,7 +845,7 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
   p->base = base;
   p->nbp = 0;
   const double rl = par->cutoff + p->skin;
-  for (int iz = 0; iz < p->ng[2]; iz++) RC_TRY(build_layer(p, iz, rl * rl, whole, off[k0], off[k1]));
+  for (int iz = 0; iz < p->ng[2]; iz++) RC_TRY(build_layer(p, iz, rl * rl, whole));
   RC_TRY(build_rows(p, n));
   /* An entry whose plain difference is already the minimum image (all but
    * the pairs across a periodic face, for unwrapped cells) is used without
@@ -873,8 +883,8 @@ static rc_status list_build(mem_pairs_t *p, int ncell, const int *off, const dou
   memcpy(p->boff, off, (size_t)(ncell + 1) * sizeof *off);
   memcpy(p->xb, x + 3 * (size_t)base, 3 * n * sizeof(double));
   p->lncell = ncell;
-  p->lk0 = k0;
-  p->lk1 = k1;
+  p->lall = whole;
+  if (!whole) memcpy(p->lsel, p->want, (size_t)ncell);
   p->listed = 1;
   p->nbuild++;
   return RC_OK;
@@ -886,6 +896,25 @@ rc_status mem_pairs_compute(mem_pairs_t *p, int ncell, const int *off,
   return mem_pairs_compute_range(p, ncell, off, x, f, s_int, 0, ncell > 0 ? ncell : 0, stats);
 }
 
+/* Room for the selection masks of ncell cells (kept: no steady-state
+ * allocation). */
+static rc_status reserve_sel(mem_pairs_t *p, int ncell) {
+  if (ncell <= p->sel_cap) return RC_OK;
+  free(p->lsel);
+  free(p->want);
+  free(p->selbuf);
+  p->lsel = malloc((size_t)ncell);
+  p->want = malloc((size_t)ncell);
+  p->selbuf = malloc(sizeof(int) * (size_t)ncell);
+  p->listed = 0; /* the old list's cell mask is gone */
+  if (!p->lsel || !p->want || !p->selbuf) {
+    p->sel_cap = 0;
+    return rc_error(RC_ENOMEM, "mem_pairs: out of memory for %d cells", ncell);
+  }
+  p->sel_cap = ncell;
+  return RC_OK;
+}
+
 rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, const double *x,
                                   double *f, double *s_int, int k0, int k1,
                                   mem_pairs_stats_t *stats) {
@@ -894,22 +923,43 @@ rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, con
   if (k0 < 0 || k1 < k0 || k1 > (ncell > 0 ? ncell : 0))
     return rc_error(RC_EINPUT, "mem_pairs_compute: cell range [%d, %d) outside [0, %d)", k0, k1,
                     ncell);
+  RC_TRY(reserve_sel(p, ncell));
+  for (int k = k0; k < k1; k++) p->selbuf[k - k0] = k;
+  return mem_pairs_compute_cells(p, ncell, off, x, f, s_int, k1 - k0, p->selbuf, stats);
+}
+
+rc_status mem_pairs_compute_cells(mem_pairs_t *p, int ncell, const int *off, const double *x,
+                                  double *f, double *s_int, int nsel, const int *sel,
+                                  mem_pairs_stats_t *stats) {
+  if (p == NULL)
+    return rc_error(RC_EINPUT, "mem_pairs_compute: handle is NULL");
   mem_pairs_stats_t st, bad;
   stats_reset(&st);
   stats_reset(&bad);
   if (stats) *stats = st;
+  if (nsel < 0 || nsel > (ncell > 0 ? ncell : 0) || (nsel > 0 && sel == NULL))
+    return rc_error(RC_EINPUT, "mem_pairs_compute: %d cells selected of %d", nsel, ncell);
+  for (int q = 0; q < nsel; q++)
+    if (sel[q] < 0 || sel[q] >= ncell || (q > 0 && sel[q] <= sel[q - 1]))
+      return rc_error(RC_EINPUT, "mem_pairs_compute: selected cell %d (entry %d) is not in [0, %d) "
+                      "above the one before it (the selection must ascend)", sel[q], q, ncell);
   RC_TRY(check_cells(ncell, off, x, f));
   if (ncell <= 1) return RC_OK;
   const size_t n = (size_t)(off[ncell] - off[0]);
   RC_TRY(reserve(p, n));
+  RC_TRY(reserve_sel(p, ncell));
   int ok = 0;
-  RC_TRY(list_current(p, ncell, off, x, k0, k1, &ok));
-  if (!ok) RC_TRY(list_build(p, ncell, off, x, k0, k1));
+  RC_TRY(list_current(p, ncell, off, x, nsel, sel, &ok));
+  if (!ok) {
+    memset(p->want, 0, (size_t)ncell);
+    for (int q = 0; q < nsel; q++) p->want[sel[q]] = 1;
+    RC_TRY(list_build(p, ncell, off, x, nsel));
+  }
   int nthr = 1;
 #ifdef _OPENMP
   nthr = p->par.nthreads > 0 ? p->par.nthreads : omp_get_max_threads();
 #endif
-  if (nthr > k1 - k0) nthr = k1 - k0 > 0 ? k1 - k0 : 1;
+  if (nthr > nsel) nthr = nsel > 0 ? nsel : 1;
   if (p->tstat_cap < nthr) {
     free(p->tstat);
     p->tstat_cap = 0;
@@ -918,7 +968,7 @@ rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, con
       return rc_error(RC_ENOMEM, "mem_pairs: no memory for %d threads", nthr);
     p->tstat_cap = nthr;
   }
-  pairs_from_list(p, k0, k1, x, f, s_int, nthr, &st, &bad);
+  pairs_from_list(p, nsel, sel, x, f, s_int, nthr, &st, &bad);
   if (stats) *stats = st;
   if (bad.npairs > 0) return too_close(&bad, off, p->par.d_min);
   return RC_OK;

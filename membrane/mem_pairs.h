@@ -99,6 +99,16 @@ rc_status mem_pairs_compute_range(mem_pairs_t *p, int ncell, const int *off, con
                                   double *f, double *s_int, int k0, int k1,
                                   mem_pairs_stats_t *stats);
 
+/* The same for any set of cells: the nsel cells sel[0] < sel[1] < ...
+ * (ascending, distinct, in [0, ncell)); RC_EINPUT otherwise.  A cell's
+ * forces, stresslet and pairs are bitwise those of the whole call whatever
+ * set holds it, so a rank may take the cells it owns wherever they lie in
+ * the arrays.  The list is reused while it was searched for a superset of
+ * the cells asked for. */
+rc_status mem_pairs_compute_cells(mem_pairs_t *p, int ncell, const int *off, const double *x,
+                                  double *f, double *s_int, int nsel, const int *sel,
+                                  mem_pairs_stats_t *stats);
+
 /* How many times the neighbour list has been built (0 for NULL). */
 long mem_pairs_builds(const mem_pairs_t *p);
 

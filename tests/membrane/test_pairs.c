@@ -175,6 +175,66 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
           "%s: the whole call after range calls bitwise the first whole call", what);
     CHECK(mem_pairs_builds(hr) == 4, "%s: %ld list builds for 3 ranges and the whole (4 expected)",
           what, mem_pairs_builds(hr));
+    /* Scattered sets (ranks owning cells by centroid): the even cells, then
+     * the odd ones, on a fresh handle, bitwise the whole call; the odd
+     * cells' call needs a new list, and a subset of the last set's cells
+     * (every third odd cell) reuses it */
+    mem_pairs_t *hs = NULL;
+    CHECK(mem_pairs_create(par, &hs) == RC_OK, "create: %s", rc_last_error());
+    memset(fr, 0, nf * sizeof(double));
+    memset(sr, 0, ns * sizeof(double));
+    int *sel = malloc(sizeof(int) * (size_t)c->ncell);
+    long nps = 0;
+    for (int parity = 0; parity < 2; parity++) {
+      int nsel = 0;
+      for (int k = parity; k < c->ncell; k += 2) sel[nsel++] = k;
+      mem_pairs_stats_t sn;
+      CHECK(mem_pairs_compute_cells(hs, c->ncell, c->off, c->x, fr, sr, nsel, sel, &sn) == RC_OK,
+            "%s, parity %d: %s", what, parity, rc_last_error());
+      nps += sn.npairs;
+      int others_zero = 1; /* the other parity's nodes untouched so far */
+      for (int k = 1 - parity; k < c->ncell && parity == 0; k += 2)
+        for (int i = 3 * c->off[k]; i < 3 * c->off[k + 1]; i++) others_zero &= fr[i] == 0.0;
+      CHECK(others_zero, "%s: the even cells' call wrote to an odd cell", what);
+    }
+    CHECK(memcmp(fr, f1, nf * sizeof(double)) == 0 && memcmp(sr, s1, ns * sizeof(double)) == 0,
+          "%s: forces and stresslets of the even and the odd cells bitwise the whole call's", what);
+    CHECK(nps == st1.npairs, "%s: %ld pairs over even and odd cells, %ld in the whole call", what,
+          nps, st1.npairs);
+    CHECK(mem_pairs_builds(hs) == 2, "%s: %ld list builds for even then odd cells (2 expected)",
+          what, mem_pairs_builds(hs));
+    /* the same odd cells again: reused unless the skin is clamped to 0 (a
+     * box too small for it), where every call builds */
+    double *fsub = calloc(nf, sizeof(double)), *ssub = calloc(ns, sizeof(double));
+    CHECK(mem_pairs_compute_cells(hs, c->ncell, c->off, c->x, fsub, ssub, (c->ncell) / 2, sel, NULL) ==
+              RC_OK, "%s: %s", what, rc_last_error());
+    const long reuse = mem_pairs_builds(hs) == 2, builds = mem_pairs_builds(hs);
+    memset(fsub, 0, nf * sizeof(double));
+    memset(ssub, 0, ns * sizeof(double));
+    int nsub = 0;
+    for (int k = 1; k < c->ncell; k += 6) sel[nsub++] = k;
+    CHECK(mem_pairs_compute_cells(hs, c->ncell, c->off, c->x, fsub, ssub, nsub, sel, NULL) ==
+              RC_OK, "%s: %s", what, rc_last_error());
+    CHECK(!reuse || mem_pairs_builds(hs) == builds,
+          "%s: a subset of the listed cells rebuilt the list", what);
+    int sub_same = 1;
+    for (int q = 0; q < nsub; q++) {
+      const int k = sel[q];
+      sub_same &= memcmp(fsub + 3 * c->off[k], f1 + 3 * c->off[k],
+                         sizeof(double) * 3 * (size_t)(c->off[k + 1] - c->off[k])) == 0 &&
+                  memcmp(ssub + 9 * k, s1 + 9 * k, sizeof(double) * 9) == 0;
+    }
+    CHECK(sub_same, "%s: a subset from the reused list bitwise the whole call", what);
+    const int unsorted[2] = {2, 1}, outside[1] = {c->ncell};
+    CHECK(mem_pairs_compute_cells(hs, c->ncell, c->off, c->x, fsub, ssub, 2, unsorted, NULL) ==
+              RC_EINPUT && strstr(rc_last_error(), "ascend") != NULL,
+          "%s: a selection out of order is refused (%s)", what, rc_last_error());
+    CHECK(mem_pairs_compute_cells(hs, c->ncell, c->off, c->x, fsub, ssub, 1, outside, NULL) ==
+              RC_EINPUT, "%s: a cell past the last is refused", what);
+    free(fsub);
+    free(ssub);
+    free(sel);
+    mem_pairs_free(hs);
     mem_pairs_free(hr);
     free(fr);
     free(sr);
@@ -467,6 +527,12 @@ static void test_no_steady_allocation(void) {
     double *s = calloc(9 * (size_t)c.ncell, sizeof(double));
     mem_pairs_t *h = NULL;
     mem_pairs_create(&par, &h);
+    /* one round of both sizes first: the OpenMP team of each parallel
+     * region is allocated and freed per call, and glibc's per-thread cache
+     * can shift the in-use count by one chunk the first time that cycles
+     * (seen after the cell-set tests above; no call of ours allocated) */
+    mem_pairs_compute(h, c.ncell, c.off, c.x, f, s, NULL);
+    mem_pairs_compute(h, c.ncell / 2, c.off, c.x, f, s, NULL);
     mem_pairs_compute(h, c.ncell, c.off, c.x, f, s, NULL);
     size_t before = heap_in_use();
     for (int rep = 0; rep < 3; rep++) {
