@@ -45,12 +45,16 @@ rc_status rc_par_bcast(void *buf, size_t bytes, int root);
  * bits.  A bitwise OR of the 64-bit patterns, so exact (-0.0 and NaN
  * kept), where MPI_SUM would be exact too but says less. */
 rc_status rc_par_merge_owned(double *v, long n);
-/* Collective: v[first[r] .. first[r + 1]) computed by rank r (first:
- * size + 1 ascending offsets, the same on every rank; the rest of v on a
- * rank is anything): afterwards every rank holds every block's bits.  An
- * allgather, about half the traffic of rc_par_merge_owned on the whole
- * array, and no zeroing beforehand. */
-rc_status rc_par_share_blocks(double *v, const long *first);
+/* Collective: rank r
+ * computed the runs q in [by_rank[r], by_rank[r + 1]) of v, run q being
+ * v[runs[2q] .. runs[2q] + runs[2q + 1]) (by_rank: size + 1 ascending
+ * indices into the runs, and runs, the same on every rank; runs do not
+ * overlap).  work: room for the sum of all run lengths (the caller's, so
+ * that a call every step allocates nothing).  Afterwards every rank holds
+ * every run's bits; v outside the runs is untouched.  An allgather, about
+ * half the traffic of rc_par_merge_owned on the whole array, and no
+ * zeroing beforehand. */
+rc_status rc_par_share_runs(double *v, const long *runs, const int *by_rank, double *work);
 /* Root receives `counts[r]` doubles from each rank r, one after another,
  * into recv (counts and recv used on root only). */
 rc_status rc_par_gather_double(const double *send, long n, double *recv, const long *counts);

@@ -147,23 +147,42 @@ rc_status rc_par_merge_owned(double *v, long n) {
   return RC_OK;
 }
 
-rc_status rc_par_share_blocks(double *v, const long *first) {
+rc_status rc_par_share_runs(double *v, const long *runs, const int *by_rank, double *work) {
   if (g_size == 1) return RC_OK;
-  /* 2^31 doubles are 16 GB of one array on every rank: past any memory */
-  if (first[g_size] > INT_MAX)
-    return rc_error(RC_ENOMEM, "%ld values to share between the ranks: more than one exchange "
-                    "takes (2^31 - 1)", first[g_size]);
   int *cnt = malloc(sizeof(int) * 2 * (size_t)g_size);
   if (!cnt) return rc_error(RC_ENOMEM, "out of memory");
   int *dis = cnt + g_size;
+  long at = 0;
   for (int r = 0; r < g_size; r++) {
-    cnt[r] = (int)(first[r + 1] - first[r]);
-    dis[r] = (int)first[r];
+    const long a0 = at;
+    for (int q = by_rank[r]; q < by_rank[r + 1]; q++) at += runs[2 * q + 1];
+    if (at > INT_MAX) {
+      free(cnt);
+      return rc_error(RC_ENOMEM, "%ld values to share between the ranks: more than one exchange "
+                      "takes (2^31 - 1)", at);
+    }
+    cnt[r] = (int)(at - a0);
+    dis[r] = (int)a0;
   }
-  const int e = MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, v, cnt, dis, MPI_UINT64_T,
+  /* this rank's runs, packed where the allgather expects them */
+  double *w = work + dis[g_rank];
+  for (int q = by_rank[g_rank]; q < by_rank[g_rank + 1]; q++) {
+    memcpy(w, v + runs[2 * q], sizeof(double) * (size_t)runs[2 * q + 1]);
+    w += runs[2 * q + 1];
+  }
+  const int e = MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, work, cnt, dis, MPI_UINT64_T,
                                MPI_COMM_WORLD);
+  if (e == MPI_SUCCESS)
+    for (int r = 0; r < g_size; r++) {
+      if (r == g_rank) continue;
+      const double *src = work + dis[r];
+      for (int q = by_rank[r]; q < by_rank[r + 1]; q++) {
+        memcpy(v + runs[2 * q], src, sizeof(double) * (size_t)runs[2 * q + 1]);
+        src += runs[2 * q + 1];
+      }
+    }
   free(cnt);
-  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allgatherv of the ranks' blocks");
+  return e == MPI_SUCCESS ? RC_OK : mpi_fail(e, "MPI_Allgatherv of the ranks' runs");
 }
 
 rc_status rc_par_bcast(void *buf, size_t bytes, int root) {

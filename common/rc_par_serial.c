@@ -43,9 +43,11 @@ rc_status rc_par_sum_fix(rc_fixsum_t *v, int n) {
   (void)n;
   return RC_OK;
 }
-rc_status rc_par_share_blocks(double *v, const long *first) {
+rc_status rc_par_share_runs(double *v, const long *runs, const int *by_rank, double *work) {
   (void)v;
-  (void)first;
+  (void)runs;
+  (void)by_rank;
+  (void)work;
   return RC_OK;
 }
 rc_status rc_par_merge_owned(double *v, long n) {

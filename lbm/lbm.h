@@ -110,6 +110,10 @@ rc_status lbm_profile_ux(const lbm_t *lb, double *prof);
 
 /* 1 when the lattice is cut over MPI ranks; its process grid in dims. */
 int lbm_distributed(const lbm_t *lb, int dims[3]);
+/* The rank whose own sites hold the point x (l.u.; site i covers
+ * [i - 0.5, i + 0.5), wrapped into the box along every axis); 0 on a
+ * lattice that is not cut.  The same answer on every rank. */
+int lbm_point_rank(const lbm_t *lb, const double x[3]);
 /* This rank's halo: doubles sent per exchange (one exchange per step) and
  * messages (neighbours across faces and edges, self included); 0 when not
  * distributed. */

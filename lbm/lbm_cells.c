@@ -89,7 +89,16 @@ struct lbm_cells_s {
   int bthreads;     /* threads with a batch work area */
   size_t bstride;   /* doubles of one thread's work area */
   double *bwork;    /* packed positions, forces and scratch, per thread */
-  long *share;      /* under MPI: rank r's cells' forces are f[share[r] .. share[r + 1]) */
+  /* Under MPI each cell is owned by the rank whose sites hold its
+   * centroid: that rank computes its membrane forces, repulsion and guards
+   * and sums its stresslets.  Owners change only at the first step after a
+   * sample, when every rank's sums are zero (owners_due). */
+  int *owner;        /* ncell */
+  int *owned;        /* this rank's cells, ascending */
+  int nowned, owners_due;
+  long *share;       /* 2 ncell: the runs of f the ranks' cells fill (rc_par_share_runs) */
+  int *share_by_rank; /* size + 1: rank r's runs are share[2q], share[2q + 1] for q in [by[r], by[r + 1]) */
+  double *share_work; /* 3 nnode: the exchange's buffer */
   double *s_int;
   int use_term[MEM_NTERMS];
   mem_pairs_t *pairs;
@@ -149,6 +158,16 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
     bad |= !c->bwork;
   }
   c->s_int = calloc(9 * (size_t)c->ncell, sizeof(double));
+  c->owner = calloc((size_t)c->ncell, sizeof(int));
+  c->owned = malloc(sizeof(int) * (size_t)c->ncell);
+  c->owners_due = 1;
+  bad |= !c->owner || !c->owned;
+  if (rc_par_size() > 1) {
+    c->share = malloc(sizeof(long) * 2 * (size_t)c->ncell);
+    c->share_by_rank = malloc(sizeof(int) * ((size_t)rc_par_size() + 1));
+    c->share_work = malloc(sizeof(double) * 3 * (size_t)c->nnode);
+    bad |= !c->share || !c->share_by_rank || !c->share_work;
+  }
   c->phase = calloc((size_t)c->ncell, sizeof(mem_phase_t));
   c->acc = calloc((size_t)c->ncell, sizeof(mem_stress_t));
   c->off = malloc(sizeof(int) * (size_t)(c->ncell + 1));
@@ -171,7 +190,11 @@ void lbm_cells_free(lbm_cells_t *c) {
   free(c->u);
   for (int t = 0; t < MEM_NTERMS; t++) free(c->fterm[t]);
   free(c->bwork);
+  free(c->owner);
+  free(c->owned);
   free(c->share);
+  free(c->share_by_rank);
+  free(c->share_work);
   free(c->s_int);
   free(c->phase);
   free(c->acc);
@@ -413,29 +436,30 @@ static rc_status cell_forces(lbm_cells_t *c, int k) {
   return RC_OK;
 }
 
-/* Batch b (cells b MEM_BATCH ...) in the SIMD layout, in the calling
- * thread's work area; lanes past the last cell repeat it and are dropped. */
-static rc_status batch_forces(lbm_cells_t *c, int b) {
+/* The `used` (1..MEM_BATCH) cells cells[0..used) as one batch in the SIMD
+ * layout, in the calling thread's work area; lanes past the last cell
+ * repeat it and are dropped. */
+static rc_status batch_forces(lbm_cells_t *c, const int *cells, int used) {
   const int t = omp_get_thread_num();
   if (t >= c->bthreads) return rc_error(RC_EINTERNAL, "cells: thread %d has no work area", t);
   double *xb = c->bwork + c->bstride * (size_t)t, *fb = xb + 3 * MEM_BATCH * (size_t)c->nper;
   double *work = fb + 3 * MEM_BATCH * (size_t)c->nper;
-  const int k0 = b * MEM_BATCH, used = c->ncell - k0 < MEM_BATCH ? c->ncell - k0 : MEM_BATCH;
   const double *xs[MEM_BATCH];
   double *fs[MEM_BATCH];
   for (int j = 0; j < MEM_BATCH; j++) {
-    const int k = k0 + (j < used ? j : used - 1);
+    const int k = cells[j < used ? j : used - 1];
     xs[j] = c->x + 3 * c->off[k];
     fs[j] = j < used ? c->f + 3 * c->off[k] : work; /* the scratch is free again by then */
   }
   mem_batch_pack(c->mesh, xs, xb);
   double s[MEM_BATCH][MEM_NTERMS][9];
   rc_status st = mem_forces_batch_split(c->mesh, &c->k, xb, fb, work, s);
-  if (st != RC_OK) return rc_error(st, "cells %d..%d: %s", k0, k0 + used - 1, rc_last_error());
+  if (st != RC_OK)
+    return rc_error(st, "cells %d..%d (a batch): %s", cells[0], cells[used - 1], rc_last_error());
   mem_batch_unpack(c->mesh, fb, fs);
   for (int j = 0; j < used; j++)
     for (int m = 0; m < MEM_NTERMS; m++)
-      if (c->use_term[m]) RC_TRY(mem_stress_add_tensor(&c->acc[k0 + j], term_mech[m], s[j][m]));
+      if (c->use_term[m]) RC_TRY(mem_stress_add_tensor(&c->acc[cells[j]], term_mech[m], s[j][m]));
   return RC_OK;
 }
 
@@ -443,54 +467,88 @@ rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb) {
   return lbm_ibm_prepare(lb, c->stencil);
 }
 
-/* Under MPI rank r computes the membrane forces of its block [i0, i1)
- * of the items (the batches, then the single cells, of one rank: the same
- * bits), and the repulsion on the nodes of those cells, [lo, hi). */
-static void rank_items(const lbm_cells_t *c, int r, int *i0, int *i1, int *lo, int *hi) {
-  const int nb = c->nbatch, batched = batched_cells(c);
-  const int items = nb + (c->ncell - batched);
-  const int nr = rc_par_size();
-  *i0 = (int)((long)items * r / nr);
-  *i1 = (int)((long)items * (r + 1) / nr);
-  *lo = *i0 < nb ? *i0 * MEM_BATCH : batched + (*i0 - nb);
-  *hi = *i1 < nb ? *i1 * MEM_BATCH : batched + (*i1 - nb);
+/* The work items of this rank's cells: batches of MEM_BATCH owned cells
+ * (the last padded) in a scene that batches, else one cell each. */
+static int own_items(const lbm_cells_t *c) {
+  return c->nbatch > 0 ? (c->nowned + MEM_BATCH - 1) / MEM_BATCH : c->nowned;
 }
 
-static void own_items(const lbm_cells_t *c, int *i0, int *i1, int *lo, int *hi) {
-  rank_items(c, rc_par_rank(), i0, i1, lo, hi);
+static rc_status item_forces(lbm_cells_t *c, int it) {
+  if (c->nbatch == 0) return cell_forces(c, c->owned[it]);
+  const int left = c->nowned - it * MEM_BATCH;
+  return batch_forces(c, c->owned + it * MEM_BATCH, left < MEM_BATCH ? left : MEM_BATCH);
 }
 
-/* Every rank's forces from every other: each rank's cells are one block
- * of nodes, the same blocks at every step. */
-static rc_status share_forces(lbm_cells_t *c) {
-  const int nr = rc_par_size();
-  if (nr == 1) return RC_OK;
-  if (!c->share) {
-    if (!(c->share = malloc(sizeof(long) * ((size_t)nr + 1))))
-      return rc_error(RC_ENOMEM, "out of memory");
-    for (int r = 0; r < nr; r++) {
-      int i0, i1, lo, hi;
-      rank_items(c, r, &i0, &i1, &lo, &hi);
-      c->share[r] = 3L * c->off[lo];
-      c->share[r + 1] = 3L * c->off[hi];
+/* Where cell k's nodes are: the mean of their minimum images about its
+ * first node, wrapped into the box. */
+static void cell_centroid(const lbm_cells_t *c, int k, double g[3]) {
+  const double *x0 = c->x + 3 * c->off[k];
+  double s[3] = {0, 0, 0};
+  for (int i = c->off[k]; i < c->off[k + 1]; i++)
+    for (int a = 0; a < 3; a++) {
+      double d = c->x[3 * i + a] - x0[a];
+      if (c->periodic[a]) d -= c->box[a] * nearbyint(d / c->box[a]);
+      s[a] += d;
+    }
+  for (int a = 0; a < 3; a++) {
+    g[a] = x0[a] + s[a] / (c->off[k + 1] - c->off[k]);
+    if (c->periodic[a]) g[a] -= c->box[a] * floor(g[a] / c->box[a]);
+  }
+}
+
+/* Each cell to the rank whose sites hold its centroid (every rank decides
+ * the same from the replicated positions), this rank's list, and the runs
+ * of f each rank then fills. */
+static void assign_owners(lbm_cells_t *c, const lbm_t *lb) {
+  const int nr = rc_par_size(), me = rc_par_rank();
+  c->nowned = 0;
+  for (int k = 0; k < c->ncell; k++) {
+    if (nr > 1) {
+      double g[3];
+      cell_centroid(c, k, g);
+      c->owner[k] = lbm_point_rank(lb, g);
+    }
+    if (c->owner[k] == me) c->owned[c->nowned++] = k;
+  }
+  if (nr == 1) return;
+  int n = 0;
+  for (int r = 0; r < nr; r++) {
+    c->share_by_rank[r] = n;
+    for (int k = 0; k < c->ncell; k++) {
+      if (c->owner[k] != r) continue;
+      if (n > c->share_by_rank[r] && c->owner[k - 1] == r && k > 0 &&
+          c->share[2 * (n - 1)] + c->share[2 * (n - 1) + 1] == 3L * c->off[k]) {
+        c->share[2 * (n - 1) + 1] += 3L * (c->off[k + 1] - c->off[k]);
+        continue;
+      }
+      c->share[2 * n] = 3L * c->off[k];
+      c->share[2 * n + 1] = 3L * (c->off[k + 1] - c->off[k]);
+      n++;
     }
   }
-  return rc_par_share_blocks(c->f, c->share);
+  c->share_by_rank[nr] = n;
 }
 
-/* Pair and wall repulsion on the nodes of cells [k0, k1), with their
- * stresslets into s_int (eq_mem_force_int). */
-static rc_status repulsion(lbm_cells_t *c, int k0, int k1, long t) {
+/* Every rank's forces from every other: each rank's cells are runs of
+ * nodes, fixed between two samples. */
+static rc_status share_forces(lbm_cells_t *c) {
+  if (rc_par_size() == 1) return RC_OK;
+  return rc_par_share_runs(c->f, c->share, c->share_by_rank, c->share_work);
+}
+
+/* Pair and wall repulsion on the nodes of the cells cells[0..n), with
+ * their stresslets into s_int (eq_mem_force_int). */
+static rc_status repulsion(lbm_cells_t *c, int n, const int *cells, long t) {
   rc_status st = RC_OK;
   if (c->pairs) {
-    st = mem_pairs_compute_range(c->pairs, c->ncell, c->off, c->x, c->f, c->s_int, k0, k1, NULL);
+    st = mem_pairs_compute_cells(c->pairs, c->ncell, c->off, c->x, c->f, c->s_int, n, cells, NULL);
     if (st != RC_OK)
       return rc_error(st, "unstable: %s at step %ld; lower [walls] shear_rate or raise [cells] "
                       "kappa_int ([cells] pair_guard is the guard's distance)", rc_last_error(), t);
   }
-  if (c->use_wall && k1 > k0) {
-    st = mem_wall_compute(&c->wall, k1 - k0, c->off + k0, c->x, c->f, c->s_int + 9 * (size_t)k0,
-                          NULL);
+  for (int q = 0; c->use_wall && q < n && st == RC_OK; q++) {
+    const int k = cells[q];
+    st = mem_wall_compute(&c->wall, 1, c->off + k, c->x, c->f, c->s_int + 9 * (size_t)k, NULL);
     if (st != RC_OK)
       return rc_error(st, "unstable: %s at step %ld; raise [cells] kappa_wall or lower "
                       "[walls] shear_rate", rc_last_error(), t);
@@ -506,25 +564,27 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   (t1 = rc_wtime(), u1 = rc_cputime(), c->timing[ph] += t1 - t0, c->cpu[ph] += u1 - u0, \
    t0 = t1, u0 = u1)
   const int nr = rc_par_size(), r = rc_par_rank();
-  int i0, i1, own_lo, own_hi;
-  own_items(c, &i0, &i1, &own_lo, &own_hi);
+  if (c->owners_due && c->nacc == 0) { /* no rank holds sums: owners may change */
+    assign_owners(c, lb);
+    c->owners_due = 0;
+  }
+  const int nitems = own_items(c);
   /* forces held for force_every steps: the stresslets are sampled when
    * they are computed (nacc counts those steps) */
   if (c->steps % c->force_every == 0) {
     if (c->ramp_steps > 0) ramp_apply(c, t);
-    const int nb = c->nbatch, batched = batched_cells(c);
     /* Under MPI each rank computes the forces on the nodes of its cells
-     * (own_items): membrane, then repulsion (each node sums its own
+     * (c->owned): membrane, then repulsion (each node sums its own
      * partners, from the replicated positions), as one rank would.  The
-     * others' forces arrive in one allgather of the ranks' blocks
+     * others' forces arrive in one allgather of the ranks' runs
      * (share_forces), their stresslet sums in an exact merge at samples
      * (lbm_cells_replicas_sync).  What follows the exchange (the glue, the
      * move) runs on every rank on the whole state. */
 /* threads only pay off for many nodes: a parallel region per step costs
  * tens of microseconds, and far more on a loaded machine */
-#pragma omp parallel for schedule(dynamic) if (c->nnode >= 16384 && i1 - i0 > 1)
-    for (int it = i0; it < i1; it++) {
-      rc_status sk = it < nb ? batch_forces(c, it) : cell_forces(c, batched + it - nb);
+#pragma omp parallel for schedule(dynamic) if (c->nnode >= 16384 && nitems > 1)
+    for (int it = 0; it < nitems; it++) {
+      rc_status sk = item_forces(c, it);
       if (sk != RC_OK) {
 #pragma omp critical
         st = sk;
@@ -533,8 +593,8 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     PHASE(LBM_CELLS_MEMBRANE);
     rc_status sr = RC_OK;
     if (st == RC_OK && (c->pairs || c->use_wall)) {
-      memset(c->s_int + 9 * (size_t)own_lo, 0, sizeof(double) * 9 * (size_t)(own_hi - own_lo));
-      sr = repulsion(c, own_lo, own_hi, t);
+      for (int q = 0; q < c->nowned; q++) memset(c->s_int + 9 * (size_t)c->owned[q], 0, sizeof(double) * 9);
+      sr = repulsion(c, c->nowned, c->owned, t);
     }
     PHASE(LBM_CELLS_PAIRS);
     /* one collective tells every rank of a failure anywhere (and none
@@ -549,16 +609,19 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     if (failed[1]) {
       /* a rank sees only its cells' pairs: every rank takes them all again
        * for the one-rank message (the run stops here) */
-      if (nr > 1) sr = repulsion(c, 0, c->ncell, t);
+      int *all = nr > 1 ? malloc(sizeof(int) * (size_t)c->ncell) : NULL;
+      for (int k = 0; all && k < c->ncell; k++) all[k] = k;
+      if (all) sr = repulsion(c, c->ncell, all, t);
+      free(all);
       return sr != RC_OK ? sr : rc_error(RC_EINTERNAL, "the repulsion failed on a rank but not on "
                                          "all cells (a bug: please report it with the scene)");
     }
     RC_TRY(share_forces(c));
     PHASE(LBM_CELLS_EXCHANGE);
     /* each cell's interaction stresslet is summed by its rank alone */
-    if ((c->pairs || c->use_wall) && own_hi > own_lo)
-      RC_TRY(mem_stress_add_tensors(c->acc + own_lo, MEM_MECH_INT, own_hi - own_lo,
-                                    c->s_int + 9 * (size_t)own_lo));
+    for (int q = 0; (c->pairs || c->use_wall) && q < c->nowned; q++)
+      RC_TRY(mem_stress_add_tensors(c->acc + c->owned[q], MEM_MECH_INT, 1,
+                                    c->s_int + 9 * (size_t)c->owned[q]));
     c->nacc++;
   }
   if (c->glue) RC_TRY(lbm_glue_step(c->glue, t, c->x, c->f, c->steps % c->force_every == 0));
@@ -630,8 +693,10 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
      * message every rank then words from the replicated positions */
     long first = c->ncell;
 #pragma omp parallel for schedule(static) reduction(min : first) if (c->nnode >= 16384)
-    for (int k = own_lo; k < own_hi; k++)
+    for (int q = 0; q < c->nowned; q++) {
+      const int k = c->owned[q];
       if (mem_mesh_check_state(c->mesh, c->x + 3 * c->off[k], 0, k) != RC_OK && k < first) first = k;
+    }
     RC_TRY(rc_par_min_long(&first, 1));
     if (first < c->ncell) {
       st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0, (int)first);
@@ -656,9 +721,7 @@ void lbm_cells_cpu_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
 }
 
 void lbm_cells_rank_work(const lbm_cells_t *c, double *forces, double *spread) {
-  int i0, i1, lo, hi;
-  own_items(c, &i0, &i1, &lo, &hi);
-  *forces = c->ncell > 0 ? (double)(hi - lo) / c->ncell : 0;
+  *forces = c->ncell > 0 ? (double)c->nowned / c->ncell : 0;
   *spread = c->work_steps > 0 ? (double)c->work_spread / ((double)c->work_steps * c->nnode) : 0;
 }
 
@@ -735,6 +798,7 @@ rc_status lbm_cells_sample(lbm_cells_t *c, double *row) {
   row[j++] = vsum / c->ncell;
   for (int k = 0; k < c->ncell; k++) mem_stress_zero(&c->acc[k]);
   c->nacc = 0;
+  c->owners_due = 1;
   c->max_speed = 0;
   return RC_OK;
 }

@@ -44,6 +44,7 @@ struct lbm_dist_s {
   int nranks, rank;
   int dims[3], coords[3];
   int *cut[3];     /* dims[a] + 1 planes per axis, the same on every rank */
+  int *rank_at;    /* the rank at grid position (c0 dims1 + c1) dims2 + c2 */
   int lo[3], n[3]; /* this rank's interior [lo, lo + n) in global sites */
   int a[3];        /* allocated extents: n + 2 in y and z, a padded row in x */
   long nloc;       /* a[0] a[1] a[2] */

@@ -27,6 +27,14 @@ rc_status lbm_mpi_create(lbm_t *lb) {
     d->n[a] = d->cut[a][d->coords[a] + 1] - d->lo[a];
     d->a[a] = d->n[a] + 2;
   }
+  /* the rank at each grid position, for lbm_point_rank */
+  d->rank_at = malloc(sizeof(int) * (size_t)d->nranks);
+  if (!d->rank_at) return rc_error(RC_ENOMEM, "lattice: out of memory");
+  for (int r = 0; r < d->nranks; r++) {
+    int c[3];
+    rc_cart_coords(d->cart, r, c);
+    d->rank_at[(c[0] * d->dims[1] + c[1]) * d->dims[2] + c[2]] = r;
+  }
   d->a[0] = (LBM_MPI_X0 + d->n[0] + 1 + 7) / 8 * 8;
   d->nloc = (long)d->a[0] * d->a[1] * d->a[2];
   /* the serial lattice's padding against cache-set aliasing */
@@ -51,8 +59,29 @@ void lbm_mpi_free(lbm_dist_t *d) {
   lbm_mpi_field_free(d);
   rc_cart_free(d->cart);
   for (int a = 0; a < 3; a++) free(d->cut[a]);
+  free(d->rank_at);
   free(d->mem);
   free(d);
+}
+
+int lbm_point_rank(const lbm_t *lb, const double x[3]) {
+  const lbm_dist_t *d = lb->dist;
+  if (!d) return 0;
+  const int box[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
+  int c[3];
+  for (int a = 0; a < 3; a++) {
+    long i = (long)floor(x[a] + 0.5);
+    i %= box[a];
+    if (i < 0) i += box[a]; /* a walled z never leaves [0, nz) by more than a site */
+    int lo = 0, hi = d->dims[a] - 1; /* the slab whose planes hold i */
+    while (lo < hi) {
+      const int mid = (lo + hi + 1) / 2;
+      if (d->cut[a][mid] <= i) lo = mid;
+      else hi = mid - 1;
+    }
+    c[a] = lo;
+  }
+  return d->rank_at[(c[0] * d->dims[1] + c[1]) * d->dims[2] + c[2]];
 }
 
 static long global_idx(const lbm_t *lb, int x, int y, int z) {

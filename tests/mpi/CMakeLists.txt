@@ -20,16 +20,23 @@ target_link_libraries(rc_fold_cells PRIVATE rc_common)
 add_executable(mpi_lattice_check mpi_lattice_check.c)
 target_link_libraries(mpi_lattice_check PRIVATE ${RC_TEST_LIBS} m)
 
+add_executable(mpi_par_check mpi_par_check.c)
+target_link_libraries(mpi_par_check PRIVATE rc_common m)
+
 # Everything the `mpi` label runs, as one target: CI builds this and no
 # more, so a helper added to a test is built without editing .ci/run (a
 # helper missing from CI's hand-written list failed stop 25).
 add_custom_target(rc_mpi_test_tools)
-add_dependencies(rc_mpi_test_tools rheocap rc_mpi_same rc_fold_cells mpi_lattice_check)
+add_dependencies(rc_mpi_test_tools rheocap rc_mpi_same rc_fold_cells mpi_lattice_check
+                 mpi_par_check)
 
 foreach(np 1 2 3 4)
   add_test(NAME mpi_lattice_np${np}
            COMMAND ${RC_MPIRUN} ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:mpi_lattice_check>)
   set_tests_properties(mpi_lattice_np${np} PROPERTIES LABELS mpi TIMEOUT 300)
+  add_test(NAME mpi_par_np${np}
+           COMMAND ${RC_MPIRUN} ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:mpi_par_check>)
+  set_tests_properties(mpi_par_np${np} PROPERTIES LABELS mpi TIMEOUT 60)
 endforeach()
 
 # cells: the serial build's binary, for the trajectory comparison (CI
