@@ -20,6 +20,8 @@ chosen by name, no intermediate file made by hand):
          (data/scenes/squeeze.ini, run here unless --squeeze; paper c ~ 4.7,
          with dE ~ (delta/r)^1.4 where ours goes as (delta/r)^2)
   phi_c, beta, Delta   fit collapse on (phi_eff, ca, ca_eff) (fig_critscal)
+  collapse at phi_c 0.66   the same with phi_c held at the paper's 0.66, as
+         its fig_critscal does: beta, Delta and p = Delta/(beta + Delta)
 A fit the data cannot support (too few phi or Ca) is reported with the
 line rheocap gave, and the others go on.  Prints a markdown table and, with
 -o, writes every fit's JSON into one file.  --phic-min (default 0.66) is
@@ -159,6 +161,23 @@ else:
     for par, key in (("phi_c", "collapse phi_c"), ("beta", "beta"), ("Delta", "Delta")):
         v, e = value(col, par)
         rows.append((key, PAPER[key], f"{v:.3g} ± {e:.2g}", "Olsson-Teitel collapse of sigma-hat"))
+
+# the paper's collapse takes phi_c (and n, p) as known: with phi_c held,
+# the exponents are what the data can say (a free phi_c moves as rows come in)
+col = fit("collapse_phic", "collapse", records, "--columns", "phi_eff,ca,ca_eff,ca_eff_err",
+          "--phic", PAPER["collapse phi_c"])
+if col is None:
+    rows.append(("collapse at phi_c 0.66", "p 0.56", "-", results["collapse_phic"]["failed"]))
+else:
+    for par in ("beta", "Delta"):
+        v, e = value(col, par)
+        rows.append((f"{par} (phi_c 0.66)", "-", f"{v:.3g} ± {e:.2g}",
+                     "Olsson-Teitel collapse, phi_c held at the paper's 0.66"))
+    pc, pe = col.get("p_critical"), col.get("p_critical_err")
+    if pc is not None:
+        rows.append(("p = Delta/(beta+Delta) (phi_c 0.66)", PAPER["p"],
+                     f"{pc:.3g} ± {pe:.2g}" if pe is not None else f"{pc:.3g}",
+                     "the critical Herschel-Bulkley exponent of that collapse"))
 
 print(f"{' + '.join(records)}: jamming fits (rheocap fit, phi_eff >= {phic_min:g} as jammed)\n")
 print("| quantity | paper | rheocap | how / why not |")

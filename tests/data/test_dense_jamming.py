@@ -68,8 +68,15 @@ c = [num(r[2]) for r in table.get("c", [])]
 check(len(c) == 1 and c[0] is not None and c[0] > 0, f"c reported from the dE table: {c}")
 check(all(r[1] for rows in table.values() for r in rows), "every row has the paper's value")
 j = json.load(open(out)) if os.path.exists(out) else {}
-check(set(j.get("fits", {})) >= {"hb", "yield", "contact", "powerlaw", "collapse"},
+check(set(j.get("fits", {})) >= {"hb", "yield", "contact", "powerlaw", "collapse", "collapse_phic"},
       f"the JSON holds every fit: {sorted(j.get('fits', {}))}")
+cp = j.get("fits", {}).get("collapse_phic", {})
+check(cp.get("params", {}).get("phi_c", {}).get("fixed") is True
+      and cp.get("params", {}).get("phi_c", {}).get("value") == 0.66,
+      f"the second collapse holds phi_c at the paper's 0.66: {cp.get('params', cp.get('failed'))}")
+pcrit = [num(r[2]) for r in table.get("p = Delta/(beta+Delta) (phi_c 0.66)", [])]
+check(len(pcrit) == 1 and pcrit[0] is not None and 0 < pcrit[0] < 1,
+      f"p from the held collapse reported, in (0, 1): {pcrit}")
 bad = subprocess.run(["/usr/bin/python3", os.path.join(src, "scripts", "dense_jamming.py"),
                       os.path.join(d, "missing.csv"), "--rheocap", exe], capture_output=True, text=True)
 check(bad.returncode == 2 and "no such record" in bad.stderr, f"a missing record: exit 2 ({bad.returncode})")
