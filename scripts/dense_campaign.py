@@ -41,6 +41,10 @@ Scale (environment, defaults in brackets):
                            area stiffness times its IBM mobility, docs/dense.md;
                            the paper finds the rheology insensitive to ka/kS) has
                            its own record (..._ka0.25.csv) on the same packings
+  RC_CAMPAIGN_SEED=S       [cells] seed of the packings [the scene's 1]; another
+                           seed packs other starting boxes (its own packings
+                           and record, ..._seed2.csv): whether a stop belongs
+                           to one packing's flow or to its phi_eff
   RC_CAMPAIGN_KINT=K       [cells] kappa_int, the node-node repulsion of
                            eq_mem_force_int [the scene's 0.001]; a stronger one
                            (the paper's interaction share reaches ~20 % at its
@@ -126,6 +130,14 @@ KINT = env_modulus("RC_CAMPAIGN_KINT")
 # summaries and work folder, named by it
 SCALE = "" if (R, BOX) == (6.0, (40, 40, 80)) else f"_r{R:g}_{BOX[0]}x{BOX[1]}x{BOX[2]}"
 SCALE += f"_s{STENCIL}" if STENCIL != 2 else ""
+# another packing seed is another set of starting boxes: its own packings
+SEED = os.environ.get("RC_CAMPAIGN_SEED")
+if SEED is not None and not (SEED.isdigit() and 1 <= int(SEED) <= 2**31 - 1):
+    print(f"dense_campaign.py: RC_CAMPAIGN_SEED={SEED}: allowed an integer in [1, 2^31 - 1]",
+          file=sys.stderr)
+    sys.exit(2)
+SEED = None if SEED is None or int(SEED) == 1 else int(SEED)  # 1: the scene's
+SCALE += f"_seed{SEED}" if SEED is not None else ""
 # the packer does not use the area moduli: a lower kappa_alpha shears the
 # same packings (the same starting boxes, so the two series differ only in
 # the moduli)
@@ -178,6 +190,7 @@ def header():
             + (f"kappa_alpha = kappa_A = {KALPHA:g} (RC_CAMPAIGN_KALPHA; the paper's 1), kappa_V = 1\n"
                if KALPHA is not None else "kappa_alpha = kappa_A = kappa_V = 1\n")
             + (f"# [cells] kappa_int = {KINT:g} (RC_CAMPAIGN_KINT; the scene's 0.001)\n" if KINT is not None else "")
+            + (f"# packings with [cells] seed = {SEED} (RC_CAMPAIGN_SEED; the scene's 1)\n" if SEED is not None else "")
             + f"# strain {STRAIN:g} per point after {TRANSIENT:g} discarded; errors from block averages of "
             "the time series (summary.json *_err); wall_seconds: a run resumed from its checkpoint "
             "(RC_CAMPAIGN_PARTS) sums its parts\n"
@@ -205,7 +218,8 @@ def pack_args(phi):
     (docs/dense.md); below 0.8 it is off (the scene's 0.5 is for its 0.9)."""
     args = ["--set", f"cells.pack_cutoff={2 * R / 9:.6g}", "--set", f"cells.pack_stiffen={PACK_STIFFEN:g}"]
     face = (0.4 if R <= 6 else 0.5 * R / 9) if phi >= 0.8 else 0
-    return args + ["--set", f"cells.pack_face_range={face:.6g}"]
+    seed = ["--set", f"cells.seed={SEED}"] if SEED is not None else []
+    return args + ["--set", f"cells.pack_face_range={face:.6g}"] + seed
 
 
 def ensure_packing(exe, phi, env):
