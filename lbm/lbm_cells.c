@@ -516,8 +516,8 @@ static void assign_owners(lbm_cells_t *c, const lbm_t *lb) {
     c->share_by_rank[r] = n;
     for (int k = 0; k < c->ncell; k++) {
       if (c->owner[k] != r) continue;
-      if (n > c->share_by_rank[r] && c->owner[k - 1] == r && k > 0 &&
-          c->share[2 * (n - 1)] + c->share[2 * (n - 1) + 1] == 3L * c->off[k]) {
+      /* a cell right after this rank's last run extends it */
+      if (n > c->share_by_rank[r] && c->share[2 * (n - 1)] + c->share[2 * (n - 1) + 1] == 3L * c->off[k]) {
         c->share[2 * (n - 1) + 1] += 3L * (c->off[k + 1] - c->off[k]);
         continue;
       }
@@ -609,10 +609,13 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     if (failed[1]) {
       /* a rank sees only its cells' pairs: every rank takes them all again
        * for the one-rank message (the run stops here) */
-      int *all = nr > 1 ? malloc(sizeof(int) * (size_t)c->ncell) : NULL;
-      for (int k = 0; all && k < c->ncell; k++) all[k] = k;
-      if (all) sr = repulsion(c, c->ncell, all, t);
-      free(all);
+      if (nr > 1) {
+        int *all = malloc(sizeof(int) * (size_t)c->ncell);
+        if (!all) return rc_error(RC_ENOMEM, "out of memory (after a repulsion failure on a rank)");
+        for (int k = 0; k < c->ncell; k++) all[k] = k;
+        sr = repulsion(c, c->ncell, all, t);
+        free(all);
+      }
       return sr != RC_OK ? sr : rc_error(RC_EINTERNAL, "the repulsion failed on a rank but not on "
                                          "all cells (a bug: please report it with the scene)");
     }

@@ -7,6 +7,11 @@
 
 #include "lbm_mpi.h"
 
+/* Index of grid position c in rank_at. */
+static int grid_index(const lbm_dist_t *d, const int c[3]) {
+  return (c[0] * d->dims[1] + c[1]) * d->dims[2] + c[2];
+}
+
 rc_status lbm_mpi_create(lbm_t *lb) {
   const lbm_params_t *p = &lb->p;
   lbm_dist_t *d = calloc(1, sizeof *d);
@@ -33,7 +38,7 @@ rc_status lbm_mpi_create(lbm_t *lb) {
   for (int r = 0; r < d->nranks; r++) {
     int c[3];
     rc_cart_coords(d->cart, r, c);
-    d->rank_at[(c[0] * d->dims[1] + c[1]) * d->dims[2] + c[2]] = r;
+    d->rank_at[grid_index(d, c)] = r;
   }
   d->a[0] = (LBM_MPI_X0 + d->n[0] + 1 + 7) / 8 * 8;
   d->nloc = (long)d->a[0] * d->a[1] * d->a[2];
@@ -81,7 +86,7 @@ int lbm_point_rank(const lbm_t *lb, const double x[3]) {
     }
     c[a] = lo;
   }
-  return d->rank_at[(c[0] * d->dims[1] + c[1]) * d->dims[2] + c[2]];
+  return d->rank_at[grid_index(d, c)];
 }
 
 static long global_idx(const lbm_t *lb, int x, int y, int z) {

@@ -78,6 +78,11 @@ def fit(name, kind, data, *opts):
     return j
 
 
+def pm(v, e):
+    """v ± e as the table prints it (v alone when there is no error)."""
+    return f"{v:.3g} ± {e:.2g}" if e is not None else f"{v:.3g}"
+
+
 def value(j, par):
     v = j["params"][par]
     return v["value"], v.get("err")
@@ -117,13 +122,13 @@ for phi in sorted(cas, key=float):
         rows.append(("q", PAPER["q"], "-", f"phi_eff {phi}: " + results["powerlaw"]["per_phi_eff"][phi]["failed"]))
         continue
     v, e = value(j, "q")
-    rows.append(("q", PAPER["q"], f"{v:.3g} ± {e:.2g}" if e is not None else f"{v:.3g}",
+    rows.append(("q", PAPER["q"], pm(v, e),
                  f"eta ~ Ca^q over the 3 largest Ca ({top[0]:.3g}..{top[-1]:.3g}), phi_eff {phi}"))
 if hb is None:
     rows.append(("p", PAPER["p"], "-", results["hb"]["failed"]))
 for g in hb.get("groups", [hb]) if hb is not None else []:
     v, e = value(g, "p")
-    rows.append(("p", PAPER["p"], f"{v:.3g} ± {e:.2g}" if e is not None else f"{v:.3g}",
+    rows.append(("p", PAPER["p"], pm(v, e),
                  f"Herschel-Bulkley exponent, phi_eff {g.get('group_value', '')}"))
 
 # phi_c and n from the Herschel-Bulkley yield stresses
@@ -134,7 +139,7 @@ if hb is not None:
     else:
         for par in ("phi_c", "n"):
             v, e = value(y, par)
-            rows.append((par, PAPER[par], f"{v:.3g} ± {e:.2g}", "fit yield on sigma_y(phi) of fit hb"))
+            rows.append((par, PAPER[par], pm(v, e), "fit yield on sigma_y(phi) of fit hb"))
     if squeeze is None:
         sq = os.path.join(work, "squeeze")
         p = subprocess.run([exe, "run", "data/scenes/squeeze.ini", "-q", "-o", sq],
@@ -147,7 +152,7 @@ if hb is not None:
                 "--table", squeeze)
         if c is not None:
             v, e = value(c, "c")
-            rows.append(("c", PAPER["c"], f"{v:.3g} ± {e:.2g}",
+            rows.append(("c", PAPER["c"], pm(v, e),
                          "fit contact, our dE ~ (delta/r)^2 (docs/squeeze_table.md), the paper's ^1.4"))
     if "contact" in results and "failed" in results["contact"]:
         rows.append(("c", PAPER["c"], "-", results["contact"]["failed"]))
@@ -160,7 +165,7 @@ if col is None:
 else:
     for par, key in (("phi_c", "collapse phi_c"), ("beta", "beta"), ("Delta", "Delta")):
         v, e = value(col, par)
-        rows.append((key, PAPER[key], f"{v:.3g} ± {e:.2g}", "Olsson-Teitel collapse of sigma-hat"))
+        rows.append((key, PAPER[key], pm(v, e), "Olsson-Teitel collapse of sigma-hat"))
 
 # the paper's collapse takes phi_c (and n, p) as known: with phi_c held,
 # the exponents are what the data can say (a free phi_c moves as rows come in)
@@ -171,12 +176,12 @@ if col is None:
 else:
     for par in ("beta", "Delta"):
         v, e = value(col, par)
-        rows.append((f"{par} (phi_c 0.66)", "-", f"{v:.3g} ± {e:.2g}",
+        rows.append((f"{par} (phi_c 0.66)", "-", pm(v, e),
                      "Olsson-Teitel collapse, phi_c held at the paper's 0.66"))
     pc, pe = col.get("p_critical"), col.get("p_critical_err")
     if pc is not None:
         rows.append(("p = Delta/(beta+Delta) (phi_c 0.66)", PAPER["p"],
-                     f"{pc:.3g} ± {pe:.2g}" if pe is not None else f"{pc:.3g}",
+                     pm(pc, pe),
                      "the critical Herschel-Bulkley exponent of that collapse"))
 
 print(f"{' + '.join(records)}: jamming fits (rheocap fit, phi_eff >= {phic_min:g} as jammed)\n")
