@@ -37,6 +37,12 @@ typedef struct {
    * (lbm_mpi.h); with force_field, each rank's field covers its own sites. */
   int distributed;
   int dims[3];
+  /* MPI build: the work each plane along axis a adds to its sites' (in
+   * fluid-site updates, nx/ny/nz entries, e.g. the membrane nodes of the
+   * cells whose centroid it holds): a cut axis is then cut into slabs of
+   * about equal work (lbm_balance.h) instead of evenly.  NULL: even cuts.
+   * Read by lbm_create only; no result depends on the cuts. */
+  const double *plane_work[3];
 } lbm_params_t;
 
 void lbm_params_default(lbm_params_t *p);
@@ -110,6 +116,8 @@ rc_status lbm_profile_ux(const lbm_t *lb, double *prof);
 
 /* 1 when the lattice is cut over MPI ranks; its process grid in dims. */
 int lbm_distributed(const lbm_t *lb, int dims[3]);
+/* The dims[a] + 1 planes where axis a is cut (0 .. n); NULL when not cut. */
+const int *lbm_distributed_cuts(const lbm_t *lb, int a);
 /* The rank whose own sites hold the point x (l.u.; site i covers
  * [i - 0.5, i + 0.5), wrapped into the box along every axis); 0 on a
  * lattice that is not cut.  The same answer on every rank. */

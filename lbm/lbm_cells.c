@@ -496,6 +496,21 @@ static void cell_centroid(const lbm_cells_t *c, int k, double g[3]) {
   }
 }
 
+void lbm_cells_plane_work(const lbm_cells_t *c, const int box[3], double node_work,
+                          double *work[3]) {
+  for (int a = 0; a < 3; a++)
+    for (int i = 0; i < box[a]; i++) work[a][i] = 0;
+  for (int k = 0; k < c->ncell; k++) {
+    double g[3];
+    cell_centroid(c, k, g);
+    for (int a = 0; a < 3; a++) {
+      long i = (long)floor(g[a] + 0.5) % box[a]; /* the plane lbm_point_rank takes */
+      if (i < 0) i += box[a];
+      work[a][i] += node_work * (c->off[k + 1] - c->off[k]);
+    }
+  }
+}
+
 /* Each cell to the rank whose sites hold its centroid (every rank decides
  * the same from the replicated positions), this rank's list, and the runs
  * of f each rank then fills. */

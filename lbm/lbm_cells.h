@@ -53,6 +53,13 @@ void lbm_cells_print(const lbm_cells_t *c);
 int lbm_cells_ncolumns(const lbm_cells_t *c);
 const char *lbm_cells_column(const lbm_cells_t *c, int i);
 
+/* The owners' membrane work per plane along each axis (box[a] entries
+ * each, overwritten): each cell's nodes times node_work, on the plane that
+ * holds its centroid as lbm_point_rank decides it (lbm_params_t
+ * plane_work: cuts balanced for the cells as placed). */
+void lbm_cells_plane_work(const lbm_cells_t *c, const int box[3], double node_work,
+                          double *work[3]);
+
 /* Readies lattice lb for the cells' stencil (lbm_ibm_prepare): call once,
  * before the first step. */
 rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb);

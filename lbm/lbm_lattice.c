@@ -56,6 +56,7 @@ rc_status lbm_create(const lbm_params_t *p, lbm_t **out) {
   if (p->distributed) {
     lattice_rates(lb);
     rc_status st = lbm_mpi_create(lb);
+    for (int a = 0; a < 3; a++) lb->p.plane_work[a] = NULL; /* the caller's, read once */
     if (st == RC_OK) st = lbm_mpi_init(lb, NULL, NULL);
     if (st != RC_OK) {
       lbm_free(lb);
@@ -451,6 +452,10 @@ rc_status lbm_profile_ux(const lbm_t *lb, double *prof) {
 int lbm_distributed(const lbm_t *lb, int dims[3]) {
   for (int a = 0; a < 3; a++) dims[a] = lb->dist ? lb->dist->dims[a] : 1;
   return lb->dist != NULL;
+}
+
+const int *lbm_distributed_cuts(const lbm_t *lb, int a) {
+  return lb->dist ? lb->dist->cut[a] : NULL;
 }
 
 void lbm_halo_size(const lbm_t *lb, long *doubles, int *messages) {

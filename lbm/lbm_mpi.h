@@ -103,8 +103,10 @@ static inline void lbm_mpi_site_force(const lbm_t *lb, long l, double F[3]) {
  * one line naming the smallest allowed subdomain, when a subdomain would be
  * thinner than LBM_MPI_MIN_EXTENT. */
 rc_status lbm_mpi_choose_dims(const int box[3], int nranks, const int want[3], int dims[3]);
-/* cut[r] = floor(r n / d), r = 0 .. d. */
-void lbm_mpi_cuts(int n, int d, int *cut);
+/* The cuts of axis a: even without `work` (lbm_params_t plane_work),
+ * else balanced over fluid plus work (lbm_balance.h). */
+rc_status lbm_mpi_axis_cuts(const int box[3], int a, const int dims[3], const double *work,
+                            int *cut);
 
 /* lbm_mpi_halo.c */
 rc_status lbm_mpi_halo_create(lbm_t *lb);

@@ -2,14 +2,25 @@
  * rank count, and where the cuts go. */
 #include <stdio.h>
 
+#include "lbm_balance.h"
 #include "lbm_mpi.h"
-
-void lbm_mpi_cuts(int n, int d, int *cut) {
-  for (int r = 0; r <= d; r++) cut[r] = (int)((long)r * n / d);
-}
 
 /* Thinnest subdomain of an axis of n sites cut d times. */
 static int thinnest(int n, int d) { return n / d; }
+
+rc_status lbm_mpi_axis_cuts(const int box[3], int a, const int dims[3], const double *work,
+                            int *cut) {
+  const int n = box[a], d = dims[a];
+  if (!work || d == 1) {
+    lbm_balance_even_cuts(n, d, cut);
+    return RC_OK;
+  }
+  /* never thinner than the even cuts' thinnest (what lbm_mpi_choose_dims
+   * accepted), nor than the widest stencil's halo needs where that fits */
+  const int even = thinnest(n, d);
+  const int m = even < LBM_BALANCE_MIN_EXTENT ? even : LBM_BALANCE_MIN_EXTENT;
+  return lbm_balance_cuts(n, d, work, (double)box[(a + 1) % 3] * box[(a + 2) % 3], m, cut);
+}
 
 /* Sites of the faces one rank exchanges, for the widest subdomain: the
  * halo a rank waits for. */

@@ -27,7 +27,7 @@ rc_status lbm_mpi_create(lbm_t *lb) {
   for (int a = 0; a < 3; a++) {
     d->cut[a] = malloc(sizeof(int) * (size_t)(d->dims[a] + 1));
     if (!d->cut[a]) return rc_error(RC_ENOMEM, "lattice: out of memory");
-    lbm_mpi_cuts(box[a], d->dims[a], d->cut[a]);
+    RC_TRY(lbm_mpi_axis_cuts(box, a, d->dims, p->plane_work[a], d->cut[a]));
     d->lo[a] = d->cut[a][d->coords[a]];
     d->n[a] = d->cut[a][d->coords[a] + 1] - d->lo[a];
     d->a[a] = d->n[a] + 2;

@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include "lbm.h"
+#include "lbm_balance.h"
 #include "lbm_bulk.h"
 #include "lbm_scene.h"
 #include "lbm_cells.h"
@@ -26,15 +27,35 @@
 
 typedef lbm_derived_t derived_t;
 
-static void print_derived(const lbm_t *lb, const derived_t *d, int threads) {
+/* How the split axes were cut: [parallel] balance, and each axis's slab
+ * work max / mean for those cuts and for even ones. */
+typedef struct {
+  int balanced;
+  double imb[3], imb_even[3];
+} cuts_note_t;
+
+static void print_derived(const lbm_t *lb, const derived_t *d, int threads,
+                          const cuts_note_t *cn) {
   const lbm_params_t *p = lbm_params(lb);
   printf("rheocap run: D3Q19 %s, lattice %d x %d x %d (%s), %d thread%s\n",
          p->collision == LBM_TRT ? "TRT" : "BGK", p->nx, p->ny, p->nz,
          p->walls ? "moving walls in z" : "periodic", threads, threads > 1 ? "s" : "");
   int dims[3];
-  if (lbm_distributed(lb, dims))
+  if (lbm_distributed(lb, dims)) {
     printf("  cut over %d MPI rank%s, process grid %d x %d x %d (threads per rank)\n",
            rc_par_size(), rc_par_size() > 1 ? "s" : "", dims[0], dims[1], dims[2]);
+    for (int a = 0; a < 3; a++) {
+      if (dims[a] == 1) continue;
+      const int *cut = lbm_distributed_cuts(lb, a);
+      printf("  %c cut at", "xyz"[a]);
+      for (int r = 1; r < dims[a]; r++) printf(" %d", cut[r]);
+      printf(" of %d", a == 0 ? p->nx : a == 1 ? p->ny : p->nz);
+      if (cn->balanced)
+        printf(" (balanced: fluid + membrane work per slab max/mean %.3f; even cuts %.3f)",
+               cn->imb[a], cn->imb_even[a]);
+      printf("\n");
+    }
+  }
   printf("  %-28s %12.6g  %s\n", "eta0 = (tau - 1/2)/3", d->eta0, "l.u.");
   printf("  %-28s %12.6g  %s\n", "shear rate 2u/nz", d->shear_rate, "1/step");
   printf("  %-28s %12.6g  %s\n", "wall speed u", d->wall_u, "l.u./step");
@@ -377,6 +398,44 @@ static rc_status add_snapshot(long **snaps, int *n, int *cap, long t) {
   return RC_OK;
 }
 
+/* [parallel] balance = cells: the owners' membrane work per plane, from
+ * the cells as placed, for cuts balanced over fluid and membranes
+ * (lbm_balance.h); nothing on one rank or without cells. */
+static rc_status balance_work(const rc_scene_t *s, lbm_params_t *p, const lbm_cells_t *cells,
+                              double *work[3], cuts_note_t *cn) {
+  if (!p->distributed || rc_par_size() == 1 || !cells) return RC_OK;
+  const char *how = "cells";
+  if (rc_scene_has(s, "parallel", "balance"))
+    RC_TRY(rc_scene_get_string(s, "parallel", "balance", &how));
+  if (strcmp(how, "cells")) return RC_OK;
+  const int box[3] = {p->nx, p->ny, p->nz};
+  for (int a = 0; a < 3; a++) {
+    work[a] = malloc(sizeof(double) * (size_t)box[a]);
+    if (!work[a]) return rc_error(RC_ENOMEM, "out of memory");
+  }
+  lbm_cells_plane_work(cells, box, LBM_BALANCE_NODE_WORK, work);
+  for (int a = 0; a < 3; a++) p->plane_work[a] = work[a];
+  cn->balanced = 1;
+  return RC_OK;
+}
+
+/* The note's figures, once the lattice has its cuts. */
+static void note_cuts(const lbm_t *lb, double *const work[3], cuts_note_t *cn) {
+  int dims[3];
+  if (!cn->balanced || !lbm_distributed(lb, dims)) return;
+  const lbm_params_t *p = lbm_params(lb);
+  const int box[3] = {p->nx, p->ny, p->nz};
+  for (int a = 0; a < 3; a++) {
+    int *even = malloc(sizeof(int) * (size_t)(dims[a] + 1));
+    if (!even) continue;
+    const double site = (double)box[(a + 1) % 3] * box[(a + 2) % 3];
+    lbm_balance_even_cuts(box[a], dims[a], even);
+    cn->imb[a] = lbm_balance_imbalance(dims[a], work[a], site, lbm_distributed_cuts(lb, a));
+    cn->imb_even[a] = lbm_balance_imbalance(dims[a], work[a], site, even);
+    free(even);
+  }
+}
+
 rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   lbm_params_t p;
   double rate;
@@ -440,9 +499,14 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
     }
   }
   rc_status st = outputs_setup(s, o, &out);
+  double *work[3] = {NULL, NULL, NULL};
+  cuts_note_t cuts = {0};
+  if (st == RC_OK) st = balance_work(s, &p, cells, work, &cuts);
   lbm_t *lb = NULL;
   lbm_bulk_t *bulk = NULL;
   if (st == RC_OK) st = lbm_create(&p, &lb);
+  if (st == RC_OK) note_cuts(lb, work, &cuts);
+  for (int a = 0; a < 3; a++) free(work[a]);
   if (st == RC_OK) st = lbm_bulk_create(&p, &bulk);
   if (st == RC_OK && cells) st = lbm_cells_prepare(cells, lb);
   /* with glue the fluid starts with the wall-driven linear profile: from
@@ -502,7 +566,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   }
   /* after the checkpoint is known good: a refused one is one line */
   if (st == RC_OK) {
-    print_derived(lb, &d, threads);
+    print_derived(lb, &d, threads, &cuts);
     if (cells) lbm_cells_print(cells);
     lbm_glue_print(glue);
     if (o->restart && !o->quiet)

@@ -22,7 +22,8 @@
 #     its trajectory bitwise that of the serial build ($RHEOCAP_SERIAL);
 #     a capsule across the x and z wraps of a periodic box
 #   multi: eighteen capsules with pair and wall repulsion and glued
-#     layers, the same, and threaded on one rank
+#     layers, the same, and threaded on one rank; twelve on 3 ranks with
+#     cuts balanced for the cells and with even cuts, both bitwise 1 rank
 #   cells_restart: a cell scene stopped on P ranks continues on others,
 #     bitwise the uninterrupted run; a serial build's checkpoint continues
 #     on 3 ranks with the serial trajectory
@@ -244,7 +245,22 @@ case "$mode" in
     # 19 800 sites on one rank: the lattice and the velocity field threaded
     OMP_NUM_THREADS=2 run 1 omp2 "$scenes/multi.ini"
     grep -q '"threads":.*2' "$out/omp2/summary.json" || { echo "FAIL: omp2 ran without threads"; fail=1; }
-    compare ref omp2 ;;
+    compare ref omp2
+    # x cuts balanced for the cells ([parallel] balance = cells, the
+    # default): 12 capsules, cut at 8 16 where even cuts are 10 20; both
+    # bitwise one rank
+    m=$scenes/multi.ini
+    run 1 bal1 "$m" --set cells.count=12
+    run 3 bal3 "$m" --set cells.count=12 --set parallel.dims=3,1,1
+    run 3 even3 "$m" --set cells.count=12 --set parallel.dims=3,1,1 --set parallel.balance=even
+    grep -q '^  x cut at 10 20 of 30$' "$out/even3.log" ||
+      { echo "FAIL: even cuts not at 10 20:"; grep 'cut at' "$out/even3.log"; fail=1; }
+    if ! grep -q '^  x cut at [0-9 ]* of 30 (balanced' "$out/bal3.log" ||
+      grep -q '^  x cut at 10 20 of' "$out/bal3.log"; then
+      echo "FAIL: balanced cuts are the even ones:"; grep 'cut at' "$out/bal3.log"; fail=1
+    fi
+    compare bal1 bal3
+    compare bal1 even3 ;;
   cells_restart)
     # odd step (75), the single RBC; even step (60) with glue, repulsion
     restart_same r rbc_cross 75 2:2,1,1 3:1,1,3
