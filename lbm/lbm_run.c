@@ -229,6 +229,14 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
     cJSON_AddNumberToObject(par, "ranks", rc_par_size());
     cJSON *dv = cJSON_AddArrayToObject(par, "dims");
     for (int a = 0; a < 3; a++) cJSON_AddItemToArray(dv, cJSON_CreateNumber(dims[a]));
+    cJSON *cv = cJSON_AddObjectToObject(par, "cuts"); /* the inner planes of each split axis */
+    for (int a = 0; a < 3; a++) {
+      if (dims[a] == 1) continue;
+      const int *cut = lbm_distributed_cuts(lb, a);
+      const char name[2] = {"xyz"[a], 0};
+      cJSON *ca = cJSON_AddArrayToObject(cv, name);
+      for (int r = 1; r < dims[a]; r++) cJSON_AddItemToArray(ca, cJSON_CreateNumber(cut[r]));
+    }
   }
   if (restart) { /* the result is of two binaries when the commits differ */
     cJSON *r = cJSON_AddObjectToObject(root, "restarted_from");

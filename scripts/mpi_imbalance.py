@@ -20,7 +20,7 @@ import sys
 import h5py
 import numpy as np
 
-MIN_EXTENT = 4  # LBM_MPI_MIN_EXTENT (lbm/lbm_mpi.h)
+MIN_EXTENT = 2  # LBM_MPI_MIN_EXTENT (lbm/lbm_mpi.h)
 
 
 def choose_dims(box, p):
