@@ -48,11 +48,15 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   p.distributed = distributed;
   lbm_cells_t *cells = NULL;
   if (st == RC_OK) st = lbm_cells_create(s, &p, rate, (p.tau - 0.5) / 3, &cells);
+  /* under MPI both lattices are cut as `rheocap run` cuts the scene */
+  double *work[3] = {NULL, NULL, NULL};
+  if (st == RC_OK && cells) st = lbm_cells_balance(cells, s, &p, work);
   lbm_t *fluid = NULL;
   lbm_t *coupled = NULL;
   if (st == RC_OK) st = lbm_create(&p, &fluid); /* fluid only: no force field */
   p.force_field = 1;
   if (st == RC_OK) st = lbm_create(&p, &coupled);
+  for (int a = 0; a < 3; a++) free(work[a]);
   if (st != RC_OK) {
     fprintf(stderr, "rheocap bench %s: %s\n", name, rc_last_error());
     lbm_cells_free(cells);

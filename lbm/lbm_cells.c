@@ -9,12 +9,15 @@
  * averaged over each sample interval: sigma^P = S / V with V = nx ny nz. */
 #include "lbm_cells.h"
 
+#include "lbm_balance.h"
+
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "lbm_balance.h"
 #include "lbm_glue.h"
 #include "lbm_ibm.h"
 #include "lbm_placement.h"
@@ -509,6 +512,23 @@ void lbm_cells_plane_work(const lbm_cells_t *c, const int box[3], double node_wo
       work[a][i] += node_work * (c->off[k + 1] - c->off[k]);
     }
   }
+}
+
+rc_status lbm_cells_balance(const lbm_cells_t *c, const rc_scene_t *s, lbm_params_t *p,
+                            double *work[3]) {
+  if (!p->distributed || rc_par_size() == 1) return RC_OK;
+  const char *how = "cells";
+  if (rc_scene_has(s, "parallel", "balance"))
+    RC_TRY(rc_scene_get_string(s, "parallel", "balance", &how));
+  if (strcmp(how, "cells")) return RC_OK;
+  const int box[3] = {p->nx, p->ny, p->nz};
+  for (int a = 0; a < 3; a++) {
+    work[a] = malloc(sizeof(double) * (size_t)box[a]);
+    if (!work[a]) return rc_error(RC_ENOMEM, "out of memory");
+  }
+  lbm_cells_plane_work(c, box, LBM_BALANCE_NODE_WORK, work);
+  for (int a = 0; a < 3; a++) p->plane_work[a] = work[a];
+  return RC_OK;
 }
 
 /* Each cell to the rank whose sites hold its centroid (every rank decides

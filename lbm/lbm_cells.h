@@ -60,6 +60,13 @@ const char *lbm_cells_column(const lbm_cells_t *c, int i);
 void lbm_cells_plane_work(const lbm_cells_t *c, const int box[3], double node_work,
                           double *work[3]);
 
+/* [parallel] balance = cells (the default) on more than one rank of the
+ * MPI build: work[a] (allocated here, the caller frees; left NULL
+ * otherwise) gets lbm_cells_plane_work with LBM_BALANCE_NODE_WORK, and
+ * p->plane_work points at it, for lbm_create's balanced cuts. */
+rc_status lbm_cells_balance(const lbm_cells_t *c, const rc_scene_t *s, lbm_params_t *p,
+                            double *work[3]);
+
 /* Readies lattice lb for the cells' stencil (lbm_ibm_prepare): call once,
  * before the first step. */
 rc_status lbm_cells_prepare(const lbm_cells_t *c, lbm_t *lb);

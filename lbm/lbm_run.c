@@ -406,27 +406,6 @@ static rc_status add_snapshot(long **snaps, int *n, int *cap, long t) {
   return RC_OK;
 }
 
-/* [parallel] balance = cells: the owners' membrane work per plane, from
- * the cells as placed, for cuts balanced over fluid and membranes
- * (lbm_balance.h); nothing on one rank or without cells. */
-static rc_status balance_work(const rc_scene_t *s, lbm_params_t *p, const lbm_cells_t *cells,
-                              double *work[3], cuts_note_t *cn) {
-  if (!p->distributed || rc_par_size() == 1 || !cells) return RC_OK;
-  const char *how = "cells";
-  if (rc_scene_has(s, "parallel", "balance"))
-    RC_TRY(rc_scene_get_string(s, "parallel", "balance", &how));
-  if (strcmp(how, "cells")) return RC_OK;
-  const int box[3] = {p->nx, p->ny, p->nz};
-  for (int a = 0; a < 3; a++) {
-    work[a] = malloc(sizeof(double) * (size_t)box[a]);
-    if (!work[a]) return rc_error(RC_ENOMEM, "out of memory");
-  }
-  lbm_cells_plane_work(cells, box, LBM_BALANCE_NODE_WORK, work);
-  for (int a = 0; a < 3; a++) p->plane_work[a] = work[a];
-  cn->balanced = 1;
-  return RC_OK;
-}
-
 /* The note's figures, once the lattice has its cuts. */
 static void note_cuts(const lbm_t *lb, double *const work[3], cuts_note_t *cn) {
   int dims[3];
@@ -509,7 +488,8 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   rc_status st = outputs_setup(s, o, &out);
   double *work[3] = {NULL, NULL, NULL};
   cuts_note_t cuts = {0};
-  if (st == RC_OK) st = balance_work(s, &p, cells, work, &cuts);
+  if (st == RC_OK && cells) st = lbm_cells_balance(cells, s, &p, work);
+  cuts.balanced = work[0] != NULL;
   lbm_t *lb = NULL;
   lbm_bulk_t *bulk = NULL;
   if (st == RC_OK) st = lbm_create(&p, &lb);
