@@ -140,6 +140,17 @@ if hb is not None:
         for par in ("phi_c", "n"):
             v, e = value(y, par)
             rows.append((par, PAPER[par], pm(v, e), "fit yield on sigma_y(phi) of fit hb"))
+    # as the collapse below: with phi_c held at the paper's, n is what the
+    # sigma_y above it can say (rows at or below phi_c are left out)
+    y = fit("yield_phic", "yield", hbtab, "--columns", "phi_eff_nominal,sigma_y,sigma_y_err",
+            "--phic", PAPER["collapse phi_c"])
+    if y is None:
+        rows.append(("n (phi_c 0.66)", PAPER["n"], "-", results["yield_phic"]["failed"]))
+    else:
+        v, e = value(y, "n")
+        rows.append(("n (phi_c 0.66)", PAPER["n"], pm(v, e),
+                     f"fit yield with phi_c held at the paper's 0.66 ({y.get('n', '?')} sigma_y, "
+                     f"{y.get('n_excluded', 0)} at or below it left out)"))
     if squeeze is None:
         sq = os.path.join(work, "squeeze")
         p = subprocess.run([exe, "run", "data/scenes/squeeze.ini", "-q", "-o", sq],

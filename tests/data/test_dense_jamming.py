@@ -8,7 +8,8 @@ follows Herschel-Bulkley, sigma-hat = sigma_y(phi) + 2 Ca^0.55 with
 sigma_y = 3 (phi - 0.62)^2.5, 1 % errors; two fluid phi below, and a
 jammed phi (0.95) with only 2 Ca, as a campaign has while it runs.  The
 script must recover p (each phi with enough Ca), phi_c and n from the record
-alone, leave the short phi out of the grouped fit and say so, report c from
+alone (and n again with phi_c held at 0.66, which must come out below
+2.5), leave the short phi out of the grouped fit and say so, report c from
 the example dE table, say why a fit it cannot make failed, and write the
 JSON it was asked for."""
 import json, os, subprocess, sys, tempfile
@@ -68,12 +69,22 @@ c = [num(r[2]) for r in table.get("c", [])]
 check(len(c) == 1 and c[0] is not None and c[0] > 0, f"c reported from the dE table: {c}")
 check(all(r[1] for rows in table.values() for r in rows), "every row has the paper's value")
 j = json.load(open(out)) if os.path.exists(out) else {}
-check(set(j.get("fits", {})) >= {"hb", "yield", "contact", "powerlaw", "collapse", "collapse_phic"},
+check(set(j.get("fits", {})) >= {"hb", "yield", "yield_phic", "contact", "powerlaw", "collapse",
+                                 "collapse_phic"},
       f"the JSON holds every fit: {sorted(j.get('fits', {}))}")
 cp = j.get("fits", {}).get("collapse_phic", {})
 check(cp.get("params", {}).get("phi_c", {}).get("fixed") is True
       and cp.get("params", {}).get("phi_c", {}).get("value") == 0.66,
       f"the second collapse holds phi_c at the paper's 0.66: {cp.get('params', cp.get('failed'))}")
+# sigma_y = 3 (phi - 0.62)^2.5 read with phi_c held at 0.66: a later onset
+# that must rise as steeply, so a smaller n (1.97 +- 0.06 on these rows)
+yp = j.get("fits", {}).get("yield_phic", {})
+check(yp.get("params", {}).get("phi_c", {}).get("fixed") is True
+      and yp.get("params", {}).get("phi_c", {}).get("value") == 0.66,
+      f"the second yield fit holds phi_c at 0.66: {yp.get('params', yp.get('failed'))}")
+nh = [num(r[2]) for r in table.get("n (phi_c 0.66)", [])]
+check(len(nh) == 1 and nh[0] is not None and 1.5 < nh[0] < 2.4,
+      f"n with phi_c held at 0.66 below the true 2.5 (1.5..2.4): {nh}")
 pcrit = [num(r[2]) for r in table.get("p = Delta/(beta+Delta) (phi_c 0.66)", [])]
 check(len(pcrit) == 1 and pcrit[0] is not None and 0 < pcrit[0] < 1,
       f"p from the held collapse reported, in (0, 1): {pcrit}")
