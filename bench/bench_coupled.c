@@ -50,7 +50,7 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   if (st == RC_OK) st = lbm_cells_create(s, &p, rate, (p.tau - 0.5) / 3, &cells);
   /* under MPI both lattices are cut as `rheocap run` cuts the scene */
   double *work[3] = {NULL, NULL, NULL};
-  if (st == RC_OK && cells) st = lbm_cells_balance(cells, s, &p, work);
+  if (st == RC_OK && cells) st = lbm_cells_balance(cells, s, &p, NULL, work);
   lbm_t *fluid = NULL;
   lbm_t *coupled = NULL;
   if (st == RC_OK) st = lbm_create(&p, &fluid); /* fluid only: no force field */

@@ -484,12 +484,12 @@ static rc_status item_forces(lbm_cells_t *c, int it) {
 
 /* Where cell k's nodes are: the mean of their minimum images about its
  * first node, wrapped into the box. */
-static void cell_centroid(const lbm_cells_t *c, int k, double g[3]) {
-  const double *x0 = c->x + 3 * c->off[k];
+static void centroid_of(const lbm_cells_t *c, const double *x, int k, double g[3]) {
+  const double *x0 = x + 3 * c->off[k];
   double s[3] = {0, 0, 0};
   for (int i = c->off[k]; i < c->off[k + 1]; i++)
     for (int a = 0; a < 3; a++) {
-      double d = c->x[3 * i + a] - x0[a];
+      double d = x[3 * i + a] - x0[a];
       if (c->periodic[a]) d -= c->box[a] * nearbyint(d / c->box[a]);
       s[a] += d;
     }
@@ -499,13 +499,15 @@ static void cell_centroid(const lbm_cells_t *c, int k, double g[3]) {
   }
 }
 
-void lbm_cells_plane_work(const lbm_cells_t *c, const int box[3], double node_work,
-                          double *work[3]) {
+static void cell_centroid(const lbm_cells_t *c, int k, double g[3]) { centroid_of(c, c->x, k, g); }
+
+void lbm_cells_plane_work(const lbm_cells_t *c, const double *x, const int box[3],
+                          double node_work, double *work[3]) {
   for (int a = 0; a < 3; a++)
     for (int i = 0; i < box[a]; i++) work[a][i] = 0;
   for (int k = 0; k < c->ncell; k++) {
     double g[3];
-    cell_centroid(c, k, g);
+    centroid_of(c, x ? x : c->x, k, g);
     for (int a = 0; a < 3; a++) {
       long i = (long)floor(g[a] + 0.5) % box[a]; /* the plane lbm_point_rank takes */
       if (i < 0) i += box[a];
@@ -514,8 +516,31 @@ void lbm_cells_plane_work(const lbm_cells_t *c, const int box[3], double node_wo
   }
 }
 
+/* The node positions of a restart's checkpoint (NULL when it cannot be
+ * read as one: the restart itself then says why). */
+static double *checkpoint_positions(const lbm_cells_t *c, const char *path) {
+  rc_h5_t *h = NULL;
+  size_t n = 0;
+  double *x = NULL;
+  if (rc_h5_open_read_all(path, &h) == RC_OK && rc_h5_size(h, "/cells/positions", &n) == RC_OK &&
+      n == 3 * (size_t)c->nnode && (x = malloc(sizeof(double) * n)) != NULL &&
+      rc_h5_read_double(h, "/cells/positions", x, n) != RC_OK) {
+    free(x);
+    x = NULL;
+  }
+  rc_h5_close(h);
+  rc_error_clear();
+  /* every rank balances alike or none does */
+  int none = x == NULL;
+  if (rc_par_max_int(&none, 1) != RC_OK || none) {
+    free(x);
+    return NULL;
+  }
+  return x;
+}
+
 rc_status lbm_cells_balance(const lbm_cells_t *c, const rc_scene_t *s, lbm_params_t *p,
-                            double *work[3]) {
+                            const char *restart, double *work[3]) {
   if (!p->distributed || rc_par_size() == 1) return RC_OK;
   const char *how = "cells";
   if (rc_scene_has(s, "parallel", "balance"))
@@ -526,7 +551,10 @@ rc_status lbm_cells_balance(const lbm_cells_t *c, const rc_scene_t *s, lbm_param
     work[a] = malloc(sizeof(double) * (size_t)box[a]);
     if (!work[a]) return rc_error(RC_ENOMEM, "out of memory");
   }
-  lbm_cells_plane_work(c, box, LBM_BALANCE_NODE_WORK, work);
+  /* a restart balances for where the cells are now */
+  double *x = restart ? checkpoint_positions(c, restart) : NULL;
+  lbm_cells_plane_work(c, x, box, LBM_BALANCE_NODE_WORK, work);
+  free(x);
   for (int a = 0; a < 3; a++) p->plane_work[a] = work[a];
   return RC_OK;
 }

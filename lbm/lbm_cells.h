@@ -55,17 +55,20 @@ const char *lbm_cells_column(const lbm_cells_t *c, int i);
 
 /* The owners' membrane work per plane along each axis (box[a] entries
  * each, overwritten): each cell's nodes times node_work, on the plane that
- * holds its centroid as lbm_point_rank decides it (lbm_params_t
- * plane_work: cuts balanced for the cells as placed). */
-void lbm_cells_plane_work(const lbm_cells_t *c, const int box[3], double node_work,
-                          double *work[3]);
+ * holds its centroid as lbm_point_rank decides it, for the node positions
+ * x (NULL: the cells' own) (lbm_params_t plane_work: balanced cuts). */
+void lbm_cells_plane_work(const lbm_cells_t *c, const double *x, const int box[3],
+                          double node_work, double *work[3]);
 
 /* [parallel] balance = cells (the default) on more than one rank of the
  * MPI build: work[a] (allocated here, the caller frees; left NULL
  * otherwise) gets lbm_cells_plane_work with LBM_BALANCE_NODE_WORK, and
- * p->plane_work points at it, for lbm_create's balanced cuts. */
+ * p->plane_work points at it, for lbm_create's balanced cuts.  For the
+ * cells as placed, or, with `restart` (a checkpoint path, or NULL), as
+ * that checkpoint holds them (as placed when it cannot be read: the
+ * restart says why).  Collective. */
 rc_status lbm_cells_balance(const lbm_cells_t *c, const rc_scene_t *s, lbm_params_t *p,
-                            double *work[3]);
+                            const char *restart, double *work[3]);
 
 /* Readies lattice lb for the cells' stencil (lbm_ibm_prepare): call once,
  * before the first step. */

@@ -488,7 +488,7 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   rc_status st = outputs_setup(s, o, &out);
   double *work[3] = {NULL, NULL, NULL};
   cuts_note_t cuts = {0};
-  if (st == RC_OK && cells) st = lbm_cells_balance(cells, s, &p, work);
+  if (st == RC_OK && cells) st = lbm_cells_balance(cells, s, &p, o->restart, work);
   cuts.balanced = work[0] != NULL;
   lbm_t *lb = NULL;
   lbm_bulk_t *bulk = NULL;

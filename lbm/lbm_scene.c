@@ -37,8 +37,9 @@ static const rc_key_spec specs[] = {
      "with the least halo; results are the same for every grid"},
     {"parallel", "balance", RC_KEY_CHOICE, "cells", 0, 0, RC_KEY_RUNTIME, "cells|even", "",
      "MPI build, with cells: cut each split axis where the fluid sites plus 22 x the membrane "
-     "nodes of the cells whose centroid a plane holds even out over the ranks (cells, from "
-     "the placement at the start), or evenly (even); results are the same either way"},
+     "nodes of the cells whose centroid a plane holds even out over the ranks (cells: as "
+     "placed, or as a restart's checkpoint holds them), or evenly (even); results are the "
+     "same either way"},
 };
 
 const rc_key_spec *lbm_scene_specs(int *n) {

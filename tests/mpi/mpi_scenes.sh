@@ -26,7 +26,8 @@
 #     cuts balanced for the cells and with even cuts, both bitwise 1 rank
 #   cells_restart: a cell scene stopped on P ranks continues on others,
 #     bitwise the uninterrupted run; a serial build's checkpoint continues
-#     on 3 ranks with the serial trajectory
+#     on 3 ranks with the serial trajectory; a restart cuts the box for
+#     the checkpoint's cells (another cut than the first run's), bitwise
 #   signal: SIGUSR1 to mpirun stops 2 ranks at one sample (exit 4, one
 #     line, a checkpoint); the checkpoint continues on 3 ranks bitwise the
 #     uninterrupted run on 1 rank
@@ -265,6 +266,20 @@ case "$mode" in
     # odd step (75), the single RBC; even step (60) with glue, repulsion
     restart_same r rbc_cross 75 2:2,1,1 3:1,1,3
     restart_same m multi 60 3:1,3,1 2:1,1,2 1:1,1,1
+    # a restart cuts for where the cells are in its checkpoint: the RBC
+    # has moved about 5 l.u. along x by step 600, so the x cut moves
+    # (4 at the start, 7 after), and the continuation stays bitwise
+    r=$scenes/rbc_cross.ini
+    ra=(--set output.every=100 --set output.checkpoint_every=600)
+    run 1 bwhole "$r" "${ra[@]}" --set run.steps=700
+    run 2 bfirst "$r" "${ra[@]}" --set run.steps=600 --set parallel.dims=2,1,1
+    run 2 bcont "$r" "${ra[@]}" --set run.steps=700 --set parallel.dims=2,1,1 \
+      --restart "$out/bfirst/checkpoint.h5"
+    c0=$(grep '^  x cut at' "$out/bfirst.log"); c1=$(grep '^  x cut at' "$out/bcont.log")
+    if [[ -z $c0 || -z $c1 || ${c0%% of*} == "${c1%% of*}" ]]; then
+      echo "FAIL: the restart's cut is not the checkpoint's: '$c0' then '$c1'"; fail=1
+    fi
+    compare bwhole bcont
     m=$scenes/multi.ini
     # forces held for 2 steps, on 3 ranks
     run 1 held1 "$m" --set cells.force_every=2
