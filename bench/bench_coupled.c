@@ -97,6 +97,12 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
    * this rank computes, the nodes within its reach */
   printf("%s_forces_share %.4f\n", name, share_f);
   printf("%s_spread_share %.4f\n", name, share_s);
+  double sent = 0, gather = 0;
+  if (lbm_cells_force_traffic(cells, &sent, &gather) == RC_OK && gather > 0) {
+    /* the forces all ranks send: routed, against an allgather's */
+    printf("%s_force_doubles_sent_per_step %.0f\n", name, sent);
+    printf("%s_force_doubles_allgather_per_step %.0f\n", name, gather);
+  }
   printf("%s_ms_per_step %.3f\n", name, 1e3 * tc);
   if (ms) *ms = 1e3 * tc;
   printf("%s_ratio %.3f\n", name, tc / tf);

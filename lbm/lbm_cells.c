@@ -27,6 +27,7 @@
 #include "mem_shape.h"
 #include "mem_stresslet.h"
 #include "mem_wall.h"
+#include "rc_fixsum.h"
 #include "rc_output.h"
 #include "rc_par.h"
 #include "rc_provenance.h"
@@ -102,6 +103,8 @@ struct lbm_cells_s {
   long *share;       /* 2 ncell: the runs of f the ranks' cells fill (rc_par_share_runs) */
   int *share_by_rank; /* size + 1: rank r's runs are share[2q], share[2q + 1] for q in [by[r], by[r + 1]) */
   double *share_work; /* 3 nnode: the exchange's buffer */
+  lbm_ibm_route_t *route; /* each cell's forces to the ranks that spread it */
+  long routed, routed_gather; /* exchanges routed, and the doubles an allgather would send */
   double *s_int;
   int use_term[MEM_NTERMS];
   mem_pairs_t *pairs;
@@ -170,6 +173,7 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
     c->share_by_rank = malloc(sizeof(int) * ((size_t)rc_par_size() + 1));
     c->share_work = malloc(sizeof(double) * 3 * (size_t)c->nnode);
     bad |= !c->share || !c->share_by_rank || !c->share_work;
+    bad |= lbm_ibm_route_create(&c->route) != RC_OK;
   }
   c->phase = calloc((size_t)c->ncell, sizeof(mem_phase_t));
   c->acc = calloc((size_t)c->ncell, sizeof(mem_stress_t));
@@ -198,6 +202,7 @@ void lbm_cells_free(lbm_cells_t *c) {
   free(c->share);
   free(c->share_by_rank);
   free(c->share_work);
+  lbm_ibm_route_free(c->route);
   free(c->s_int);
   free(c->phase);
   free(c->acc);
@@ -594,9 +599,19 @@ static void assign_owners(lbm_cells_t *c, const lbm_t *lb) {
 
 /* Every rank's forces from every other: each rank's cells are runs of
  * nodes, fixed between two samples. */
-static rc_status share_forces(lbm_cells_t *c) {
+static rc_status share_forces(lbm_cells_t *c, lbm_t *lb) {
   if (rc_par_size() == 1) return RC_OK;
-  return rc_par_share_runs(c->f, c->share, c->share_by_rank, c->share_work);
+  /* held forces (force_every > 1) are spread for several steps, also by
+   * ranks a cell moves into meanwhile: every rank gets them all */
+  if (c->force_every > 1)
+    return rc_par_share_runs(c->f, c->share, c->share_by_rank, c->share_work);
+  /* else each cell's to the ranks its stencils reach this step */
+  c->routed++;
+  for (int q = 0; q < c->nowned; q++) {
+    const int k = c->owned[q];
+    c->routed_gather += 3L * (c->off[k + 1] - c->off[k]) * (rc_par_size() - 1);
+  }
+  return lbm_ibm_route_forces(c->route, lb, c->stencil, c->ncell, c->off, c->owner, c->x, c->f);
 }
 
 /* Pair and wall repulsion on the nodes of the cells cells[0..n), with
@@ -682,7 +697,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
       return sr != RC_OK ? sr : rc_error(RC_EINTERNAL, "the repulsion failed on a rank but not on "
                                          "all cells (a bug: please report it with the scene)");
     }
-    RC_TRY(share_forces(c));
+    RC_TRY(share_forces(c, lb));
     PHASE(LBM_CELLS_EXCHANGE);
     /* each cell's interaction stresslet is summed by its rank alone */
     for (int q = 0; (c->pairs || c->use_wall) && q < c->nowned; q++)
@@ -690,7 +705,9 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
                                     c->s_int + 9 * (size_t)c->owned[q]));
     c->nacc++;
   }
-  if (c->glue) RC_TRY(lbm_glue_step(c->glue, t, c->x, c->f, c->steps % c->force_every == 0));
+  if (c->glue)
+    RC_TRY(lbm_glue_step(c->glue, t, c->x, c->f, c->steps % c->force_every == 0, c->nowned,
+                         c->owned));
   PHASE(LBM_CELLS_PAIRS);
   /* the field holds only the previous step's stencils: zero just those */
   RC_TRY(c->spread_before ? lbm_ibm_clear_plan(lb, c->plan) : lbm_ibm_clear(lb));
@@ -789,6 +806,20 @@ void lbm_cells_cpu_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
 void lbm_cells_rank_work(const lbm_cells_t *c, double *forces, double *spread) {
   *forces = c->ncell > 0 ? (double)c->nowned / c->ncell : 0;
   *spread = c->work_steps > 0 ? (double)c->work_spread / ((double)c->work_steps * c->nnode) : 0;
+}
+
+rc_status lbm_cells_force_traffic(const lbm_cells_t *c, double *sent, double *gather) {
+  rc_fixsum_t v[2];
+  rc_fixsum_zero(&v[0]);
+  rc_fixsum_zero(&v[1]);
+  if (c->routed > 0) {
+    rc_fixsum_add(&v[0], (double)lbm_ibm_route_sent(c->route) / c->routed);
+    rc_fixsum_add(&v[1], (double)c->routed_gather / c->routed);
+  }
+  RC_TRY(rc_par_sum_fix(v, 2));
+  *sent = rc_fixsum_value(&v[0]);
+  *gather = rc_fixsum_value(&v[1]);
+  return RC_OK;
 }
 
 const char *lbm_cells_phase_name(int phase) {

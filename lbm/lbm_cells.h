@@ -88,6 +88,10 @@ const char *lbm_cells_phase_name(int phase);
  * nodes it spread and interpolated (the cells within its reach), over all,
  * averaged over the steps since creation. */
 void lbm_cells_rank_work(const lbm_cells_t *c, double *forces, double *spread);
+/* MPI, collective: the force doubles all ranks sent per routed exchange
+ * (each cell's to the ranks that spread it), and what an allgather of
+ * their cells' forces would have sent; 0, 0 without exchanges. */
+rc_status lbm_cells_force_traffic(const lbm_cells_t *c, double *sent, double *gather);
 int lbm_cells_count(const lbm_cells_t *c);
 /* Glued wall layers: the step adds g's spring forces to the node forces
  * (on force steps, held with them) and the checkpoint holds its state; g

@@ -7,6 +7,8 @@
 #include <string.h>
 
 #include "lbm_cells.h"
+#include "rc_fixsum.h"
+#include "rc_par.h"
 
 struct lbm_glue_s {
   lbm_glue_params_t p;
@@ -169,20 +171,33 @@ static void slab(const lbm_glue_t *g, const double *x, double *zlo, double *zhi)
  * cells' stresslets whole, it is exact for cells that straddle the slab's
  * edges.  Returns the slab's mean times A H, like a stresslet (divided,
  * as S_bulk is, by the slab volume of the time-mean bounds). */
-static double slab_shear_force(const lbm_glue_t *g, const double *x, const double *f) {
+static rc_status slab_shear_force(const lbm_glue_t *g, const double *x, const double *f,
+                                  int nown, const int *own, double *out) {
   double zlo, zhi;
   slab(g, x, &zlo, &zhi);
   const double H = zhi - zlo;
-  if (!(H > 0)) return 0;
-  double sum = 0;
-  for (int i = 0; i < g->off[g->ncell]; i++)
-    sum -= f[3 * i] * fmin(fmax(x[3 * i + 2] - zlo, 0), H);
-  return sum;
+  /* each cell's sum in node order, by the rank that holds its forces,
+   * and the cells' sums exactly: the same bits for every rank count */
+  rc_fixsum_t sum;
+  rc_fixsum_zero(&sum);
+  for (int q = 0; H > 0 && q < nown; q++) {
+    const int k = own[q];
+    double part = 0;
+    for (int i = g->off[k]; i < g->off[k + 1]; i++)
+      part -= f[3 * i] * fmin(fmax(x[3 * i + 2] - zlo, 0), H);
+    rc_fixsum_add(&sum, part);
+  }
+  RC_TRY(rc_par_sum_fix(&sum, 1));
+  *out = rc_fixsum_value(&sum);
+  return RC_OK;
 }
 
-rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int compute) {
+rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int compute,
+                        int nown, const int *own) {
   if (compute) {
-    g->plane_xz += slab_shear_force(g, x, f);
+    double plane;
+    RC_TRY(slab_shear_force(g, x, f, nown, own, &plane));
+    g->plane_xz += plane;
     g->nplane++;
     const double dt = (double)(t - g->t0);
     int worst = -1;

@@ -54,8 +54,13 @@ void lbm_glue_print(const lbm_glue_t *g);
 /* One coupled step at lattice time t: if `compute`, the spring forces at
  * the positions x are recomputed (guard on the lag) and added to the node
  * forces f; in every step the glue force given to the fluid is added to the
- * per-wall sums (the forces are held between force steps). */
-rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int compute);
+ * per-wall sums (the forces are held between force steps).  The slab's
+ * shear force is summed over the cells own[0 .. nown), whose forces this
+ * rank holds (under MPI the cells it owns, every cell once over the
+ * ranks): each cell's sum in node order, the cells' sums exactly, over
+ * the ranks (collective), so its bits do not depend on the rank count. */
+rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int compute,
+                        int nown, const int *own);
 
 int lbm_glue_side(const lbm_glue_t *g, int cell); /* LBM_GLUE_NONE/BOTTOM/TOP */
 void lbm_glue_counts(const lbm_glue_t *g, int *bottom, int *top);

@@ -60,4 +60,18 @@ rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u
  * spread forces, it leaves the field as lbm_ibm_clear does. */
 rc_status lbm_ibm_clear_plan(lbm_t *lb, const lbm_ibm_plan_t *p);
 
+/* Under MPI, the forces f of each group g (points off[g] .. off[g + 1]),
+ * computed by rank owner[g] alone, copied bit for bit to the ranks whose
+ * sites the group's stencils may reach (the plan update's test, on the
+ * same positions x), and to no other: afterwards every rank holds the
+ * forces of every group it spreads.  Collective; every rank passes the
+ * same off, owner and x.  Nothing on one rank or without MPI. */
+typedef struct lbm_ibm_route_s lbm_ibm_route_t;
+rc_status lbm_ibm_route_create(lbm_ibm_route_t **out);
+void lbm_ibm_route_free(lbm_ibm_route_t *r); /* NULL-safe */
+rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
+                               const int *off, const int *owner, const double *x, double *f);
+/* Doubles this rank has sent over all calls. */
+long lbm_ibm_route_sent(const lbm_ibm_route_t *r);
+
 #endif

@@ -66,5 +66,10 @@ rc_status lbm_ibm_mpi_interpolate(lbm_t *lb, const lbm_ibm_plan_t *p, double *u)
  * stencil's reach), or if a position is not finite or past the
  * walls (so that every rank meets the same failure); 0 if none can. */
 int lbm_ibm_mpi_reaches(const lbm_t *lb, lbm_stencil s, const double *x, long n);
+/* Its two halves: the bounding box of n points (0 when a coordinate is
+ * not finite), and whether a box can reach rank `rank`'s sites. */
+int lbm_ibm_mpi_bbox(const double *x, long n, double lo[3], double hi[3]);
+int lbm_ibm_mpi_box_reaches(const lbm_t *lb, lbm_stencil s, const double lo[3],
+                            const double hi[3], int finite, int rank);
 
 #endif

@@ -78,20 +78,27 @@ static int meets(long a0, long a1, int N, int periodic, int lo, int n) {
   return (s < hi && e >= lo) || e - N >= lo;
 }
 
-int lbm_ibm_mpi_reaches(const lbm_t *lb, lbm_stencil s, const double *x, long n) {
-  const lbm_dist_t *d = lb->dist;
-  if (!d || n <= 0) return 1;
-  const int N[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
-  if (d->n[0] == N[0] && d->n[1] == N[1] && d->n[2] == N[2]) return 1; /* one rank: all */
-  double lo[3], hi[3];
-  for (int a = 0; a < 3; a++) lo[a] = hi[a] = x[a];
+int lbm_ibm_mpi_bbox(const double *x, long n, double lo[3], double hi[3]) {
+  for (int a = 0; a < 3; a++) lo[a] = hi[a] = n > 0 ? x[a] : 0;
   for (long m = 0; m < n; m++)
     for (int a = 0; a < 3; a++) {
       const double v = x[3 * m + a];
-      if (!isfinite(v)) return 1;
+      if (!isfinite(v)) return 0;
       if (v < lo[a]) lo[a] = v;
       if (v > hi[a]) hi[a] = v;
     }
+  return 1;
+}
+
+int lbm_ibm_mpi_box_reaches(const lbm_t *lb, lbm_stencil s, const double lo[3],
+                            const double hi[3], int finite, int rank) {
+  const lbm_dist_t *d = lb->dist;
+  if (!d) return 1;
+  const int N[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
+  int blo[3], bn[3];
+  lbm_mpi_rank_box(d, rank, blo, bn);
+  if (bn[0] == N[0] && bn[1] == N[1] && bn[2] == N[2]) return 1; /* one rank: all */
+  if (!finite) return 1;
   for (int a = 0; a < 3; a++) {
     const int periodic = a < 2 || !lb->p.walls;
     /* a stencil's failure (every weight beyond a wall: z <= -1 or z >= N
@@ -100,11 +107,18 @@ int lbm_ibm_mpi_reaches(const lbm_t *lb, lbm_stencil s, const double *x, long n)
     /* a stencil's sites: floor(x), floor(x) + 1 for 2 points; within
      * floor(x) - 1 .. floor(x) + 2 for 3 (round(x) -+ 1) and 4 */
     const long below = s == LBM_STENCIL_2 ? 0 : 1, above = s == LBM_STENCIL_2 ? 1 : 2;
-    if (!meets((long)floor(lo[a]) - below, (long)floor(hi[a]) + above, N[a], periodic, d->lo[a],
-               d->n[a]))
+    if (!meets((long)floor(lo[a]) - below, (long)floor(hi[a]) + above, N[a], periodic, blo[a],
+               bn[a]))
       return 0;
   }
   return 1;
+}
+
+int lbm_ibm_mpi_reaches(const lbm_t *lb, lbm_stencil s, const double *x, long n) {
+  if (!lb->dist || n <= 0) return 1;
+  double lo[3], hi[3];
+  const int finite = lbm_ibm_mpi_bbox(x, n, lo, hi);
+  return lbm_ibm_mpi_box_reaches(lb, s, lo, hi, finite, lb->dist->rank);
 }
 
 static inline void add(lbm_dist_t *d, int gx, int ly, int lz, double w, const double *f) {

@@ -117,6 +117,9 @@ rc_status lbm_mpi_halo_forward(lbm_t *lb);
 rc_status lbm_mpi_halo_reverse(lbm_t *lb);
 
 /* lbm_mpi_lattice.c */
+/* Rank r's interior [lo, lo + n) in global sites (own sites of r's box,
+ * in (i, z, y, x) order, are at the global index of the internal layout). */
+void lbm_mpi_rank_box(const lbm_dist_t *d, int r, int lo[3], int n[3]);
 rc_status lbm_mpi_create(lbm_t *lb);
 void lbm_mpi_free(lbm_dist_t *d);
 rc_status lbm_mpi_init(lbm_t *lb, const double *rho, const double *u);

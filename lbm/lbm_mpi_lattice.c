@@ -310,9 +310,7 @@ rc_status lbm_mpi_step(lbm_t *lb, long n) {
   return RC_OK;
 }
 
-/* Own sites of rank r's box, in (i, z, y, x) order, are at the global
- * index of the internal layout. */
-static void box_of(const lbm_dist_t *d, int r, int lo[3], int n[3]) {
+void lbm_mpi_rank_box(const lbm_dist_t *d, int r, int lo[3], int n[3]) {
   int c[3];
   rc_cart_coords(d->cart, r, c);
   for (int a = 0; a < 3; a++) {
@@ -351,7 +349,7 @@ static rc_status gather_sites(const lbm_t *lb, int per,
     if (d->rank == 0)
       for (int r = 0; r < d->nranks; r++) {
         int lo[3], n[3];
-        box_of(d, r, lo, n);
+        lbm_mpi_rank_box(d, r, lo, n);
         counts[r] = (long)per * n[0] * n[1] * n[2];
       }
     st = rc_par_gather_double(send, per * nown, recv, counts);
@@ -361,7 +359,7 @@ static rc_status gather_sites(const lbm_t *lb, int per,
     long at = 0;
     for (int r = 0; r < d->nranks; r++) {
       int lo[3], n[3];
-      box_of(d, r, lo, n);
+      lbm_mpi_rank_box(d, r, lo, n);
       const long nr = (long)n[0] * n[1] * n[2];
       for (int j = 0; j < per; j++)
         for (int z = 0; z < n[2]; z++)
