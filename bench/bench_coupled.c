@@ -56,7 +56,10 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
   if (st == RC_OK) st = lbm_create(&p, &fluid); /* fluid only: no force field */
   p.force_field = 1;
   if (st == RC_OK) st = lbm_create(&p, &coupled);
-  for (int a = 0; a < 3; a++) free(work[a]);
+  for (int a = 0; a < 3; a++) {
+    free(work[a]);
+    p.plane_work[a] = NULL; /* read by lbm_create only */
+  }
   if (st != RC_OK) {
     fprintf(stderr, "rheocap bench %s: %s\n", name, rc_last_error());
     lbm_cells_free(cells);

@@ -9,8 +9,6 @@
  * averaged over each sample interval: sigma^P = S / V with V = nx ny nz. */
 #include "lbm_cells.h"
 
-#include "lbm_balance.h"
-
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -504,7 +502,9 @@ static void centroid_of(const lbm_cells_t *c, const double *x, int k, double g[3
   }
 }
 
-static void cell_centroid(const lbm_cells_t *c, int k, double g[3]) { centroid_of(c, c->x, k, g); }
+static void cell_centroid(const lbm_cells_t *c, int k, double g[3]) {
+  centroid_of(c, c->x, k, g);
+}
 
 void lbm_cells_plane_work(const lbm_cells_t *c, const double *x, const int box[3],
                           double node_work, double *work[3]) {
@@ -597,8 +597,8 @@ static void assign_owners(lbm_cells_t *c, const lbm_t *lb) {
   c->share_by_rank[nr] = n;
 }
 
-/* Every rank's forces from every other: each rank's cells are runs of
- * nodes, fixed between two samples. */
+/* The forces each rank computed (its cells, fixed between two samples)
+ * to the ranks that need them. */
 static rc_status share_forces(lbm_cells_t *c, lbm_t *lb) {
   if (rc_par_size() == 1) return RC_OK;
   /* held forces (force_every > 1) are spread for several steps, also by

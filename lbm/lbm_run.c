@@ -494,7 +494,10 @@ rc_status lbm_run_scene(const rc_scene_t *s, const lbm_run_opts_t *o) {
   lbm_bulk_t *bulk = NULL;
   if (st == RC_OK) st = lbm_create(&p, &lb);
   if (st == RC_OK) note_cuts(lb, work, &cuts);
-  for (int a = 0; a < 3; a++) free(work[a]);
+  for (int a = 0; a < 3; a++) {
+    free(work[a]);
+    p.plane_work[a] = NULL; /* read by lbm_create only */
+  }
   if (st == RC_OK) st = lbm_bulk_create(&p, &bulk);
   if (st == RC_OK && cells) st = lbm_cells_prepare(cells, lb);
   /* with glue the fluid starts with the wall-driven linear profile: from
