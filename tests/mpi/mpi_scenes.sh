@@ -23,7 +23,8 @@
 #     a capsule across the x and z wraps of a periodic box
 #   multi: eighteen capsules with pair and wall repulsion and glued
 #     layers, the same, and threaded on one rank; twelve on 3 ranks with
-#     cuts balanced for the cells and with even cuts, both bitwise 1 rank
+#     cuts balanced for the cells and with even cuts, both bitwise 1 rank;
+#     the force doubles 2 ranks send on 27 spheres (bench mpi --scene)
 #   cells_restart: a cell scene stopped on P ranks continues on others,
 #     bitwise the uninterrupted run; a serial build's checkpoint continues
 #     on 3 ranks with the serial trajectory; a restart cuts the box for
@@ -261,7 +262,20 @@ case "$mode" in
       echo "FAIL: balanced cuts are the even ones:"; grep 'cut at' "$out/bal3.log"; fail=1
     fi
     compare bal1 bal3
-    compare bal1 even3 ;;
+    compare bal1 even3
+    # each cell's forces go only to the ranks that spread it: 27 spheres of
+    # 812 nodes in three layers on 2 ranks cut in z, where only the middle
+    # layer (9 cells, owned by rank 1) reaches the other rank's sites:
+    # 9 x 812 x 3 doubles a step, where an allgather sends 27 x 812 x 3
+    nice -n 10 "$rheocap" bench mpi --scene "$scenes/multi.ini" --set box.nx=30 --set box.ny=30 \
+      --set cells.count=27 --set capsule.subdivision=9 --set capsule.radius=4.45 --steps 2 \
+      >"$out/route.log" 2>&1 || { echo "FAIL: bench mpi --scene:"; cat "$out/route.log"; fail=1; }
+    sent=$(awk '$1 == "np2_cells_force_doubles_sent_per_step" {print $2}' "$out/route.log")
+    gather=$(awk '$1 == "np2_cells_force_doubles_allgather_per_step" {print $2}' "$out/route.log")
+    if [[ $sent != 21924 || $gather != 65772 ]]; then
+      echo "FAIL: routed forces: sent '$sent' (expected 21924), an allgather's '$gather' (65772)"
+      fail=1
+    fi ;;
   cells_restart)
     # odd step (75), the single RBC; even step (60) with glue, repulsion
     restart_same r rbc_cross 75 2:2,1,1 3:1,1,3
