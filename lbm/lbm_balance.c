@@ -3,11 +3,18 @@
  * best of the three. */
 #include "lbm_balance.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 void lbm_balance_even_cuts(int n, int d, int *cut) {
   for (int r = 0; r <= d; r++) cut[r] = (int)((long)r * n / d);
+}
+
+int lbm_balance_plane(double x, int n) {
+  long i = (long)floor(x + 0.5) % n;
+  if (i < 0) i += n; /* a walled z never leaves [0, n) by more than a site */
+  return (int)i;
 }
 
 static double plane_cost(const double *work, double site_work, int i) {
@@ -72,13 +79,12 @@ static void minimax_cuts(int n, int d, const double *work, double site_work, int
   double hi = 0, lo = 0;
   for (int i = 0; i < n; i++) hi += plane_cost(work, site_work, i);
   lo = hi / d;
-  fits_under(n, d, work, site_work, m, hi, cut); /* one slab may hold all but the minimum */
   for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; it++) {
     const double mid = 0.5 * (lo + hi);
     if (fits_under(n, d, work, site_work, m, mid, cut)) hi = mid;
     else lo = mid;
   }
-  fits_under(n, d, work, site_work, m, hi, cut);
+  fits_under(n, d, work, site_work, m, hi, cut); /* hi always fits: the total does */
 }
 
 rc_status lbm_balance_cuts(int n, int d, const double *work, double site_work, int min_extent,

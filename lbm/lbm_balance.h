@@ -18,6 +18,11 @@
  * that is thinner. */
 enum { LBM_BALANCE_MIN_EXTENT = 4 };
 
+/* The plane of an axis of n planes that holds coordinate x: the nearest
+ * site, wrapped into [0, n).  Owners (lbm_point_rank) and the work that
+ * balances for them (lbm_cells_plane_work) both take it. */
+int lbm_balance_plane(double x, int n);
+
 /* The even cuts cut[r] = floor(r n / d), r = 0 .. d. */
 void lbm_balance_even_cuts(int n, int d, int *cut);
 

@@ -513,11 +513,8 @@ void lbm_cells_plane_work(const lbm_cells_t *c, const double *x, const int box[3
   for (int k = 0; k < c->ncell; k++) {
     double g[3];
     centroid_of(c, x ? x : c->x, k, g);
-    for (int a = 0; a < 3; a++) {
-      long i = (long)floor(g[a] + 0.5) % box[a]; /* the plane lbm_point_rank takes */
-      if (i < 0) i += box[a];
-      work[a][i] += node_work * (c->off[k + 1] - c->off[k]);
-    }
+    for (int a = 0; a < 3; a++)
+      work[a][lbm_balance_plane(g[a], box[a])] += node_work * (c->off[k + 1] - c->off[k]);
   }
 }
 

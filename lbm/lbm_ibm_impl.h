@@ -67,9 +67,10 @@ rc_status lbm_ibm_mpi_interpolate(lbm_t *lb, const lbm_ibm_plan_t *p, double *u)
  * walls (so that every rank meets the same failure); 0 if none can. */
 int lbm_ibm_mpi_reaches(const lbm_t *lb, lbm_stencil s, const double *x, long n);
 /* Its two halves: the bounding box of n points (0 when a coordinate is
- * not finite), and whether a box can reach rank `rank`'s sites. */
+ * not finite), and whether a box can reach the sites [blo, blo + bn) of a
+ * rank (lbm_mpi_rank_box). */
 int lbm_ibm_mpi_bbox(const double *x, long n, double lo[3], double hi[3]);
 int lbm_ibm_mpi_box_reaches(const lbm_t *lb, lbm_stencil s, const double lo[3],
-                            const double hi[3], int finite, int rank);
+                            const double hi[3], int finite, const int blo[3], const int bn[3]);
 
 #endif

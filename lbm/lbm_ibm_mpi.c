@@ -91,12 +91,8 @@ int lbm_ibm_mpi_bbox(const double *x, long n, double lo[3], double hi[3]) {
 }
 
 int lbm_ibm_mpi_box_reaches(const lbm_t *lb, lbm_stencil s, const double lo[3],
-                            const double hi[3], int finite, int rank) {
-  const lbm_dist_t *d = lb->dist;
-  if (!d) return 1;
+                            const double hi[3], int finite, const int blo[3], const int bn[3]) {
   const int N[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
-  int blo[3], bn[3];
-  lbm_mpi_rank_box(d, rank, blo, bn);
   if (bn[0] == N[0] && bn[1] == N[1] && bn[2] == N[2]) return 1; /* one rank: all */
   if (!finite) return 1;
   for (int a = 0; a < 3; a++) {
@@ -118,7 +114,7 @@ int lbm_ibm_mpi_reaches(const lbm_t *lb, lbm_stencil s, const double *x, long n)
   if (!lb->dist || n <= 0) return 1;
   double lo[3], hi[3];
   const int finite = lbm_ibm_mpi_bbox(x, n, lo, hi);
-  return lbm_ibm_mpi_box_reaches(lb, s, lo, hi, finite, lb->dist->rank);
+  return lbm_ibm_mpi_box_reaches(lb, s, lo, hi, finite, lb->dist->lo, lb->dist->n);
 }
 
 static inline void add(lbm_dist_t *d, int gx, int ly, int lz, double w, const double *f) {

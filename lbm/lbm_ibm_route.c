@@ -15,9 +15,8 @@ enum { ROUTE_TAG = 7101 };
 
 struct lbm_ibm_route_s {
   int ngroup, nranks;
-  double *box;          /* lo[3], hi[3] per group */
-  unsigned char *ok;    /* finite positions per group */
   unsigned char *reach; /* [group][rank] */
+  int *rbox;            /* lo[3], n[3] of each rank's sites */
   long *scount, *rcount; /* per rank */
   long *msc, *mrc;       /* per message */
   double **sbuf, **rbuf; /* per message, with their capacities */
@@ -37,9 +36,8 @@ void lbm_ibm_route_free(lbm_ibm_route_t *r) {
     free(r->sbuf[q]);
     free(r->rbuf[q]);
   }
-  free(r->box);
-  free(r->ok);
   free(r->reach);
+  free(r->rbox);
   free(r->scount);
   free(r->rcount);
   free(r->msc);
@@ -58,16 +56,13 @@ long lbm_ibm_route_sent(const lbm_ibm_route_t *r) { return r ? r->sent : 0; }
 
 static rc_status size_for(lbm_ibm_route_t *r, int ngroup, int nranks) {
   if (r->ngroup != ngroup || r->nranks != nranks) {
-    free(r->box);
-    free(r->ok);
     free(r->reach);
-    r->box = malloc(sizeof(double) * 6 * (size_t)ngroup);
-    r->ok = malloc((size_t)ngroup);
     r->reach = malloc((size_t)ngroup * (size_t)nranks);
     r->ngroup = ngroup;
-    if (!r->box || !r->ok || !r->reach) return rc_error(RC_ENOMEM, "out of memory");
+    if (!r->reach) return rc_error(RC_ENOMEM, "out of memory");
   }
   if (r->nranks != nranks) {
+    r->rbox = malloc(sizeof(int) * 6 * (size_t)nranks);
     r->scount = calloc((size_t)nranks, sizeof(long));
     r->rcount = calloc((size_t)nranks, sizeof(long));
     r->msc = calloc((size_t)nranks, sizeof(long));
@@ -80,8 +75,8 @@ static rc_status size_for(lbm_ibm_route_t *r, int ngroup, int nranks) {
     r->rpeer = calloc((size_t)nranks, sizeof(int));
     r->tag = calloc((size_t)nranks, sizeof(int));
     r->nranks = nranks;
-    if (!r->scount || !r->rcount || !r->msc || !r->mrc || !r->scap || !r->rcap || !r->sbuf || !r->rbuf || !r->peer ||
-        !r->rpeer || !r->tag)
+    if (!r->rbox || !r->scount || !r->rcount || !r->msc || !r->mrc || !r->scap || !r->rcap ||
+        !r->sbuf || !r->rbuf || !r->peer || !r->rpeer || !r->tag)
       return rc_error(RC_ENOMEM, "out of memory");
   }
   return RC_OK;
@@ -102,13 +97,16 @@ rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int
   if (!d || d->nranks == 1) return RC_OK;
   const int P = d->nranks, me = d->rank;
   RC_TRY(size_for(r, ngroup, P));
+  /* the ranks' boxes once a call, not once a group */
+  for (int q = 0; q < P; q++) lbm_mpi_rank_box(d, q, r->rbox + 6 * q, r->rbox + 6 * q + 3);
   for (int g = 0; g < ngroup; g++) {
-    double *b = r->box + 6 * g;
-    const long n = off[g + 1] - off[g];
-    r->ok[g] = (unsigned char)lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], n, b, b + 3);
-    for (int q = 0; q < P; q++)
+    double lo[3], hi[3];
+    const int ok = lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], off[g + 1] - off[g], lo, hi);
+    for (int q = 0; q < P; q++) {
+      const int *bq = r->rbox + 6 * q;
       r->reach[(size_t)g * P + q] =
-          (unsigned char)(q != owner[g] && lbm_ibm_mpi_box_reaches(lb, s, b, b + 3, r->ok[g], q));
+          (unsigned char)(q != owner[g] && lbm_ibm_mpi_box_reaches(lb, s, lo, hi, ok, bq, bq + 3));
+    }
   }
   for (int q = 0; q < P; q++) r->scount[q] = r->rcount[q] = 0;
   for (int g = 0; g < ngroup; g++) {

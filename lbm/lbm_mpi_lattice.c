@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "lbm_balance.h"
 #include "lbm_mpi.h"
 
 /* Index of grid position c in rank_at. */
@@ -75,9 +76,7 @@ int lbm_point_rank(const lbm_t *lb, const double x[3]) {
   const int box[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
   int c[3];
   for (int a = 0; a < 3; a++) {
-    long i = (long)floor(x[a] + 0.5);
-    i %= box[a];
-    if (i < 0) i += box[a]; /* a walled z never leaves [0, nz) by more than a site */
+    const int i = lbm_balance_plane(x[a], box[a]);
     int lo = 0, hi = d->dims[a] - 1; /* the slab whose planes hold i */
     while (lo < hi) {
       const int mid = (lo + hi + 1) / 2;
