@@ -106,6 +106,15 @@ int bench_coupled_scene(const char *name, const char *source, const char *text,
     printf("%s_force_doubles_sent_per_step %.0f\n", name, sent);
     printf("%s_force_doubles_allgather_per_step %.0f\n", name, gather);
   }
+  double usent = 0, umerge = 0, every = 0;
+  if (lbm_cells_velocity_traffic(cells, &usent, &umerge, &every) == RC_OK && umerge > 0) {
+    /* the velocities all ranks send: routed to the ranks that keep each
+     * cell, against an allreduce of the whole array */
+    printf("%s_velocity_doubles_sent_per_step %.0f\n", name, usent);
+    printf("%s_velocity_doubles_allreduce_per_step %.0f\n", name, umerge);
+    printf("%s_kept_share %.4f\n", name, lbm_cells_kept_share(cells));
+    printf("%s_steps_per_refresh %.1f\n", name, every);
+  }
   printf("%s_ms_per_step %.3f\n", name, 1e3 * tc);
   if (ms) *ms = 1e3 * tc;
   printf("%s_ratio %.3f\n", name, tc / tf);

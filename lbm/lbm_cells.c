@@ -11,6 +11,7 @@
 
 #include <math.h>
 #include <omp.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -102,6 +103,21 @@ struct lbm_cells_s {
   int *share_by_rank; /* size + 1: rank r's runs are share[2q], share[2q + 1] for q in [by[r], by[r + 1]) */
   double *share_work; /* 3 nnode: the exchange's buffer */
   lbm_ibm_route_t *route; /* each cell's forces to the ranks that spread it */
+  lbm_ibm_route_t *uroute; /* each cell's velocities to the ranks that keep it */
+  /* Under MPI a rank keeps exact only the cells near it: near[k P + q]
+   * where rank q's copy of cell k is moved every step (its owner, the
+   * ranks its stencils reach and those whose cells' repulsion it enters,
+   * with a margin of 4 near_skin); the other copies are refreshed from
+   * the owners (lbm_cells_refresh) before any could have moved
+   * near_skin, and at every sample. */
+  unsigned char *near;
+  int near_due, fresh; /* near to be recomputed; every copy exact */
+  double near_skin, disp, drift; /* largest node displacement since the refresh, since owners */
+  double cutoff;                 /* the pair repulsion's (0: none) */
+  long refreshes, refresh_steps;
+  double kept_sum; /* the cells this rank kept exact, summed over the near updates */
+  long near_updates;
+  uint64_t *chash; /* per cell: its copy's hash before a refresh (the check) */
   long routed, routed_gather; /* exchanges routed, and the doubles an allgather would send */
   double *s_int;
   int use_term[MEM_NTERMS];
@@ -165,6 +181,7 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
   c->owner = calloc((size_t)c->ncell, sizeof(int));
   c->owned = malloc(sizeof(int) * (size_t)c->ncell);
   c->owners_due = 1;
+  c->near_due = c->fresh = 1;
   bad |= !c->owner || !c->owned;
   if (rc_par_size() > 1) {
     c->share = malloc(sizeof(long) * 2 * (size_t)c->ncell);
@@ -172,6 +189,10 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
     c->share_work = malloc(sizeof(double) * 3 * (size_t)c->nnode);
     bad |= !c->share || !c->share_by_rank || !c->share_work;
     bad |= lbm_ibm_route_create(&c->route) != RC_OK;
+    bad |= lbm_ibm_route_create(&c->uroute) != RC_OK;
+    c->near = calloc((size_t)c->ncell * (size_t)rc_par_size(), 1);
+    c->chash = malloc(sizeof(uint64_t) * (size_t)c->ncell);
+    bad |= !c->near || !c->chash;
   }
   c->phase = calloc((size_t)c->ncell, sizeof(mem_phase_t));
   c->acc = calloc((size_t)c->ncell, sizeof(mem_stress_t));
@@ -201,6 +222,9 @@ void lbm_cells_free(lbm_cells_t *c) {
   free(c->share_by_rank);
   free(c->share_work);
   lbm_ibm_route_free(c->route);
+  lbm_ibm_route_free(c->uroute);
+  free(c->near);
+  free(c->chash);
   free(c->s_int);
   free(c->phase);
   free(c->acc);
@@ -304,6 +328,8 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   if (st == RC_OK) st = lbm_ibm_plan_create(c->stencil, &c->plan);
   /* under MPI a rank spreads and interpolates only the cells near it */
   if (st == RC_OK) lbm_ibm_plan_groups(c->plan, c->ncell, c->off);
+  /* each velocity goes only to the ranks that keep its cell (uroute) */
+  if (st == RC_OK && rc_par_size() > 1) lbm_ibm_plan_set_local(c->plan);
   if (st == RC_OK) {
     memcpy(c->x, xp, sizeof(double) * 3 * (size_t)c->nnode);
     /* every MPI rank holds every cell and moves it by the same arithmetic:
@@ -350,6 +376,7 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
     st = rc_scene_get_real(s, "cells", "pair_guard", &pp.d_min);
     pp.nthreads = c->nnode >= 32768 ? 0 : 1;
     if (st == RC_OK) st = mem_pairs_create(&pp, &c->pairs);
+    c->cutoff = pp.cutoff;
   }
   if (st == RC_OK && lp->walls) { /* no walls: no wall pass */
     c->wall = mem_wall_params_default();
@@ -359,6 +386,9 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
     c->use_wall = c->wall.kappa_wall > 0;
     if (st == RC_OK && c->use_wall) st = mem_wall_params_check(&c->wall);
   }
+  c->near_skin = LBM_CELLS_NEAR_SKIN;
+  if (st == RC_OK && rc_scene_has(s, "parallel", "near_skin"))
+    st = rc_scene_get_real(s, "parallel", "near_skin", &c->near_skin);
   /* time-series columns */
   c->ncell_cols = c->ncell < PER_CELL_COLUMNS_MAX ? c->ncell : PER_CELL_COLUMNS_MAX;
   const int ncols = MEM_NMECH * 9 + SCALAR_COLUMNS + 3 * c->ncell_cols;
@@ -594,6 +624,88 @@ static void assign_owners(lbm_cells_t *c, const lbm_t *lb) {
   c->share_by_rank[nr] = n;
 }
 
+/* FNV-1a over the bytes of cell k's positions. */
+static uint64_t cell_hash(const lbm_cells_t *c, int k) {
+  const unsigned char *b = (const unsigned char *)(c->x + 3 * (size_t)c->off[k]);
+  const size_t n = sizeof(double) * 3 * (size_t)(c->off[k + 1] - c->off[k]);
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; i++) {
+    h ^= b[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+/* Which ranks keep which cells exact until the next refresh, from the
+ * exact positions every rank holds now (the same answer on every rank).
+ * Cell k is near rank q when its node box, grown by
+ *     G = 4 s + drift + (cutoff + W with pair repulsion),
+ * meets q's sites with the stencil's reach (lbm_ibm_mpi_box_reaches),
+ * where s is near_skin, drift the largest node displacement since the
+ * owners were assigned and W the widest node box of any cell, along any
+ * axis.  Until a copy could have moved s (the refresh comes first):
+ *  - a cell whose stencils reach q's sites was within G - s of them;
+ *  - a node of a cell q owns lies within W + drift + s of q's sites (its
+ *    centroid did at the assignment), so a node of another cell within
+ *    the repulsion's cutoff of it lay within cutoff + W + drift + 2 s;
+ *  - a cell's owner holds its centroid's site at the assignment: within
+ *    drift of its box.
+ * So every rank that reads a cell's positions in a step keeps it exact. */
+static rc_status near_update(lbm_cells_t *c, const lbm_t *lb) {
+  double W = 0;
+  for (int k = 0; c->cutoff > 0 && k < c->ncell; k++) {
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int i = c->off[k]; i < c->off[k + 1]; i++)
+      for (int a = 0; a < 3; a++) {
+        const double v = c->x[3 * (size_t)i + a];
+        lo[a] = fmin(lo[a], v);
+        hi[a] = fmax(hi[a], v);
+      }
+    for (int a = 0; a < 3; a++) W = fmax(W, hi[a] - lo[a]);
+  }
+  const double G = 4 * c->near_skin + c->drift + (c->cutoff > 0 ? c->cutoff + W : 0);
+  RC_TRY(lbm_ibm_near(lb, c->stencil, c->ncell, c->off, c->owner, c->x, G, c->near));
+  const int P = rc_par_size(), me = rc_par_rank();
+  long kept = 0;
+  for (int k = 0; k < c->ncell; k++) kept += c->near[(size_t)k * P + me];
+  c->kept_sum += (double)kept / c->ncell;
+  c->near_updates++;
+  c->near_due = 0;
+  return RC_OK;
+}
+
+rc_status lbm_cells_refresh(lbm_cells_t *c, long step) {
+  const int P = rc_par_size(), me = rc_par_rank();
+  if (P == 1 || c->fresh) return RC_OK;
+  /* the promise checked: every copy a rank kept exact is its owner's */
+  for (int k = 0; k < c->ncell; k++)
+    if (c->near[(size_t)k * P + me] && c->owner[k] != me) c->chash[k] = cell_hash(c, k);
+  RC_TRY(rc_par_share_runs(c->x, c->share, c->share_by_rank, c->share_work));
+  long bad = c->ncell;
+  for (int k = 0; k < c->ncell && bad == c->ncell; k++)
+    if (c->near[(size_t)k * P + me] && c->owner[k] != me && cell_hash(c, k) != c->chash[k]) bad = k;
+  RC_TRY(rc_par_min_long(&bad, 1));
+  if (bad < c->ncell)
+    return rc_error(RC_EINTERNAL, "after step %ld a rank's copy of cell %ld differs from its "
+                    "owner's (a bug: please report it with the scene)", step, bad);
+  c->fresh = 1;
+  c->disp = 0;
+  c->near_due = 1;
+  c->refreshes++;
+  return RC_OK;
+}
+
+/* A failure some ranks found at one step (each its lowest bad index, or
+ * `none`): every rank returns the line of a rank that found the lowest,
+ * so the message is the one-rank run's whatever the ranks' copies. */
+static rc_status agree_first(rc_status st, long bad, long none) {
+  if (rc_par_size() == 1) return st;
+  long first = bad;
+  RC_TRY(rc_par_min_long(&first, 1));
+  if (first >= none) return RC_OK;
+  return rc_par_agree(bad == first ? st : RC_OK);
+}
+
 /* The forces each rank computed (its cells, fixed between two samples)
  * to the ranks that need them. */
 static rc_status share_forces(lbm_cells_t *c, lbm_t *lb) {
@@ -608,7 +720,8 @@ static rc_status share_forces(lbm_cells_t *c, lbm_t *lb) {
     const int k = c->owned[q];
     c->routed_gather += 3L * (c->off[k + 1] - c->off[k]) * (rc_par_size() - 1);
   }
-  return lbm_ibm_route_forces(c->route, lb, c->stencil, c->ncell, c->off, c->owner, c->x, c->f);
+  return lbm_ibm_route_forces(c->route, lb, c->stencil, c->ncell, c->off, c->owner, c->near, c->x,
+                              c->f);
 }
 
 /* Pair and wall repulsion on the nodes of the cells cells[0..n), with
@@ -640,9 +753,13 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
    t0 = t1, u0 = u1)
   const int nr = rc_par_size(), r = rc_par_rank();
   if (c->owners_due && c->nacc == 0) { /* no rank holds sums: owners may change */
+    RC_TRY(lbm_cells_refresh(c, t)); /* from every cell's exact centroid */
     assign_owners(c, lb);
     c->owners_due = 0;
+    c->drift = 0;
+    c->near_due = 1;
   }
+  if (nr > 1 && c->near_due) RC_TRY(near_update(c, lb));
   const int nitems = own_items(c);
   /* forces held for force_every steps: the stresslets are sampled when
    * they are computed (nacc counts those steps) */
@@ -685,6 +802,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
       /* a rank sees only its cells' pairs: every rank takes them all again
        * for the one-rank message (the run stops here) */
       if (nr > 1) {
+        RC_TRY(lbm_cells_refresh(c, t)); /* every copy exact for it */
         int *all = malloc(sizeof(int) * (size_t)c->ncell);
         if (!all) return rc_error(RC_ENOMEM, "out of memory (after a repulsion failure on a rank)");
         for (int k = 0; k < c->ncell; k++) all[k] = k;
@@ -710,13 +828,19 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   RC_TRY(c->spread_before ? lbm_ibm_clear_plan(lb, c->plan) : lbm_ibm_clear(lb));
   c->spread_before = 1;
   st = lbm_ibm_plan_update(c->plan, lb, c->x, c->nnode);
-  if (st != RC_OK) {
-    const long bad = lbm_ibm_plan_first_bad(c->plan);
-    if (bad < 0) return st;
-    const int k = (int)(bad / c->nper);
-    return rc_error(st, "unstable: %s: cell %d, node %ld, step %ld; raise [cells] kappa_wall, "
-                    "or lower [walls] shear_rate", rc_last_error(), k, bad - c->off[k], t);
+  /* a node past a wall is seen by the ranks that keep its cell: the
+   * lowest such node over the ranks is named, and every rank stops */
+  long pbad = st == RC_OK ? c->nnode : lbm_ibm_plan_first_bad(c->plan);
+  if (st != RC_OK && pbad >= 0) {
+    const int k = (int)(pbad / c->nper);
+    st = rc_error(st, "unstable: %s: cell %d, node %ld, step %ld; raise [cells] kappa_wall, "
+                  "or lower [walls] shear_rate", rc_last_error(), k, pbad - c->off[k], t);
   }
+  if (nr > 1) {
+    st = agree_first(st, pbad, c->nnode);
+    if (st != RC_OK) return st;
+  }
+  RC_TRY(st);
   RC_TRY(lbm_ibm_spread_plan(lb, c->plan, c->f));
   long away;
   lbm_ibm_plan_skipped(c->plan, &away);
@@ -739,13 +863,20 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   }
   RC_TRY(st);
   RC_TRY(lbm_ibm_interpolate_plan(lb, c->plan, c->u));
+  /* each velocity from the rank that interpolated it to those that keep its cell */
+  if (nr > 1)
+    RC_TRY(lbm_ibm_route_velocities(c->uroute, lb, c->stencil, c->ncell, c->off, c->near, c->x,
+                                    c->u));
   PHASE(LBM_CELLS_INTERPOLATE);
-  /* the guard names the lowest node that trips it, whatever the threads */
+  /* the guard names the lowest node that trips it, whatever the threads;
+   * a rank moves only the cells it keeps exact */
   long bad = c->nnode;
-  double vmax = c->max_speed;
+  double vmax = 0;
+  const unsigned char *near = nr > 1 ? c->near : NULL;
 #pragma omp parallel for schedule(static) reduction(min : bad) reduction(max : vmax) \
     if (c->nnode >= 16384)
   for (long i = 0; i < c->nnode; i++) {
+    if (near && !near[(size_t)(i / c->nper) * nr + r]) continue;
     double *u = c->u + 3 * i, *x = c->x + 3 * i;
     const double v = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
     if (!(v <= 0.5)) {
@@ -757,15 +888,33 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     x[1] += u[1];
     x[2] += u[2];
   }
-  c->max_speed = vmax;
-  if (bad < c->nnode) {
-    const double *u = c->u + 3 * bad;
-    const int k = (int)(bad / c->nper);
-    return rc_error(RC_EUNSTABLE,
-                    "unstable: node jump check tripped at step %ld: cell %d, node %ld moved "
-                    "%.3g l.u. in one step (limit 0.5); lower [walls] velocity/shear_rate or "
-                    "the membrane moduli ([membrane] kappa_s, kappa_alpha)",
-                    t, k, bad - c->off[k], sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+  long gbad = bad;
+  if (nr > 1) { /* the step's largest speed and lowest bad node over the ranks */
+    double v[2] = {vmax, -(double)bad};
+    RC_TRY(rc_par_max_double(v, 2));
+    vmax = v[0];
+    gbad = (long)-v[1];
+  }
+  if (vmax > c->max_speed) c->max_speed = vmax;
+  if (gbad < c->nnode) {
+    rc_status e = RC_OK;
+    if (bad == gbad) {
+      const double *u = c->u + 3 * bad;
+      const int k = (int)(bad / c->nper);
+      e = rc_error(RC_EUNSTABLE,
+                   "unstable: node jump check tripped at step %ld: cell %d, node %ld moved "
+                   "%.3g l.u. in one step (limit 0.5); lower [walls] velocity/shear_rate or "
+                   "the membrane moduli ([membrane] kappa_s, kappa_alpha)",
+                   t, k, bad - c->off[k], sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+    }
+    return rc_par_agree(e);
+  }
+  if (nr > 1) { /* the far copies are refreshed before any could have moved near_skin */
+    c->fresh = 0;
+    c->disp += vmax;
+    c->drift += vmax;
+    c->refresh_steps++;
+    if (c->disp >= c->near_skin) RC_TRY(lbm_cells_refresh(c, t + 1));
   }
   c->steps++;
   if (c->steps % c->check_every == 0) {
@@ -778,13 +927,17 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
       if (mem_mesh_check_state(c->mesh, c->x + 3 * c->off[k], 0, k) != RC_OK && k < first) first = k;
     }
     RC_TRY(rc_par_min_long(&first, 1));
-    if (first < c->ncell) {
-      st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0, (int)first);
-      return rc_error(st,
+    if (first < c->ncell) { /* worded by the owner, whose copy is exact */
+      st = RC_OK;
+      if (c->owner[first] == r) {
+        st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0, (int)first);
+        st = rc_error(st,
                       "unstable: triangle check tripped at step %ld, %s; lower "
                       "[walls] shear_rate or raise the moduli / lower [membrane] "
                       "capillary_number",
                       t + 1, rc_last_error());
+      }
+      return rc_par_agree(st);
     }
   }
   PHASE(LBM_CELLS_MOVE);
@@ -803,6 +956,25 @@ void lbm_cells_cpu_timings(const lbm_cells_t *c, double t[LBM_CELLS_NPHASES]) {
 void lbm_cells_rank_work(const lbm_cells_t *c, double *forces, double *spread) {
   *forces = c->ncell > 0 ? (double)c->nowned / c->ncell : 0;
   *spread = c->work_steps > 0 ? (double)c->work_spread / ((double)c->work_steps * c->nnode) : 0;
+}
+
+rc_status lbm_cells_velocity_traffic(const lbm_cells_t *c, double *sent, double *merge,
+                                     double *refresh_every) {
+  rc_fixsum_t v;
+  rc_fixsum_zero(&v);
+  const double steps = (double)c->refresh_steps;
+  if (steps > 0) rc_fixsum_add(&v, (double)lbm_ibm_route_sent(c->uroute) / steps);
+  RC_TRY(rc_par_sum_fix(&v, 1));
+  *sent = rc_fixsum_value(&v);
+  /* an allreduce of the whole array: each rank sends and receives it once */
+  *merge = rc_par_size() > 1 ? 3.0 * c->nnode * rc_par_size() : 0;
+  *refresh_every = c->refreshes > 0 ? steps / (double)c->refreshes : 0;
+  return RC_OK;
+}
+
+long lbm_cells_refreshes(const lbm_cells_t *c) { return c->refreshes; }
+double lbm_cells_kept_share(const lbm_cells_t *c) {
+  return c->near_updates > 0 ? c->kept_sum / (double)c->near_updates : 1;
 }
 
 rc_status lbm_cells_force_traffic(const lbm_cells_t *c, double *sent, double *gather) {
@@ -1158,6 +1330,7 @@ rc_status lbm_cells_state_read(lbm_cells_t *c, rc_h5_t *h) {
     return rc_error(RC_EINPUT, "checkpoint has %zu cell nodes, the scene builds %d",
                     n / 3, c->nnode);
   RC_TRY(rc_h5_read_double(h, "/cells/positions", c->x, n));
+  c->fresh = c->near_due = 1; /* every rank read every cell */
   double *ph = malloc(sizeof(double) * 3 * (size_t)c->ncell);
   if (!ph) return rc_error(RC_ENOMEM, "out of memory");
   rc_status st = rc_h5_read_double(h, "/cells/phase", ph, 3 * (size_t)c->ncell);

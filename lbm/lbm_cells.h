@@ -133,12 +133,33 @@ rc_status lbm_cells_snapshot(const lbm_cells_t *c, rc_h5_t *h, long step);
 /* XDMF temporal collection of the cell snapshots. */
 rc_status lbm_cells_xdmf(const lbm_cells_t *c, const char *path, const char *h5_name,
                          const long *steps, int n);
-/* Under MPI every rank holds every cell (lbm_cells_par.c) and computes
- * the membrane forces of its block of them.  Collective, after the steps
- * and before a sample (lbm_cells_stresslet, lbm_cells_sample): hands every
- * rank the stresslet sums of the others' cells, then RC_EINTERNAL on
- * every rank if their copies of the positions differ. */
+/* Under MPI every rank holds a copy of every cell (lbm_cells_par.c) but
+ * moves only the cells near it: those it computes forces for, spreads or
+ * interpolates, or whose nodes its cells' repulsion can reach.  Collective,
+ * after the steps and before a sample (lbm_cells_stresslet,
+ * lbm_cells_sample, the snapshots and checkpoints): hands every rank the
+ * stresslet sums of the others' cells and every cell's exact positions
+ * (lbm_cells_refresh). */
 rc_status lbm_cells_replicas_sync(lbm_cells_t *c, long step);
+/* Collective: every rank's copy of every cell made its owner's, and
+ * RC_EINTERNAL on every rank if a copy the rank kept exact differs from
+ * it (a broken promise: a missed message, a margin too small).  Nothing
+ * on one rank or where every copy is exact already. */
+rc_status lbm_cells_refresh(lbm_cells_t *c, long step);
+/* The margin of the near cells (l.u.): a rank's far copies are refreshed
+ * whenever the largest node displacement since the last refresh reaches
+ * it ([parallel] near_skin). */
+#define LBM_CELLS_NEAR_SKIN 1.0
+/* MPI, collective: the velocity doubles all ranks sent per step (each
+ * cell's from the ranks that interpolated it to those that keep it), what
+ * an allreduce of the whole array moves (each rank sends it once), and the
+ * mean steps between refreshes (0 before the first). */
+rc_status lbm_cells_velocity_traffic(const lbm_cells_t *c, double *sent, double *merge,
+                                     double *refresh_every);
+/* Refreshes so far (the same on every rank), and the share of the cells
+ * this rank kept exact, averaged over the refreshes (1 on one rank). */
+long lbm_cells_refreshes(const lbm_cells_t *c);
+double lbm_cells_kept_share(const lbm_cells_t *c);
 /* The stresslet sums of all cells as n doubles (for the merge). */
 double *lbm_cells_stress_sums(lbm_cells_t *c, long *n);
 /* Checkpoint state: positions and marked-node phases. */

@@ -17,6 +17,8 @@ struct lbm_glue_s {
   int *side;       /* per cell: LBM_GLUE_NONE/BOTTOM/TOP */
   double *ref;     /* C_k0 per cell (3) */
   double *F;       /* current spring force per cell (3) */
+  double *merge;   /* 4 per glued cell, in cell order: F and the lag (the MPI merge) */
+  unsigned char *mine; /* per cell: this rank owns it (set each step from own) */
   double box[3];
   long t0;
   double sum[2][3]; /* glue force into the fluid per wall, since the last sample */
@@ -61,6 +63,8 @@ void lbm_glue_free(lbm_glue_t *g) {
   free(g->side);
   free(g->ref);
   free(g->F);
+  free(g->merge);
+  free(g->mine);
   free(g);
 }
 
@@ -90,7 +94,9 @@ rc_status lbm_glue_create(const lbm_glue_params_t *gp, const lbm_params_t *lp,
   g->side = calloc((size_t)g->ncell, sizeof(int));
   g->ref = calloc(3 * (size_t)g->ncell, sizeof(double));
   g->F = calloc(3 * (size_t)g->ncell, sizeof(double));
-  if (!g->off || !g->side || !g->ref || !g->F) {
+  g->merge = calloc(4 * (size_t)g->ncell + 1, sizeof(double));
+  g->mine = calloc((size_t)g->ncell + 1, 1);
+  if (!g->off || !g->side || !g->ref || !g->F || !g->merge || !g->mine) {
     lbm_glue_free(g);
     return rc_error(RC_ENOMEM, "out of memory");
   }
@@ -150,15 +156,33 @@ void lbm_glue_print(const lbm_glue_t *g) {
 
 /* The slab between the glued layers: from the highest node of the
  * bottom glued cells to the lowest of the top ones (the walls' planes on
- * a side with none glued). */
-static void slab(const lbm_glue_t *g, const double *x, double *zlo, double *zhi) {
+ * a side with none glued), over the cells own[0 .. nown) (all if own is
+ * NULL). */
+static void slab(const lbm_glue_t *g, const double *x, int nown, const int *own, double *zlo,
+                 double *zhi) {
   *zlo = g->count[0] ? -INFINITY : -0.5;
   *zhi = g->count[1] ? INFINITY : g->box[2] - 0.5;
-  for (int k = 0; k < g->ncell; k++)
+  const int n = own ? nown : g->ncell;
+  for (int q = 0; q < n; q++) {
+    const int k = own ? own[q] : q;
     for (int i = g->off[k]; i < g->off[k + 1]; i++) {
       if (g->side[k] == LBM_GLUE_BOTTOM) *zlo = fmax(*zlo, x[3 * i + 2]);
       if (g->side[k] == LBM_GLUE_TOP) *zhi = fmin(*zhi, x[3 * i + 2]);
     }
+  }
+}
+
+/* The slab from each rank's own cells (a rank's copies of the others may
+ * be stale under MPI): the extremes over the ranks, exact in any order. */
+static rc_status slab_owned(const lbm_glue_t *g, const double *x, int nown, const int *own,
+                            double *zlo, double *zhi) {
+  slab(g, x, nown, own, zlo, zhi);
+  if (rc_par_size() == 1) return RC_OK;
+  double v[2] = {*zlo, -*zhi};
+  RC_TRY(rc_par_max_double(v, 2));
+  *zlo = v[0];
+  *zhi = -v[1];
+  return RC_OK;
 }
 
 /* The particle shear stress of the slab by the momentum balance across
@@ -174,7 +198,7 @@ static void slab(const lbm_glue_t *g, const double *x, double *zlo, double *zhi)
 static rc_status slab_shear_force(const lbm_glue_t *g, const double *x, const double *f,
                                   int nown, const int *own, double *out) {
   double zlo, zhi;
-  slab(g, x, &zlo, &zhi);
+  RC_TRY(slab_owned(g, x, nown, own, &zlo, &zhi));
   const double H = zhi - zlo;
   /* each cell's sum in node order, by the rank that holds its forces,
    * and the cells' sums exactly: the same bits for every rank count */
@@ -200,11 +224,22 @@ rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int c
     g->plane_xz += plane;
     g->nplane++;
     const double dt = (double)(t - g->t0);
-    int worst = -1;
-    double lagmax = 0;
+    /* each glued cell's spring by its owner, from its exact positions
+     * (under MPI a rank's copies of the cells far from it may be stale),
+     * merged bit for bit: every rank then adds the same forces and sums */
+    const int nr = rc_par_size();
+    if (nr > 1) {
+      memset(g->mine, 0, (size_t)g->ncell);
+      for (int q = 0; q < nown; q++) g->mine[own[q]] = 1;
+    }
+    long nm = 0;
     for (int k = 0; k < g->ncell; k++) {
-      double *F = g->F + 3 * k;
       if (g->side[k] == LBM_GLUE_NONE) continue;
+      double *m = g->merge + 4 * nm++;
+      if (nr > 1 && !g->mine[k]) {
+        m[0] = m[1] = m[2] = m[3] = 0.0;
+        continue;
+      }
       double c[3], d[3];
       centroid(g, k, x, c);
       const double *r = g->ref + 3 * k;
@@ -212,13 +247,23 @@ rc_status lbm_glue_step(lbm_glue_t *g, long t, const double *x, double *f, int c
       d[1] = c[1] - r[1];
       d[2] = c[2] - r[2];
       for (int a = 0; a < 2; a++) d[a] -= g->box[a] * floor(d[a] / g->box[a] + 0.5);
-      const double lag = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      for (int a = 0; a < 3; a++) m[a] = -g->p.stiffness * d[a];
+      m[3] = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    }
+    if (nr > 1) RC_TRY(rc_par_merge_owned(g->merge, 4 * nm));
+    int worst = -1;
+    double lagmax = 0;
+    nm = 0;
+    for (int k = 0; k < g->ncell; k++) {
+      if (g->side[k] == LBM_GLUE_NONE) continue;
+      const double *m = g->merge + 4 * nm++, lag = m[3];
+      double *F = g->F + 3 * k;
       if (!(lag <= lagmax)) {
         lagmax = lag;
         worst = k;
       }
       const int n = g->off[k + 1] - g->off[k];
-      for (int a = 0; a < 3; a++) F[a] = -g->p.stiffness * d[a];
+      for (int a = 0; a < 3; a++) F[a] = m[a];
       for (int i = g->off[k]; i < g->off[k + 1]; i++)
         for (int a = 0; a < 3; a++) f[3 * i + a] += F[a] / n;
     }
@@ -270,7 +315,7 @@ rc_status lbm_glue_sample(lbm_glue_t *g, const lbm_cells_t *cells, double area, 
   row[0] = -g->sum[0][0] / (n * area);
   row[1] = g->sum[1][0] / (n * area);
   double zlo, zhi;
-  slab(g, lbm_cells_positions(cells), &zlo, &zhi);
+  slab(g, lbm_cells_positions(cells), 0, NULL, &zlo, &zhi);
   row[2] = zlo;
   row[3] = zhi;
   row[4] = g->lag_sample;

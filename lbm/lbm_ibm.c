@@ -223,6 +223,8 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
   return first < n ? stencil_at(lb, p->s, x + 3 * first, first, &tmp) : RC_OK;
 }
 
+void lbm_ibm_plan_set_local(lbm_ibm_plan_t *p) { p->local = 1; }
+
 void lbm_ibm_plan_groups(lbm_ibm_plan_t *p, int ngroup, const int *off) {
   p->ngroup = off ? ngroup : 0;
   p->goff = off;

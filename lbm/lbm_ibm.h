@@ -55,6 +55,10 @@ void lbm_ibm_plan_groups(lbm_ibm_plan_t *p, int ngroup, const int *off);
 long lbm_ibm_plan_skipped(const lbm_ibm_plan_t *p, long *points);
 rc_status lbm_ibm_spread_plan(lbm_t *lb, const lbm_ibm_plan_t *p, const double *f);
 rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u);
+/* Under MPI, interpolation by this plan leaves each point's velocity on
+ * the rank that interpolated it (+0.0 on the others) instead of merging
+ * them on every rank: the caller routes them (lbm_ibm_route_velocities). */
+void lbm_ibm_plan_set_local(lbm_ibm_plan_t *p);
 /* Zeroes the force field where the plan's stencils touch it (all of it
  * when they cover much of the lattice): after the step that used the
  * spread forces, it leaves the field as lbm_ibm_clear does. */
@@ -63,14 +67,35 @@ rc_status lbm_ibm_clear_plan(lbm_t *lb, const lbm_ibm_plan_t *p);
 /* Under MPI, the forces f of each group g (points off[g] .. off[g + 1]),
  * computed by rank owner[g] alone, copied bit for bit to the ranks whose
  * sites the group's stencils may reach (the plan update's test, on the
- * same positions x), and to no other: afterwards every rank holds the
- * forces of every group it spreads.  Collective; every rank passes the
- * same off, owner and x.  Nothing on one rank or without MPI. */
+ * positions x), and to no other: afterwards every rank holds the forces of
+ * every group it spreads.  near (NULL: every rank keeps every group)
+ * says which ranks keep which groups exact: near[g * P + q] != 0 where
+ * rank q's x holds group g's positions of this step; a rank's copy of any
+ * other group may be stale and is not read.  A group must be near its
+ * owner and near every rank its stencils reach.  Collective; every rank
+ * passes the same off, owner and near.  Nothing on one rank or without
+ * MPI. */
 typedef struct lbm_ibm_route_s lbm_ibm_route_t;
 rc_status lbm_ibm_route_create(lbm_ibm_route_t **out);
 void lbm_ibm_route_free(lbm_ibm_route_t *r); /* NULL-safe */
 rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
-                               const int *off, const int *owner, const double *x, double *f);
+                               const int *off, const int *owner, const unsigned char *near,
+                               const double *x, double *f);
+/* The velocities u a local interpolation left (lbm_ibm_plan_set_local:
+ * each point's on the rank that interpolated it, +0.0 on every other),
+ * OR-ed bit for bit into every rank that keeps the group (near, as
+ * above): afterwards each rank holds the exact velocities of its near
+ * groups (of all groups if near is NULL), and those of the others are not
+ * defined.  Collective, as above. */
+rc_status lbm_ibm_route_velocities(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
+                                   const int *off, const unsigned char *near, const double *x,
+                                   double *u);
+/* Under MPI, near[g * P + q] = 1 where group g's box of points x, grown
+ * by `grow` l.u. on every side, meets rank q's sites with the stencil's
+ * reach (the plan update's test), or q is owner[g]; else 0.  Every rank
+ * gets the same answer from the same x.  Nothing without MPI. */
+rc_status lbm_ibm_near(const lbm_t *lb, lbm_stencil s, int ngroup, const int *off,
+                       const int *owner, const double *x, double grow, unsigned char *near);
 /* Doubles this rank has sent over all calls. */
 long lbm_ibm_route_sent(const lbm_ibm_route_t *r);
 

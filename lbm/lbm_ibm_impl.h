@@ -35,6 +35,7 @@ struct lbm_ibm_plan_s {
   int ngroup;          /* lbm_ibm_plan_groups: 0 for none */
   const int *goff;
   long skipped, skipped_points; /* groups the last update left out, their points */
+  int local;                    /* lbm_ibm_plan_set_local: no merge after interpolation */
 };
 
 /* The scatter runs the points whose stencil lies in the lower z half and

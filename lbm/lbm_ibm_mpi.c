@@ -263,5 +263,5 @@ rc_status lbm_ibm_mpi_interpolate(lbm_t *lb, const lbm_ibm_plan_t *p, double *u)
     return rc_error(RC_EINTERNAL, "interpolation at step %ld: %.0f of %ld points found the rank "
                     "owning their first stencil site, %.0f reached past its velocity halo (a "
                     "bug: please report it with the scene)", lb->t, owned, p->n, past);
-  return rc_par_merge_owned(u, 3 * p->n);
+  return p->local ? RC_OK : rc_par_merge_owned(u, 3 * p->n);
 }

@@ -1,9 +1,14 @@
 /* Each group's forces from the rank that computed them to the ranks that
- * spread them (see lbm_ibm.h).  Every rank decides the same routes from
- * the replicated positions, with the test the plan's update uses to leave
- * a group out (lbm_ibm_mpi_reaches), so a rank receives the forces of
- * exactly the groups it then spreads, and both ends of a message know its
- * length.  The bits are copied, not summed. */
+ * spread them, and each group's interpolated velocities from the ranks
+ * that interpolated them to the ranks that keep the group (see
+ * lbm_ibm.h).  Both ends of a message decide it from the same positions
+ * (the group is exact on both), with the test the plan's update uses to
+ * leave a group out (lbm_ibm_mpi_reaches): a rank receives the forces of
+ * exactly the groups it then spreads, and both ends know each message's
+ * length.  The bits are copied (forces) or OR-ed (velocities: each point
+ * is interpolated by one rank, +0.0 on the others), never summed. */
+#include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,6 +21,7 @@ enum { ROUTE_TAG = 7101 };
 struct lbm_ibm_route_s {
   int ngroup, nranks;
   unsigned char *reach; /* [group][rank] */
+  unsigned char *snd, *rcv; /* [group][rank]: send group to rank, receive it from rank */
   int *rbox;            /* lo[3], n[3] of each rank's sites */
   long *scount, *rcount; /* per rank */
   long *msc, *mrc;       /* per message */
@@ -37,6 +43,8 @@ void lbm_ibm_route_free(lbm_ibm_route_t *r) {
     free(r->rbuf[q]);
   }
   free(r->reach);
+  free(r->snd);
+  free(r->rcv);
   free(r->rbox);
   free(r->scount);
   free(r->rcount);
@@ -57,9 +65,13 @@ long lbm_ibm_route_sent(const lbm_ibm_route_t *r) { return r ? r->sent : 0; }
 static rc_status size_for(lbm_ibm_route_t *r, int ngroup, int nranks) {
   if (r->ngroup != ngroup || r->nranks != nranks) {
     free(r->reach);
+    free(r->snd);
+    free(r->rcv);
     r->reach = malloc((size_t)ngroup * (size_t)nranks);
+    r->snd = malloc((size_t)ngroup * (size_t)nranks);
+    r->rcv = malloc((size_t)ngroup * (size_t)nranks);
     r->ngroup = ngroup;
-    if (!r->reach) return rc_error(RC_ENOMEM, "out of memory");
+    if (!r->reach || !r->snd || !r->rcv) return rc_error(RC_ENOMEM, "out of memory");
   }
   if (r->nranks != nranks) {
     r->rbox = malloc(sizeof(int) * 6 * (size_t)nranks);
@@ -91,30 +103,41 @@ static rc_status room(double **buf, long *cap, long n) {
   return RC_OK;
 }
 
-rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
-                               const int *off, const int *owner, const double *x, double *f) {
-  lbm_dist_t *d = lb->dist;
-  if (!d || d->nranks == 1) return RC_OK;
+/* reach[g P + q]: group g's box, grown by the stencil, meets rank q's
+ * sites (the plan update's test, on this rank's copy of the positions) */
+static void reach_all(lbm_ibm_route_t *r, const lbm_t *lb, lbm_stencil s, int ngroup,
+                      const int *off, const unsigned char *near, const double *x) {
+  const lbm_dist_t *d = lb->dist;
   const int P = d->nranks, me = d->rank;
-  RC_TRY(size_for(r, ngroup, P));
   /* the ranks' boxes once a call, not once a group */
   for (int q = 0; q < P; q++) lbm_mpi_rank_box(d, q, r->rbox + 6 * q, r->rbox + 6 * q + 3);
   for (int g = 0; g < ngroup; g++) {
+    unsigned char *row = r->reach + (size_t)g * P;
+    /* a group this rank does not keep exact is stale here: no answer */
+    if (near && !near[(size_t)g * P + me]) {
+      memset(row, 0, (size_t)P);
+      continue;
+    }
     double lo[3], hi[3];
     const int ok = lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], off[g + 1] - off[g], lo, hi);
     for (int q = 0; q < P; q++) {
       const int *bq = r->rbox + 6 * q;
-      r->reach[(size_t)g * P + q] =
-          (unsigned char)(q != owner[g] && lbm_ibm_mpi_box_reaches(lb, s, lo, hi, ok, bq, bq + 3));
+      row[q] = (unsigned char)lbm_ibm_mpi_box_reaches(lb, s, lo, hi, ok, bq, bq + 3);
     }
   }
+}
+
+/* Sends group g's block of v to rank q where snd[g P + q], receives it
+ * from q where rcv[g P + q]: copied over v, or OR-ed into it (or_in). */
+static rc_status exchange(lbm_ibm_route_t *r, const lbm_dist_t *d, int ngroup, const int *off,
+                          int or_in, double *v) {
+  const int P = d->nranks, me = d->rank;
   for (int q = 0; q < P; q++) r->scount[q] = r->rcount[q] = 0;
   for (int g = 0; g < ngroup; g++) {
     const long n3 = 3L * (off[g + 1] - off[g]);
     for (int q = 0; q < P; q++) {
-      if (!r->reach[(size_t)g * P + q]) continue;
-      if (owner[g] == me) r->scount[q] += n3;
-      else if (q == me) r->rcount[owner[g]] += n3;
+      if (r->snd[(size_t)g * P + q]) r->scount[q] += n3;
+      if (r->rcv[(size_t)g * P + q]) r->rcount[q] += n3;
     }
   }
   int nm = 0;
@@ -124,9 +147,9 @@ rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int
     RC_TRY(room(&r->rbuf[nm], &r->rcap[nm], r->rcount[q] > 0 ? r->rcount[q] : 1));
     double *sb = r->sbuf[nm];
     for (int g = 0; g < ngroup; g++)
-      if (owner[g] == me && r->reach[(size_t)g * P + q]) {
+      if (r->snd[(size_t)g * P + q]) {
         const long n3 = 3L * (off[g + 1] - off[g]);
-        memcpy(sb, f + 3 * (size_t)off[g], sizeof(double) * (size_t)n3);
+        memcpy(sb, v + 3 * (size_t)off[g], sizeof(double) * (size_t)n3);
         sb += n3;
       }
     r->peer[nm] = r->scount[q] > 0 ? q : -1;
@@ -145,11 +168,92 @@ rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int
     if (q == me || (r->scount[q] == 0 && r->rcount[q] == 0)) continue;
     const double *rb = r->rbuf[m++];
     for (int g = 0; g < ngroup; g++)
-      if (owner[g] == q && r->reach[(size_t)g * P + me]) {
+      if (r->rcv[(size_t)g * P + q]) {
         const long n3 = 3L * (off[g + 1] - off[g]);
-        memcpy(f + 3 * (size_t)off[g], rb, sizeof(double) * (size_t)n3);
+        double *dst = v + 3 * (size_t)off[g];
+        if (or_in)
+          for (long i = 0; i < n3; i++) {
+            uint64_t a, b;
+            memcpy(&a, dst + i, sizeof a);
+            memcpy(&b, rb + i, sizeof b);
+            a |= b;
+            memcpy(dst + i, &a, sizeof a);
+          }
+        else
+          memcpy(dst, rb, sizeof(double) * (size_t)n3);
         rb += n3;
       }
   }
+  return RC_OK;
+}
+
+#define NEAR(g, q) (!near || near[(size_t)(g) * P + (q)])
+
+/* Forces (owner given: from each group's owner, copied) or velocities
+ * (owner NULL: from every rank that interpolated some of the group,
+ * OR-ed); to the ranks its stencils reach, or to those that keep it. */
+static rc_status route(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup, const int *off,
+                       const int *owner, const unsigned char *near, const double *x, double *v) {
+  lbm_dist_t *d = lb->dist;
+  if (!d || d->nranks == 1) return RC_OK;
+  const int P = d->nranks, me = d->rank;
+  RC_TRY(size_for(r, ngroup, P));
+  reach_all(r, lb, s, ngroup, off, near, x);
+  for (int g = 0; g < ngroup; g++)
+    for (int q = 0; q < P; q++) {
+      const size_t gq = (size_t)g * P + q, gm = (size_t)g * P + me;
+      /* both ends keep g exact (the owner does), so both decide from the
+       * same positions */
+      const int both = q != me && NEAR(g, me) && NEAR(g, q);
+      if (owner) {
+        r->snd[gq] = (unsigned char)(both && owner[g] == me && r->reach[gq]);
+        r->rcv[gq] = (unsigned char)(both && owner[g] == q && r->reach[gm]);
+      } else {
+        r->snd[gq] = (unsigned char)(both && r->reach[gm]); /* this rank interpolated some of g */
+        r->rcv[gq] = (unsigned char)(both && r->reach[gq]); /* rank q did */
+      }
+    }
+  return exchange(r, d, ngroup, off, owner == NULL, v);
+}
+
+rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
+                               const int *off, const int *owner, const unsigned char *near,
+                               const double *x, double *f) {
+  return route(r, lb, s, ngroup, off, owner, near, x, f);
+}
+
+rc_status lbm_ibm_route_velocities(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
+                                   const int *off, const unsigned char *near, const double *x,
+                                   double *u) {
+  return route(r, lb, s, ngroup, off, NULL, near, x, u);
+}
+
+rc_status lbm_ibm_near(const lbm_t *lb, lbm_stencil s, int ngroup, const int *off,
+                       const int *owner, const double *x, double grow, unsigned char *near) {
+  const lbm_dist_t *d = lb->dist;
+  if (!d) return RC_OK;
+  const int P = d->nranks;
+  int *rb = malloc(sizeof(int) * 6 * (size_t)P);
+  if (!rb) return rc_error(RC_ENOMEM, "out of memory (near groups)");
+  for (int q = 0; q < P; q++) lbm_mpi_rank_box(d, q, rb + 6 * q, rb + 6 * q + 3);
+  for (int g = 0; g < ngroup; g++) {
+    double lo[3], hi[3];
+    const int ok = lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], off[g + 1] - off[g], lo, hi);
+    for (int a = 0; a < 3; a++) {
+      lo[a] -= grow;
+      hi[a] += grow;
+    }
+    /* the margin stops at the walls: only points past them are every rank's */
+    const int nz = lb->p.nz;
+    if (lb->p.walls && ok && lo[2] + grow > -1 && hi[2] - grow < nz) {
+      lo[2] = fmax(lo[2], -0.5);
+      hi[2] = fmin(hi[2], nz - 0.5);
+    }
+    for (int q = 0; q < P; q++)
+      near[(size_t)g * P + q] =
+          (unsigned char)(q == owner[g] ||
+                          lbm_ibm_mpi_box_reaches(lb, s, lo, hi, ok, rb + 6 * q, rb + 6 * q + 3));
+  }
+  free(rb);
   return RC_OK;
 }

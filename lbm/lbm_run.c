@@ -237,6 +237,10 @@ static rc_status write_summary(const outputs_t *out, const rc_scene_t *s,
       cJSON *ca = cJSON_AddArrayToObject(cv, name);
       for (int r = 1; r < dims[a]; r++) cJSON_AddItemToArray(ca, cJSON_CreateNumber(cut[r]));
     }
+    if (cells) { /* the far copies' refreshes, and the cells rank 0 moved */
+      cJSON_AddNumberToObject(par, "cell_refreshes", (double)lbm_cells_refreshes(cells));
+      cJSON_AddNumberToObject(par, "cells_kept_rank0", lbm_cells_kept_share(cells));
+    }
   }
   if (restart) { /* the result is of two binaries when the commits differ */
     cJSON *r = cJSON_AddObjectToObject(root, "restarted_from");

@@ -40,6 +40,11 @@ static const rc_key_spec specs[] = {
      "nodes of the cells whose centroid a plane holds even out over the ranks (cells: as "
      "placed, or as a restart's checkpoint holds them), or evenly (even); results are the "
      "same either way"},
+    {"parallel", "near_skin", RC_KEY_REAL, "1", 0, 1e3, RC_KEY_MIN_OPEN | RC_KEY_RUNTIME, NULL,
+     "l.u.", "MPI build, with cells: each rank moves only the cells within 4 x this (plus the "
+     "repulsion's reach) of its work, and takes the others' positions from their owners "
+     "whenever a node may have moved this far, and at every sample; results are the same for "
+     "any value (larger: fewer refreshes, more cells per rank)"},
 };
 
 const rc_key_spec *lbm_scene_specs(int *n) {

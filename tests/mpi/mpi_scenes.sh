@@ -24,6 +24,8 @@
 #   multi: eighteen capsules with pair and wall repulsion and glued
 #     layers, the same, and threaded on one rank; twelve on 3 ranks with
 #     cuts balanced for the cells and with even cuts, both bitwise 1 rank;
+#     54 in a long box on 4 ranks, each moving only the cells near it and
+#     refreshing the others (under 75 % kept on rank 0), bitwise 1 rank;
 #     the force doubles 2 ranks send on 27 spheres (bench mpi --scene)
 #   cells_restart: a cell scene stopped on P ranks continues on others,
 #     bitwise the uninterrupted run; a serial build's checkpoint continues
@@ -263,6 +265,20 @@ case "$mode" in
     fi
     compare bal1 bal3
     compare bal1 even3
+    # each rank moves only the cells near it and refreshes the others from
+    # their owners: 54 capsules in a box 90 long on 4 ranks cut in x, a
+    # small skin (refreshes every few steps); rank 0 keeps under 75 % of
+    # the cells, and the run is bitwise one rank
+    long=(--set box.nx=90 --set cells.count=54 --set parallel.near_skin=0.25)
+    run 1 near1 "$m" "${long[@]}"
+    run 4 near4 "$m" "${long[@]}" --set parallel.dims=4,1,1
+    compare near1 near4
+    nref=$(grep -o '"cell_refreshes":[[:space:]]*[0-9]*' "$out/near4/summary.json" | grep -o '[0-9]*$')
+    kept=$(grep -o '"cells_kept_rank0":[[:space:]]*[0-9.e-]*' "$out/near4/summary.json" | sed 's/.*:[[:space:]]*//')
+    echo "near cells: ${nref:-?} refreshes, rank 0 kept ${kept:-?} of the cells"
+    if [[ -z $nref || -z $kept ]] || ((nref < 10)) || ! awk -v k="$kept" 'BEGIN {exit !(k < 0.75)}'; then
+      echo "FAIL: near cells: too few refreshes or every cell kept"; fail=1
+    fi
     # each cell's forces go only to the ranks that spread it: 27 spheres of
     # 812 nodes in three layers on 2 ranks cut in z, where only the middle
     # layer (9 cells, owned by rank 1) reaches the other rank's sites:
