@@ -111,6 +111,7 @@ struct lbm_cells_s {
    * the owners (lbm_cells_refresh) before any could have moved
    * near_skin, and at every sample. */
   unsigned char *near;
+  unsigned char *near_me; /* ncell: near[k P + this rank] */
   int near_due, fresh; /* near to be recomputed; every copy exact */
   double near_skin, disp, drift; /* largest node displacement since the refresh, since owners */
   double cutoff;                 /* the pair repulsion's (0: none) */
@@ -191,8 +192,9 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
     bad |= lbm_ibm_route_create(&c->route) != RC_OK;
     bad |= lbm_ibm_route_create(&c->uroute) != RC_OK;
     c->near = calloc((size_t)c->ncell * (size_t)rc_par_size(), 1);
+    c->near_me = calloc((size_t)c->ncell, 1);
     c->chash = malloc(sizeof(uint64_t) * (size_t)c->ncell);
-    bad |= !c->near || !c->chash;
+    bad |= !c->near || !c->near_me || !c->chash;
   }
   c->phase = calloc((size_t)c->ncell, sizeof(mem_phase_t));
   c->acc = calloc((size_t)c->ncell, sizeof(mem_stress_t));
@@ -224,6 +226,7 @@ void lbm_cells_free(lbm_cells_t *c) {
   lbm_ibm_route_free(c->route);
   lbm_ibm_route_free(c->uroute);
   free(c->near);
+  free(c->near_me);
   free(c->chash);
   free(c->s_int);
   free(c->phase);
@@ -667,7 +670,9 @@ static rc_status near_update(lbm_cells_t *c, const lbm_t *lb) {
   RC_TRY(lbm_ibm_near(lb, c->stencil, c->ncell, c->off, c->owner, c->x, G, c->near));
   const int P = rc_par_size(), me = rc_par_rank();
   long kept = 0;
-  for (int k = 0; k < c->ncell; k++) kept += c->near[(size_t)k * P + me];
+  for (int k = 0; k < c->ncell; k++) kept += c->near_me[k] = c->near[(size_t)k * P + me];
+  /* the repulsion reads only the cells this rank keeps */
+  if (c->pairs) RC_TRY(mem_pairs_set_partners(c->pairs, c->ncell, c->near_me));
   c->kept_sum += (double)kept / c->ncell;
   c->near_updates++;
   c->near_due = 0;

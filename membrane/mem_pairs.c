@@ -80,6 +80,8 @@ struct mem_pairs_s {
   int *bp;                  /* 2 per candidate pair found by the build */
   size_t nbp, bpcap;
   long nbuild;              /* builds so far (for tests and timings) */
+  unsigned char *partner;   /* partner_n cells: may be a partner (NULL: every cell) */
+  int partner_n;
 };
 
 mem_pairs_params_t mem_pairs_params_default(void) {
@@ -266,6 +268,7 @@ void mem_pairs_free(mem_pairs_t *p) {
   free(p->lsel);
   free(p->want);
   free(p->selbuf);
+  free(p->partner);
   free(p->col);
   free(p->bp);
   free(p);
@@ -680,6 +683,9 @@ static inline int boxes_overlap(const mem_pairs_params_t *par, const double *bk,
   return 1;
 }
 
+static rc_status candidates_all(mem_pairs_t *p, int ncell, const int *off,
+                                const double *x, int *all);
+
 /* Prefilter: a node can only have a partner if it lies inside the bounding
  * box, grown by the cutoff, of another capsule whose grown box overlaps its
  * own.  Only those nodes are binned; the result is the same as binning
@@ -688,6 +694,20 @@ static inline int boxes_overlap(const mem_pairs_params_t *par, const double *bk,
  * nodes are candidates). */
 static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
                             const double *x, int *all) {
+  RC_TRY(candidates_all(p, ncell, off, x, all));
+  if (!p->partner) return RC_OK;
+  /* the others' positions are not read (under MPI they may be stale) */
+  for (int k = 0; k < ncell; k++)
+    if (!p->partner[k]) memset(p->cand + (off[k] - off[0]), 0, (size_t)(off[k + 1] - off[k]));
+  *all = 0;
+  return RC_OK;
+}
+
+/* Is cell k a possible partner (mem_pairs_set_partners)? */
+static inline int partner(const mem_pairs_t *p, int k) { return !p->partner || p->partner[k]; }
+
+static rc_status candidates_all(mem_pairs_t *p, int ncell, const int *off,
+                                const double *x, int *all) {
   const mem_pairs_params_t *par = &p->par;
   const int base = off[0];
   const double g = par->cutoff + p->skin;
@@ -699,6 +719,7 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
   }
   *all = ncell > 4096; /* the O(ncell^2) box test would cost more */
   for (int k = 0; k < ncell && !*all; k++) {
+    if (!partner(p, k)) continue;
     double lo[3], hi[3];
     const double *x0 = x + 3 * (size_t)off[k];
     for (int d = 0; d < 3; d++) lo[d] = hi[d] = x0[d];
@@ -722,17 +743,18 @@ static rc_status candidates(mem_pairs_t *p, int ncell, const int *off,
      * cost more than binning them all: count the overlapping pairs first. */
     size_t tests = 0;
     for (int k = 0; k < ncell; k++)
-      for (int l = k + 1; l < ncell; l++) {
-        if (boxes_overlap(par, p->cbox + 6 * k, p->cbox + 6 * l, g)) tests += (size_t)(off[k + 1] - off[k] + off[l + 1] - off[l]);
+      for (int l = k + 1; partner(p, k) && l < ncell; l++) {
+        if (partner(p, l) && boxes_overlap(par, p->cbox + 6 * k, p->cbox + 6 * l, g))
+          tests += (size_t)(off[k + 1] - off[k] + off[l + 1] - off[l]);
       }
     *all = tests > 4 * n;
   }
   memset(cand, *all ? 1 : 0, n);
   if (*all) return RC_OK;
   for (int k = 0; k < ncell; k++)
-    for (int l = k + 1; l < ncell; l++) {
+    for (int l = k + 1; partner(p, k) && l < ncell; l++) {
       const double *bk = p->cbox + 6 * k, *bl = p->cbox + 6 * l;
-      if (!boxes_overlap(par, bk, bl, g)) continue;
+      if (!partner(p, l) || !boxes_overlap(par, bk, bl, g)) continue;
       for (int i = off[k]; i < off[k + 1]; i++)
         if (!cand[i - base] && in_grown_box(par, x + 3 * (size_t)i, bl, g)) cand[i - base] = 1;
       for (int i = off[l]; i < off[l + 1]; i++)
@@ -755,7 +777,9 @@ static rc_status list_current(const mem_pairs_t *p, int ncell, const int *off, c
   double worst = 0.0;
   int finite = 1;
   const double *xs = x + 3 * (size_t)off[0];
-  for (size_t i = 0; i < n; i++) {
+  for (size_t i = 0, k = 0; i < n; i++) {
+    while (i >= (size_t)(off[k + 1] - off[0])) k++;
+    if (!partner(p, (int)k)) continue;
     const double *xi = xs + 3 * i;
     finite &= isfinite(xi[0]) & isfinite(xi[1]) & isfinite(xi[2]);
     if (same) {
@@ -767,7 +791,7 @@ static rc_status list_current(const mem_pairs_t *p, int ncell, const int *off, c
   }
   if (!finite)
     for (int k = 0; k < ncell; k++)
-      for (int i = off[k]; i < off[k + 1]; i++) {
+      for (int i = off[k]; partner(p, k) && i < off[k + 1]; i++) {
         const double *xi = x + 3 * (size_t)i;
         if (!(isfinite(xi[0]) && isfinite(xi[1]) && isfinite(xi[2])))
           return bad_position(k, i, off, x);
@@ -943,6 +967,13 @@ rc_status mem_pairs_compute_cells(mem_pairs_t *p, int ncell, const int *off, con
     if (sel[q] < 0 || sel[q] >= ncell || (q > 0 && sel[q] <= sel[q - 1]))
       return rc_error(RC_EINPUT, "mem_pairs_compute: selected cell %d (entry %d) is not in [0, %d) "
                       "above the one before it (the selection must ascend)", sel[q], q, ncell);
+  if (p->partner && p->partner_n != ncell)
+    return rc_error(RC_EINPUT, "mem_pairs_compute: partners set for %d cells, called with %d",
+                    p->partner_n, ncell);
+  for (int q = 0; q < nsel; q++)
+    if (!partner(p, sel[q]))
+      return rc_error(RC_EINPUT, "mem_pairs_compute: selected cell %d is not among the partners",
+                      sel[q]);
   RC_TRY(check_cells(ncell, off, x, f));
   if (ncell <= 1) return RC_OK;
   const size_t n = (size_t)(off[ncell] - off[0]);
@@ -975,6 +1006,32 @@ rc_status mem_pairs_compute_cells(mem_pairs_t *p, int ncell, const int *off, con
 }
 
 long mem_pairs_builds(const mem_pairs_t *p) { return p ? p->nbuild : 0; }
+
+rc_status mem_pairs_set_partners(mem_pairs_t *p, int ncell, const unsigned char *mask) {
+  if (p == NULL) return rc_error(RC_EINPUT, "mem_pairs_set_partners: handle is NULL");
+  if (!mask) {
+    if (p->partner) p->listed = 0;
+    free(p->partner);
+    p->partner = NULL;
+    p->partner_n = 0;
+    return RC_OK;
+  }
+  if (ncell < 0) return rc_error(RC_EINPUT, "mem_pairs_set_partners: %d cells", ncell);
+  if (p->partner && p->partner_n == ncell) {
+    int same = 1;
+    for (int k = 0; k < ncell && same; k++) same = !p->partner[k] == !mask[k];
+    if (same) return RC_OK; /* the list stays good */
+  }
+  if (!p->partner || p->partner_n != ncell) {
+    unsigned char *m = realloc(p->partner, (size_t)ncell + 1);
+    if (!m) return rc_error(RC_ENOMEM, "mem_pairs: out of memory for %d cells", ncell);
+    p->partner = m;
+    p->partner_n = ncell;
+  }
+  for (int k = 0; k < ncell; k++) p->partner[k] = mask[k] != 0;
+  p->listed = 0; /* searched for other partners */
+  return RC_OK;
+}
 
 rc_status mem_pairs_brute(const mem_pairs_params_t *params, int ncell,
                           const int *off, const double *x, double *f,

@@ -109,6 +109,15 @@ rc_status mem_pairs_compute_cells(mem_pairs_t *p, int ncell, const int *off, con
                                   double *f, double *s_int, int nsel, const int *sel,
                                   mem_pairs_stats_t *stats);
 
+/* The cells that may be partners: mask[k] != 0 for cell k (ncell of
+ * them), NULL for every cell (the default).  The others' nodes are never
+ * read, binned or given forces, so their positions may be stale (under
+ * MPI: the cells far from a rank).  Every cell a call selects must be a
+ * partner (RC_EINPUT otherwise), and a partner set must hold every cell
+ * within the cutoff of a selected one for the forces to be the whole
+ * call's.  A changed set rebuilds the list at the next call. */
+rc_status mem_pairs_set_partners(mem_pairs_t *p, int ncell, const unsigned char *mask);
+
 /* How many times the neighbour list has been built (0 for NULL). */
 long mem_pairs_builds(const mem_pairs_t *p);
 

@@ -231,6 +231,58 @@ static long compare_with_brute(const mem_pairs_params_t *par, mem_pairs_t *h,
           "%s: a selection out of order is refused (%s)", what, rc_last_error());
     CHECK(mem_pairs_compute_cells(hs, c->ncell, c->off, c->x, fsub, ssub, 1, outside, NULL) ==
               RC_EINPUT, "%s: a cell past the last is refused", what);
+    /* Partners (MPI: the cells a rank keeps exact): the first third's
+     * forces from the cells within reach of them only, the others'
+     * positions made NaN (they must not be read): bitwise the whole call;
+     * a selected cell outside the partners is refused */
+    {
+      const int k1 = c->ncell / 3 > 0 ? c->ncell / 3 : 1;
+      unsigned char *pm = calloc((size_t)c->ncell, 1);
+      double *xp = malloc(sizeof(double) * nf);
+      memcpy(xp, c->x, sizeof(double) * nf);
+      const double reach = par->cutoff + 0.5;
+      for (int k = 0; k < c->ncell; k++) {
+        pm[k] = k < k1;
+        for (int i = c->off[k]; i < c->off[k + 1] && !pm[k]; i++)
+          for (int j = c->off[0]; j < c->off[k1] && !pm[k]; j++) {
+            double d2 = 0;
+            for (int a = 0; a < 3; a++) {
+              double d = c->x[3 * i + a] - c->x[3 * j + a];
+              if (par->periodic[a]) d -= par->box[a] * nearbyint(d / par->box[a]);
+              d2 += d * d;
+            }
+            pm[k] = d2 < reach * reach;
+          }
+      }
+      int npart = 0;
+      for (int k = 0; k < c->ncell; k++) {
+        npart += pm[k];
+        for (int i = 3 * c->off[k]; i < 3 * c->off[k + 1] && !pm[k]; i++) xp[i] = NAN;
+      }
+      mem_pairs_t *hp = NULL;
+      CHECK(mem_pairs_create(par, &hp) == RC_OK, "create: %s", rc_last_error());
+      CHECK(mem_pairs_set_partners(hp, c->ncell, pm) == RC_OK, "%s", rc_last_error());
+      double *fp = calloc(nf, sizeof(double)), *sp = calloc(ns, sizeof(double));
+      int nsp = 0;
+      for (int k = 0; k < k1; k++) sel[nsp++] = k;
+      CHECK(mem_pairs_compute_cells(hp, c->ncell, c->off, xp, fp, sp, nsp, sel, NULL) == RC_OK,
+            "%s, partners: %s", what, rc_last_error());
+      CHECK(memcmp(fp, f1, sizeof(double) * 3 * (size_t)c->off[k1]) == 0 &&
+                memcmp(sp, s1, sizeof(double) * 9 * (size_t)k1) == 0,
+            "%s: %d cells' forces from %d partners (the rest NaN) bitwise the whole call's", what,
+            k1, npart);
+      printf("  %-34s %d cells from %d partners of %d\n", what, k1, npart, c->ncell);
+      const int last[1] = {c->ncell - 1};
+      CHECK(pm[c->ncell - 1] ||
+                mem_pairs_compute_cells(hp, c->ncell, c->off, xp, fp, sp, 1, last, NULL) ==
+                    RC_EINPUT,
+            "%s: a selected cell outside the partners is refused", what);
+      free(fp);
+      free(sp);
+      free(xp);
+      free(pm);
+      mem_pairs_free(hp);
+    }
     free(fsub);
     free(ssub);
     free(sel);
