@@ -332,7 +332,10 @@ rc_status lbm_cells_create(const rc_scene_t *s, const lbm_params_t *lp,
   /* under MPI a rank spreads and interpolates only the cells near it */
   if (st == RC_OK) lbm_ibm_plan_groups(c->plan, c->ncell, c->off);
   /* each velocity goes only to the ranks that keep its cell (uroute) */
-  if (st == RC_OK && rc_par_size() > 1) lbm_ibm_plan_set_local(c->plan);
+  if (st == RC_OK && rc_par_size() > 1) {
+    lbm_ibm_plan_set_local(c->plan);
+    lbm_ibm_plan_keep(c->plan, c->near_me); /* far cells are neither tested nor read */
+  }
   if (st == RC_OK) {
     memcpy(c->x, xp, sizeof(double) * 3 * (size_t)c->nnode);
     /* every MPI rank holds every cell and moves it by the same arithmetic:
@@ -877,21 +880,23 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
    * a rank moves only the cells it keeps exact */
   long bad = c->nnode;
   double vmax = 0;
-  const unsigned char *near = nr > 1 ? c->near : NULL;
+  const unsigned char *keep = nr > 1 ? c->near_me : NULL;
 #pragma omp parallel for schedule(static) reduction(min : bad) reduction(max : vmax) \
     if (c->nnode >= 16384)
-  for (long i = 0; i < c->nnode; i++) {
-    if (near && !near[(size_t)(i / c->nper) * nr + r]) continue;
-    double *u = c->u + 3 * i, *x = c->x + 3 * i;
-    const double v = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-    if (!(v <= 0.5)) {
-      if (i < bad) bad = i;
-      continue;
+  for (int k = 0; k < c->ncell; k++) {
+    if (keep && !keep[k]) continue;
+    for (long i = c->off[k]; i < c->off[k + 1]; i++) {
+      double *u = c->u + 3 * i, *x = c->x + 3 * i;
+      const double v = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+      if (!(v <= 0.5)) {
+        if (i < bad) bad = i;
+        continue;
+      }
+      if (v > vmax) vmax = v;
+      x[0] += u[0];
+      x[1] += u[1];
+      x[2] += u[2];
     }
-    if (v > vmax) vmax = v;
-    x[0] += u[0];
-    x[1] += u[1];
-    x[2] += u[2];
   }
   long gbad = bad;
   if (nr > 1) { /* the step's largest speed and lowest bad node over the ranks */

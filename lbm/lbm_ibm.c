@@ -191,7 +191,9 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
 #pragma omp parallel for schedule(static) reduction(+ : skipped, skipped_points) if (n > 20000)
     for (int g = 0; g < p->ngroup; g++) {
       const long m0 = p->goff[g], m1 = p->goff[g + 1];
-      const int away = !lbm_ibm_mpi_reaches(lb, p->s, x + 3 * m0, m1 - m0);
+      /* a group this rank does not keep cannot reach it (the caller's
+       * promise, lbm_ibm_plan_keep): no test, and its points are not read */
+      const int away = (p->keep && !p->keep[g]) || !lbm_ibm_mpi_reaches(lb, p->s, x + 3 * m0, m1 - m0);
       skipped += away;
       skipped_points += away ? m1 - m0 : 0;
       memset(p->part + m0, away ? PART_AWAY : PART_LOW, (size_t)(m1 - m0));
@@ -224,6 +226,7 @@ rc_status lbm_ibm_plan_update(lbm_ibm_plan_t *p, const lbm_t *lb, const double *
 }
 
 void lbm_ibm_plan_set_local(lbm_ibm_plan_t *p) { p->local = 1; }
+void lbm_ibm_plan_keep(lbm_ibm_plan_t *p, const unsigned char *keep) { p->keep = keep; }
 
 void lbm_ibm_plan_groups(lbm_ibm_plan_t *p, int ngroup, const int *off) {
   p->ngroup = off ? ngroup : 0;

@@ -59,6 +59,11 @@ rc_status lbm_ibm_interpolate_plan(lbm_t *lb, const lbm_ibm_plan_t *p, double *u
  * the rank that interpolated it (+0.0 on the others) instead of merging
  * them on every rank: the caller routes them (lbm_ibm_route_velocities). */
 void lbm_ibm_plan_set_local(lbm_ibm_plan_t *p);
+/* Under MPI with groups: keep[g] == 0 (the caller's, read at each
+ * update; NULL: every group) marks a group whose positions this rank does
+ * not keep and whose stencils cannot reach its sites: it is left out
+ * without a test, and its points are not read. */
+void lbm_ibm_plan_keep(lbm_ibm_plan_t *p, const unsigned char *keep);
 /* Zeroes the force field where the plan's stencils touch it (all of it
  * when they cover much of the lattice): after the step that used the
  * spread forces, it leaves the field as lbm_ibm_clear does. */

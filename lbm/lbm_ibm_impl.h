@@ -36,6 +36,7 @@ struct lbm_ibm_plan_s {
   const int *goff;
   long skipped, skipped_points; /* groups the last update left out, their points */
   int local;                    /* lbm_ibm_plan_set_local: no merge after interpolation */
+  const unsigned char *keep;    /* lbm_ibm_plan_keep: the groups this rank keeps (NULL: all) */
 };
 
 /* The scatter runs the points whose stencil lies in the lower z half and
