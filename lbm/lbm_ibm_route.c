@@ -22,6 +22,7 @@ struct lbm_ibm_route_s {
   int ngroup, nranks;
   unsigned char *reach; /* [group][rank] */
   unsigned char *snd, *rcv; /* [group][rank]: send group to rank, receive it from rank */
+  int *glist, nlist;        /* the groups this rank keeps (only their rows are set) */
   int *rbox;            /* lo[3], n[3] of each rank's sites */
   long *scount, *rcount; /* per rank */
   long *msc, *mrc;       /* per message */
@@ -45,6 +46,7 @@ void lbm_ibm_route_free(lbm_ibm_route_t *r) {
   free(r->reach);
   free(r->snd);
   free(r->rcv);
+  free(r->glist);
   free(r->rbox);
   free(r->scount);
   free(r->rcount);
@@ -67,11 +69,13 @@ static rc_status size_for(lbm_ibm_route_t *r, int ngroup, int nranks) {
     free(r->reach);
     free(r->snd);
     free(r->rcv);
+    free(r->glist);
     r->reach = malloc((size_t)ngroup * (size_t)nranks);
     r->snd = malloc((size_t)ngroup * (size_t)nranks);
     r->rcv = malloc((size_t)ngroup * (size_t)nranks);
+    r->glist = malloc(sizeof(int) * ((size_t)ngroup + 1));
     r->ngroup = ngroup;
-    if (!r->reach || !r->snd || !r->rcv) return rc_error(RC_ENOMEM, "out of memory");
+    if (!r->reach || !r->snd || !r->rcv || !r->glist) return rc_error(RC_ENOMEM, "out of memory");
   }
   if (r->nranks != nranks) {
     r->rbox = malloc(sizeof(int) * 6 * (size_t)nranks);
@@ -111,13 +115,13 @@ static void reach_all(lbm_ibm_route_t *r, const lbm_t *lb, lbm_stencil s, int ng
   const int P = d->nranks, me = d->rank;
   /* the ranks' boxes once a call, not once a group */
   for (int q = 0; q < P; q++) lbm_mpi_rank_box(d, q, r->rbox + 6 * q, r->rbox + 6 * q + 3);
+  r->nlist = 0;
   for (int g = 0; g < ngroup; g++) {
+    /* a group this rank does not keep exact is stale here: no row, and
+     * no message of this rank's carries it */
+    if (near && !near[(size_t)g * P + me]) continue;
+    r->glist[r->nlist++] = g;
     unsigned char *row = r->reach + (size_t)g * P;
-    /* a group this rank does not keep exact is stale here: no answer */
-    if (near && !near[(size_t)g * P + me]) {
-      memset(row, 0, (size_t)P);
-      continue;
-    }
     double lo[3], hi[3];
     const int ok = lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], off[g + 1] - off[g], lo, hi);
     for (int q = 0; q < P; q++) {
@@ -127,13 +131,15 @@ static void reach_all(lbm_ibm_route_t *r, const lbm_t *lb, lbm_stencil s, int ng
   }
 }
 
-/* Sends group g's block of v to rank q where snd[g P + q], receives it
- * from q where rcv[g P + q]: copied over v, or OR-ed into it (or_in). */
-static rc_status exchange(lbm_ibm_route_t *r, const lbm_dist_t *d, int ngroup, const int *off,
-                          int or_in, double *v) {
+/* Sends each listed group g's block of v to rank q where snd[g P + q],
+ * receives it from q where rcv[g P + q]: copied over v, or OR-ed into it
+ * (or_in). */
+static rc_status exchange(lbm_ibm_route_t *r, const lbm_dist_t *d, const int *off, int or_in,
+                          double *v) {
   const int P = d->nranks, me = d->rank;
   for (int q = 0; q < P; q++) r->scount[q] = r->rcount[q] = 0;
-  for (int g = 0; g < ngroup; g++) {
+  for (int j = 0; j < r->nlist; j++) {
+    const int g = r->glist[j];
     const long n3 = 3L * (off[g + 1] - off[g]);
     for (int q = 0; q < P; q++) {
       if (r->snd[(size_t)g * P + q]) r->scount[q] += n3;
@@ -146,8 +152,9 @@ static rc_status exchange(lbm_ibm_route_t *r, const lbm_dist_t *d, int ngroup, c
     RC_TRY(room(&r->sbuf[nm], &r->scap[nm], r->scount[q] > 0 ? r->scount[q] : 1));
     RC_TRY(room(&r->rbuf[nm], &r->rcap[nm], r->rcount[q] > 0 ? r->rcount[q] : 1));
     double *sb = r->sbuf[nm];
-    for (int g = 0; g < ngroup; g++)
-      if (r->snd[(size_t)g * P + q]) {
+    for (int j = 0; j < r->nlist; j++)
+      if (r->snd[(size_t)r->glist[j] * P + q]) {
+        const int g = r->glist[j];
         const long n3 = 3L * (off[g + 1] - off[g]);
         memcpy(sb, v + 3 * (size_t)off[g], sizeof(double) * (size_t)n3);
         sb += n3;
@@ -167,8 +174,9 @@ static rc_status exchange(lbm_ibm_route_t *r, const lbm_dist_t *d, int ngroup, c
   for (int m = 0, q = 0; q < P; q++) {
     if (q == me || (r->scount[q] == 0 && r->rcount[q] == 0)) continue;
     const double *rb = r->rbuf[m++];
-    for (int g = 0; g < ngroup; g++)
-      if (r->rcv[(size_t)g * P + q]) {
+    for (int j = 0; j < r->nlist; j++)
+      if (r->rcv[(size_t)r->glist[j] * P + q]) {
+        const int g = r->glist[j];
         const long n3 = 3L * (off[g + 1] - off[g]);
         double *dst = v + 3 * (size_t)off[g];
         if (or_in)
@@ -199,8 +207,8 @@ static rc_status route(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
   const int P = d->nranks, me = d->rank;
   RC_TRY(size_for(r, ngroup, P));
   reach_all(r, lb, s, ngroup, off, near, x);
-  for (int g = 0; g < ngroup; g++)
-    for (int q = 0; q < P; q++) {
+  for (int j = 0; j < r->nlist; j++)
+    for (int q = 0, g = r->glist[j]; q < P; q++) {
       const size_t gq = (size_t)g * P + q, gm = (size_t)g * P + me;
       /* both ends keep g exact (the owner does), so both decide from the
        * same positions */
@@ -213,7 +221,7 @@ static rc_status route(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
         r->rcv[gq] = (unsigned char)(both && r->reach[gq]); /* rank q did */
       }
     }
-  return exchange(r, d, ngroup, off, owner == NULL, v);
+  return exchange(r, d, off, owner == NULL, v);
 }
 
 rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
