@@ -811,6 +811,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
        * for the one-rank message (the run stops here) */
       if (nr > 1) {
         RC_TRY(lbm_cells_refresh(c, t)); /* every copy exact for it */
+        RC_TRY(mem_pairs_set_partners(c->pairs, c->ncell, NULL));
         int *all = malloc(sizeof(int) * (size_t)c->ncell);
         if (!all) return rc_error(RC_ENOMEM, "out of memory (after a repulsion failure on a rank)");
         for (int k = 0; k < c->ncell; k++) all[k] = k;

@@ -37,7 +37,8 @@
 #   cells_guard: a cell scene's guards (the glue lag, the pair guard, the
 #     fluid's velocity check with cells, the triangle check on a packing
 #     with two inverted triangles made by FOLD, rc_fold_cells) stop 1, 2
-#     and 4 ranks at the same step, exit 3, one line, the checkpoint kept
+#     and 4 ranks at the same step, exit 3, one line, the checkpoint kept;
+#     the pair guard and the glue lag also with cells far from a rank
 set -uo pipefail
 mode=$1 rheocap=$2 same=$3 fold=$4 scenes=$5 out=$6
 shift 6
@@ -334,6 +335,15 @@ case "$mode" in
     # two cells' nodes closer than the pair guard (at step 104): each rank has only its own
     # cells' pairs, the line must still be the one-rank run's
     guard_same pairs "$scenes/multi.ini" --set cells.pair_guard=0.97 --set run.steps=300 \
+      --set output.checkpoint_every=10
+    # the same two guards with cells far from a rank (54 capsules in a box
+    # 90 long, cut in x; each rank keeps only its near cells): the pair
+    # guard's line needs every cell's pairs again, the glue's every
+    # glued cell's spring
+    long=(--set box.nx=90 --set cells.count=54 --set parallel.near_skin=0.25)
+    guard_same longpairs "$scenes/multi.ini" "${long[@]}" --set cells.pair_guard=0.97 \
+      --set run.steps=300 --set output.checkpoint_every=10
+    guard_same longglue "$scenes/multi.ini" "${long[@]}" --set walls.glue_stiffness=1.5 \
       --set output.checkpoint_every=10
     # an inverted triangle in cells 5 and 17 (ranks 1 and 3 of 4, 0 and 1 of 2): each rank
     # checks its own cells, the lowest failing cell (5) over the ranks is named; soft area
