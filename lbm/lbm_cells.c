@@ -113,7 +113,7 @@ struct lbm_cells_s {
   unsigned char *near;
   unsigned char *near_me; /* ncell: near[k P + this rank] */
   int near_due, fresh; /* near to be recomputed; every copy exact */
-  double near_skin, disp, drift; /* largest node displacement since the refresh, since owners */
+  double near_skin, disp; /* the largest node displacement summed since the refresh */
   double cutoff;                 /* the pair repulsion's (0: none) */
   long refreshes, refresh_steps;
   double kept_sum; /* the cells this rank kept exact, summed over the near updates */
@@ -644,33 +644,18 @@ static uint64_t cell_hash(const lbm_cells_t *c, int k) {
 
 /* Which ranks keep which cells exact until the next refresh, from the
  * exact positions every rank holds now (the same answer on every rank).
- * Cell k is near rank q when its node box, grown by
- *     G = 4 s + drift + (cutoff + W with pair repulsion),
- * meets q's sites with the stencil's reach (lbm_ibm_mpi_box_reaches),
- * where s is near_skin, drift the largest node displacement since the
- * owners were assigned and W the widest node box of any cell, along any
- * axis.  Until a copy could have moved s (the refresh comes first):
- *  - a cell whose stencils reach q's sites was within G - s of them;
- *  - a node of a cell q owns lies within W + drift + s of q's sites (its
- *    centroid did at the assignment), so a node of another cell within
- *    the repulsion's cutoff of it lay within cutoff + W + drift + 2 s;
- *  - a cell's owner holds its centroid's site at the assignment: within
- *    drift of its box.
+ * Cell k is near rank q when q owns it, or its node box grown by 4 s
+ * meets q's sites with the stencil's reach (lbm_ibm_mpi_box_reaches), or
+ * (with pair repulsion) grown by cutoff + 4 s it meets the hull of the
+ * boxes of q's own cells; s is near_skin.  Until a copy could have moved
+ * s (the refresh comes first), a cell whose stencils reach q's sites was
+ * within 2 s of doing so, and a node of another cell within the cutoff
+ * of a node of a cell q owns was within cutoff + 2 s of that cell's box.
  * So every rank that reads a cell's positions in a step keeps it exact. */
 static rc_status near_update(lbm_cells_t *c, const lbm_t *lb) {
-  double W = 0;
-  for (int k = 0; c->cutoff > 0 && k < c->ncell; k++) {
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (int i = c->off[k]; i < c->off[k + 1]; i++)
-      for (int a = 0; a < 3; a++) {
-        const double v = c->x[3 * (size_t)i + a];
-        lo[a] = fmin(lo[a], v);
-        hi[a] = fmax(hi[a], v);
-      }
-    for (int a = 0; a < 3; a++) W = fmax(W, hi[a] - lo[a]);
-  }
-  const double G = 4 * c->near_skin + c->drift + (c->cutoff > 0 ? c->cutoff + W : 0);
-  RC_TRY(lbm_ibm_near(lb, c->stencil, c->ncell, c->off, c->owner, c->x, G, c->near));
+  const double s4 = 4 * c->near_skin;
+  RC_TRY(lbm_ibm_near(lb, c->stencil, c->ncell, c->off, c->owner, c->x, s4,
+                      c->cutoff > 0 ? c->cutoff + s4 : -1, c->near));
   const int P = rc_par_size(), me = rc_par_rank();
   long kept = 0;
   for (int k = 0; k < c->ncell; k++) kept += c->near_me[k] = c->near[(size_t)k * P + me];
@@ -764,7 +749,6 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     RC_TRY(lbm_cells_refresh(c, t)); /* from every cell's exact centroid */
     assign_owners(c, lb);
     c->owners_due = 0;
-    c->drift = 0;
     c->near_due = 1;
   }
   if (nr > 1 && c->near_due) RC_TRY(near_update(c, lb));
@@ -923,7 +907,6 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   if (nr > 1) { /* the far copies are refreshed before any could have moved near_skin */
     c->fresh = 0;
     c->disp += vmax;
-    c->drift += vmax;
     c->refresh_steps++;
     if (c->disp >= c->near_skin) RC_TRY(lbm_cells_refresh(c, t + 1));
   }

@@ -95,12 +95,15 @@ rc_status lbm_ibm_route_forces(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int
 rc_status lbm_ibm_route_velocities(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s, int ngroup,
                                    const int *off, const unsigned char *near, const double *x,
                                    double *u);
-/* Under MPI, near[g * P + q] = 1 where group g's box of points x, grown
- * by `grow` l.u. on every side, meets rank q's sites with the stencil's
- * reach (the plan update's test), or q is owner[g]; else 0.  Every rank
- * gets the same answer from the same x.  Nothing without MPI. */
+/* Under MPI, near[g * P + q] = 1 where q is owner[g], or group g's box
+ * of points x, grown by `grow` l.u. on every side, meets rank q's sites
+ * with the stencil's reach (the plan update's test), or (pair_grow >= 0)
+ * grown by pair_grow it meets the hull of the boxes of q's own groups
+ * (minimum image); else 0.  Every rank gets the same answer from the same
+ * x.  Nothing without MPI. */
 rc_status lbm_ibm_near(const lbm_t *lb, lbm_stencil s, int ngroup, const int *off,
-                       const int *owner, const double *x, double grow, unsigned char *near);
+                       const int *owner, const double *x, double grow, double pair_grow,
+                       unsigned char *near);
 /* Doubles this rank has sent over all calls. */
 long lbm_ibm_route_sent(const lbm_ibm_route_t *r);
 

@@ -236,32 +236,80 @@ rc_status lbm_ibm_route_velocities(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s,
   return route(r, lb, s, ngroup, off, NULL, near, x, u);
 }
 
+/* d - L round(d / L) along a periodic axis (the minimum image), else d */
+static double image(double d, double L, int periodic) {
+  return periodic ? d - L * nearbyint(d / L) : d;
+}
+
 rc_status lbm_ibm_near(const lbm_t *lb, lbm_stencil s, int ngroup, const int *off,
-                       const int *owner, const double *x, double grow, unsigned char *near) {
+                       const int *owner, const double *x, double grow, double pair_grow,
+                       unsigned char *near) {
   const lbm_dist_t *d = lb->dist;
   if (!d) return RC_OK;
-  const int P = d->nranks;
+  const int P = d->nranks, nz = lb->p.nz;
+  const double L[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
+  const int per[3] = {1, 1, !lb->p.walls};
   int *rb = malloc(sizeof(int) * 6 * (size_t)P);
-  if (!rb) return rc_error(RC_ENOMEM, "out of memory (near groups)");
-  for (int q = 0; q < P; q++) lbm_mpi_rank_box(d, q, rb + 6 * q, rb + 6 * q + 3);
+  double *box = malloc(sizeof(double) * 6 * (size_t)ngroup + 1);
+  double *hull = malloc(sizeof(double) * 6 * (size_t)P);
+  unsigned char *fin = malloc((size_t)ngroup + 1);
+  if (!rb || !box || !hull || !fin) {
+    free(rb);
+    free(box);
+    free(hull);
+    free(fin);
+    return rc_error(RC_ENOMEM, "out of memory (near groups)");
+  }
+  for (int q = 0; q < P; q++) {
+    lbm_mpi_rank_box(d, q, rb + 6 * q, rb + 6 * q + 3);
+    for (int a = 0; a < 3; a++) {
+      hull[6 * q + a] = INFINITY;
+      hull[6 * q + 3 + a] = -INFINITY;
+    }
+  }
+  for (int g = 0; g < ngroup; g++) {
+    double *b = box + 6 * g;
+    fin[g] = (unsigned char)lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], off[g + 1] - off[g], b, b + 3);
+    /* rank q's hull: the boxes of its groups, each at the image nearest
+     * q's sites */
+    const int q = owner[g], *bq = rb + 6 * q;
+    for (int a = 0; fin[g] && pair_grow >= 0 && a < 3; a++) {
+      const double cq = bq[a] + 0.5 * bq[3 + a], cg = 0.5 * (b[a] + b[3 + a]);
+      const double shift = image(cg - cq, L[a], per[a]) - (cg - cq);
+      hull[6 * q + a] = fmin(hull[6 * q + a], b[a] + shift);
+      hull[6 * q + 3 + a] = fmax(hull[6 * q + 3 + a], b[3 + a] + shift);
+    }
+  }
   for (int g = 0; g < ngroup; g++) {
     double lo[3], hi[3];
-    const int ok = lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], off[g + 1] - off[g], lo, hi);
+    const double *b = box + 6 * g;
     for (int a = 0; a < 3; a++) {
-      lo[a] -= grow;
-      hi[a] += grow;
+      lo[a] = b[a] - grow;
+      hi[a] = b[3 + a] + grow;
     }
     /* the margin stops at the walls: only points past them are every rank's */
-    const int nz = lb->p.nz;
-    if (lb->p.walls && ok && lo[2] + grow > -1 && hi[2] - grow < nz) {
+    if (lb->p.walls && fin[g] && b[2] > -1 && b[5] < nz) {
       lo[2] = fmax(lo[2], -0.5);
       hi[2] = fmin(hi[2], nz - 0.5);
     }
-    for (int q = 0; q < P; q++)
-      near[(size_t)g * P + q] =
-          (unsigned char)(q == owner[g] ||
-                          lbm_ibm_mpi_box_reaches(lb, s, lo, hi, ok, rb + 6 * q, rb + 6 * q + 3));
+    for (int q = 0; q < P; q++) {
+      int in = q == owner[g] || !fin[g] ||
+               lbm_ibm_mpi_box_reaches(lb, s, lo, hi, fin[g], rb + 6 * q, rb + 6 * q + 3);
+      /* within the repulsion's reach of one of q's groups: its box, grown
+       * by pair_grow, meets q's hull */
+      for (int a = 0; !in && pair_grow >= 0 && hull[6 * q] <= hull[6 * q + 3] && a < 3; a++) {
+        const double *h = hull + 6 * q;
+        const double dc = image(0.5 * (b[a] + b[3 + a]) - 0.5 * (h[a] + h[3 + a]), L[a], per[a]);
+        const double w = 0.5 * (b[3 + a] - b[a]) + 0.5 * (h[3 + a] - h[a]) + pair_grow;
+        if (fabs(dc) > w && !(per[a] && 2 * w >= L[a])) break; /* apart along a */
+        if (a == 2) in = 1;
+      }
+      near[(size_t)g * P + q] = (unsigned char)in;
+    }
   }
   free(rb);
+  free(box);
+  free(hull);
+  free(fin);
   return RC_OK;
 }

@@ -25,7 +25,7 @@
 #     layers, the same, and threaded on one rank; twelve on 3 ranks with
 #     cuts balanced for the cells and with even cuts, both bitwise 1 rank;
 #     54 in a long box on 4 ranks, each moving only the cells near it and
-#     refreshing the others (under 75 % kept on rank 0), bitwise 1 rank;
+#     refreshing the others (under 60 % kept on rank 0), bitwise 1 rank;
 #     the force doubles 2 ranks send on 27 spheres (bench mpi --scene)
 #   cells_restart: a cell scene stopped on P ranks continues on others,
 #     bitwise the uninterrupted run; a serial build's checkpoint continues
@@ -268,7 +268,7 @@ case "$mode" in
     compare bal1 even3
     # each rank moves only the cells near it and refreshes the others from
     # their owners: 54 capsules in a box 90 long on 4 ranks cut in x, a
-    # small skin (refreshes every few steps); rank 0 keeps under 75 % of
+    # small skin (refreshes every few steps); rank 0 keeps under 60 % of
     # the cells, and the run is bitwise one rank
     long=(--set box.nx=90 --set cells.count=54 --set parallel.near_skin=0.25)
     run 1 near1 "$m" "${long[@]}"
@@ -277,7 +277,7 @@ case "$mode" in
     nref=$(grep -o '"cell_refreshes":[[:space:]]*[0-9]*' "$out/near4/summary.json" | grep -o '[0-9]*$')
     kept=$(grep -o '"cells_kept_rank0":[[:space:]]*[0-9.e-]*' "$out/near4/summary.json" | sed 's/.*:[[:space:]]*//')
     echo "near cells: ${nref:-?} refreshes, rank 0 kept ${kept:-?} of the cells"
-    if [[ -z $nref || -z $kept ]] || ((nref < 10)) || ! awk -v k="$kept" 'BEGIN {exit !(k < 0.75)}'; then
+    if [[ -z $nref || -z $kept ]] || ((nref < 10)) || ! awk -v k="$kept" 'BEGIN {exit !(k < 0.6)}'; then
       echo "FAIL: near cells: too few refreshes or every cell kept"; fail=1
     fi
     # each cell's forces go only to the ranks that spread it: 27 spheres of
