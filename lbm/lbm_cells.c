@@ -112,6 +112,10 @@ struct lbm_cells_s {
    * near_skin, and at every sample. */
   unsigned char *near;
   unsigned char *near_me; /* ncell: near[k P + this rank] */
+  unsigned char *near_old; /* ncell * P: the sets before a partial refresh */
+  double *summ;            /* 8 per cell: its owner's box (6), hash (1), finite (1) */
+  lbm_ibm_route_t *proute; /* positions to the ranks that newly keep a cell */
+  long partial_refreshes;
   int near_due, fresh; /* near to be recomputed; every copy exact */
   double near_skin, disp; /* the largest node displacement summed since the refresh */
   double cutoff;                 /* the pair repulsion's (0: none) */
@@ -193,6 +197,9 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
     bad |= lbm_ibm_route_create(&c->uroute) != RC_OK;
     c->near = calloc((size_t)c->ncell * (size_t)rc_par_size(), 1);
     c->near_me = calloc((size_t)c->ncell, 1);
+    c->near_old = calloc((size_t)c->ncell * (size_t)rc_par_size(), 1);
+    c->summ = malloc(sizeof(double) * 8 * (size_t)c->ncell);
+    bad |= !c->near_old || !c->summ || lbm_ibm_route_create(&c->proute) != RC_OK;
     c->chash = malloc(sizeof(uint64_t) * (size_t)c->ncell);
     bad |= !c->near || !c->near_me || !c->chash;
   }
@@ -227,6 +234,9 @@ void lbm_cells_free(lbm_cells_t *c) {
   lbm_ibm_route_free(c->uroute);
   free(c->near);
   free(c->near_me);
+  free(c->near_old);
+  free(c->summ);
+  lbm_ibm_route_free(c->proute);
   free(c->chash);
   free(c->s_int);
   free(c->phase);
@@ -652,10 +662,17 @@ static uint64_t cell_hash(const lbm_cells_t *c, int k) {
  * within 2 s of doing so, and a node of another cell within the cutoff
  * of a node of a cell q owns was within cutoff + 2 s of that cell's box.
  * So every rank that reads a cell's positions in a step keeps it exact. */
+static rc_status near_apply(lbm_cells_t *c);
+
 static rc_status near_update(lbm_cells_t *c, const lbm_t *lb) {
   const double s4 = 4 * c->near_skin;
   RC_TRY(lbm_ibm_near(lb, c->stencil, c->ncell, c->off, c->owner, c->x, s4,
                       c->cutoff > 0 ? c->cutoff + s4 : -1, c->near));
+  return near_apply(c);
+}
+
+/* This rank's column of the near sets, to the pair finder and the stats. */
+static rc_status near_apply(lbm_cells_t *c) {
   const int P = rc_par_size(), me = rc_par_rank();
   long kept = 0;
   for (int k = 0; k < c->ncell; k++) kept += c->near_me[k] = c->near[(size_t)k * P + me];
@@ -685,6 +702,72 @@ rc_status lbm_cells_refresh(lbm_cells_t *c, long step) {
   c->disp = 0;
   c->near_due = 1;
   c->refreshes++;
+  return RC_OK;
+}
+
+/* Between samples: the far copies stay as they are.  Each owner's
+ * cells' boxes and hashes go to every rank (an exact merge of 8 doubles a
+ * cell), every rank checks the copies it kept against the hashes, the
+ * near sets are recomputed from the boxes, and each cell's positions go
+ * only to the ranks that keep it now and did not before. */
+static rc_status refresh_partial(lbm_cells_t *c, lbm_t *lb, long step) {
+  const int P = rc_par_size(), me = rc_par_rank();
+  memset(c->summ, 0, sizeof(double) * 8 * (size_t)c->ncell);
+  for (int q = 0; q < c->nowned; q++) {
+    const int k = c->owned[q];
+    double *m = c->summ + 8 * (size_t)k, lo[3] = {INFINITY, INFINITY, INFINITY},
+           hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int finite = 1;
+    for (int i = c->off[k]; i < c->off[k + 1]; i++)
+      for (int a = 0; a < 3; a++) {
+        const double v = c->x[3 * (size_t)i + a];
+        finite &= isfinite(v) != 0;
+        lo[a] = fmin(lo[a], v);
+        hi[a] = fmax(hi[a], v);
+      }
+    for (int a = 0; a < 3; a++) {
+      m[a] = lo[a];
+      m[3 + a] = hi[a];
+    }
+    const uint64_t h = cell_hash(c, k);
+    memcpy(m + 6, &h, sizeof h);
+    m[7] = finite;
+  }
+  RC_TRY(rc_par_merge_owned(c->summ, 8L * c->ncell));
+  long bad = c->ncell;
+  for (int k = 0; k < c->ncell && bad == c->ncell; k++) {
+    uint64_t h;
+    memcpy(&h, c->summ + 8 * (size_t)k + 6, sizeof h);
+    if (c->near_me[k] && c->owner[k] != me && cell_hash(c, k) != h) bad = k;
+  }
+  RC_TRY(rc_par_min_long(&bad, 1));
+  if (bad < c->ncell)
+    return rc_error(RC_EINTERNAL, "after step %ld a rank's copy of cell %ld differs from its "
+                    "owner's (a bug: please report it with the scene)", step, bad);
+  double *box = malloc(sizeof(double) * 6 * (size_t)c->ncell);
+  unsigned char *fin = malloc((size_t)c->ncell);
+  if (!box || !fin) {
+    free(box);
+    free(fin);
+    return rc_error(RC_ENOMEM, "out of memory (near cells)");
+  }
+  for (int k = 0; k < c->ncell; k++) {
+    memcpy(box + 6 * (size_t)k, c->summ + 8 * (size_t)k, sizeof(double) * 6);
+    fin[k] = c->summ[8 * (size_t)k + 7] != 0;
+  }
+  memcpy(c->near_old, c->near, (size_t)c->ncell * P);
+  const double s4 = 4 * c->near_skin;
+  rc_status st = lbm_ibm_near_boxes(lb, c->stencil, c->ncell, c->owner, box, fin, s4,
+                                    c->cutoff > 0 ? c->cutoff + s4 : -1, c->near);
+  free(box);
+  free(fin);
+  RC_TRY(st);
+  RC_TRY(lbm_ibm_route_newly_near(c->proute, lb, c->ncell, c->off, c->owner, c->near_old,
+                                  c->near, c->x));
+  RC_TRY(near_apply(c));
+  c->disp = 0;
+  c->refreshes++;
+  c->partial_refreshes++;
   return RC_OK;
 }
 
@@ -908,7 +991,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     c->fresh = 0;
     c->disp += vmax;
     c->refresh_steps++;
-    if (c->disp >= c->near_skin) RC_TRY(lbm_cells_refresh(c, t + 1));
+    if (c->disp >= c->near_skin) RC_TRY(refresh_partial(c, lb, t + 1));
   }
   c->steps++;
   if (c->steps % c->check_every == 0) {

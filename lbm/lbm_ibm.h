@@ -104,6 +104,17 @@ rc_status lbm_ibm_route_velocities(lbm_ibm_route_t *r, lbm_t *lb, lbm_stencil s,
 rc_status lbm_ibm_near(const lbm_t *lb, lbm_stencil s, int ngroup, const int *off,
                        const int *owner, const double *x, double grow, double pair_grow,
                        unsigned char *near);
+/* The same from the groups' boxes (lo[3], hi[3] per group, 6 doubles)
+ * and finite flags instead of their points. */
+rc_status lbm_ibm_near_boxes(const lbm_t *lb, lbm_stencil s, int ngroup, const int *owner,
+                             const double *box, const unsigned char *fin, double grow,
+                             double pair_grow, unsigned char *near);
+/* Each group's points x from its owner to the ranks that keep it in
+ * near_new but did not in near_old (copied bit for bit): afterwards every
+ * rank's copies of its near_new groups are its owners'.  Collective. */
+rc_status lbm_ibm_route_newly_near(lbm_ibm_route_t *r, lbm_t *lb, int ngroup, const int *off,
+                                   const int *owner, const unsigned char *near_old,
+                                   const unsigned char *near_new, double *x);
 /* Doubles this rank has sent over all calls. */
 long lbm_ibm_route_sent(const lbm_ibm_route_t *r);
 

@@ -244,20 +244,32 @@ static double image(double d, double L, int periodic) {
 rc_status lbm_ibm_near(const lbm_t *lb, lbm_stencil s, int ngroup, const int *off,
                        const int *owner, const double *x, double grow, double pair_grow,
                        unsigned char *near) {
+  if (!lb->dist) return RC_OK;
+  double *box = malloc(sizeof(double) * 6 * (size_t)ngroup + 1);
+  unsigned char *fin = malloc((size_t)ngroup + 1);
+  rc_status st = box && fin ? RC_OK : rc_error(RC_ENOMEM, "out of memory (near groups)");
+  for (int g = 0; st == RC_OK && g < ngroup; g++)
+    fin[g] = (unsigned char)lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], off[g + 1] - off[g],
+                                             box + 6 * g, box + 6 * g + 3);
+  if (st == RC_OK) st = lbm_ibm_near_boxes(lb, s, ngroup, owner, box, fin, grow, pair_grow, near);
+  free(box);
+  free(fin);
+  return st;
+}
+
+rc_status lbm_ibm_near_boxes(const lbm_t *lb, lbm_stencil s, int ngroup, const int *owner,
+                             const double *box, const unsigned char *fin, double grow,
+                             double pair_grow, unsigned char *near) {
   const lbm_dist_t *d = lb->dist;
   if (!d) return RC_OK;
   const int P = d->nranks, nz = lb->p.nz;
   const double L[3] = {lb->p.nx, lb->p.ny, lb->p.nz};
   const int per[3] = {1, 1, !lb->p.walls};
   int *rb = malloc(sizeof(int) * 6 * (size_t)P);
-  double *box = malloc(sizeof(double) * 6 * (size_t)ngroup + 1);
   double *hull = malloc(sizeof(double) * 6 * (size_t)P);
-  unsigned char *fin = malloc((size_t)ngroup + 1);
-  if (!rb || !box || !hull || !fin) {
+  if (!rb || !hull) {
     free(rb);
-    free(box);
     free(hull);
-    free(fin);
     return rc_error(RC_ENOMEM, "out of memory (near groups)");
   }
   for (int q = 0; q < P; q++) {
@@ -268,8 +280,7 @@ rc_status lbm_ibm_near(const lbm_t *lb, lbm_stencil s, int ngroup, const int *of
     }
   }
   for (int g = 0; g < ngroup; g++) {
-    double *b = box + 6 * g;
-    fin[g] = (unsigned char)lbm_ibm_mpi_bbox(x + 3 * (size_t)off[g], off[g + 1] - off[g], b, b + 3);
+    const double *b = box + 6 * g;
     /* rank q's hull: the boxes of its groups, each at the image nearest
      * q's sites */
     const int q = owner[g], *bq = rb + 6 * q;
@@ -308,8 +319,28 @@ rc_status lbm_ibm_near(const lbm_t *lb, lbm_stencil s, int ngroup, const int *of
     }
   }
   free(rb);
-  free(box);
   free(hull);
-  free(fin);
   return RC_OK;
+}
+
+rc_status lbm_ibm_route_newly_near(lbm_ibm_route_t *r, lbm_t *lb, int ngroup, const int *off,
+                                   const int *owner, const unsigned char *near_old,
+                                   const unsigned char *near_new, double *x) {
+  lbm_dist_t *d = lb->dist;
+  if (!d || d->nranks == 1) return RC_OK;
+  const int P = d->nranks, me = d->rank;
+  RC_TRY(size_for(r, ngroup, P));
+  r->nlist = 0;
+  for (int g = 0; g < ngroup; g++) {
+    const size_t gm = (size_t)g * P + me;
+    const int gets = near_new[gm] && !near_old[gm];
+    if (owner[g] != me && !gets) continue;
+    r->glist[r->nlist++] = g;
+    for (int q = 0; q < P; q++) {
+      const size_t gq = (size_t)g * P + q;
+      r->snd[gq] = (unsigned char)(owner[g] == me && q != me && near_new[gq] && !near_old[gq]);
+      r->rcv[gq] = (unsigned char)(owner[g] == q && q != me && gets);
+    }
+  }
+  return exchange(r, d, off, 0, x);
 }
