@@ -119,7 +119,7 @@ struct lbm_cells_s {
   int near_due, fresh; /* near to be recomputed; every copy exact */
   double near_skin, disp; /* the largest node displacement summed since the refresh */
   double cutoff;                 /* the pair repulsion's (0: none) */
-  long refreshes, refresh_steps;
+  long refreshes, mpi_steps; /* refreshes, and steps on more than one rank */
   double kept_sum; /* the cells this rank kept exact, summed over the near updates */
   long near_updates;
   uint64_t *chash; /* per cell: its copy's hash before a refresh (the check) */
@@ -990,7 +990,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   if (nr > 1) { /* the far copies are refreshed before any could have moved near_skin */
     c->fresh = 0;
     c->disp += vmax;
-    c->refresh_steps++;
+    c->mpi_steps++;
     if (c->disp >= c->near_skin) RC_TRY(refresh_partial(c, lb, t + 1));
   }
   c->steps++;
@@ -1039,7 +1039,7 @@ rc_status lbm_cells_velocity_traffic(const lbm_cells_t *c, double *sent, double 
                                      double *refresh_every) {
   rc_fixsum_t v;
   rc_fixsum_zero(&v);
-  const double steps = (double)c->refresh_steps;
+  const double steps = (double)c->mpi_steps;
   if (steps > 0) rc_fixsum_add(&v, (double)lbm_ibm_route_sent(c->uroute) / steps);
   RC_TRY(rc_par_sum_fix(&v, 1));
   *sent = rc_fixsum_value(&v);
