@@ -19,6 +19,7 @@
 #include "lbm_balance.h"
 #include "lbm_glue.h"
 #include "lbm_ibm.h"
+#include "lbm_ibm_impl.h" /* lbm_ibm_mpi_bbox */
 #include "lbm_placement.h"
 #include "mem.h"
 #include "mem_pairs.h"
@@ -113,16 +114,16 @@ struct lbm_cells_s {
   unsigned char *near;
   unsigned char *near_me; /* ncell: near[k P + this rank] */
   unsigned char *near_old; /* ncell * P: the sets before a partial refresh */
-  double *summ;            /* 8 per cell: its owner's box (6), hash (1), finite (1) */
+  double *summ;            /* 8 ncell: the owners' cell boxes (6 ncell), hashes, finite flags */
+  unsigned char *fin;      /* ncell: the finite flags as bytes */
   lbm_ibm_route_t *proute; /* positions to the ranks that newly keep a cell */
-  long partial_refreshes;
   int near_due, fresh; /* near to be recomputed; every copy exact */
   double near_skin, disp; /* the largest node displacement summed since the refresh */
   double cutoff;                 /* the pair repulsion's (0: none) */
   long refreshes, mpi_steps; /* refreshes, and steps on more than one rank */
   double kept_sum; /* the cells this rank kept exact, summed over the near updates */
   long near_updates;
-  uint64_t *chash; /* per cell: its copy's hash before a refresh (the check) */
+  uint64_t *chash; /* per cell: the hash its kept copy must have (the refresh's check) */
   long routed, routed_gather; /* exchanges routed, and the doubles an allgather would send */
   double *s_int;
   int use_term[MEM_NTERMS];
@@ -199,7 +200,8 @@ static rc_status alloc_arrays(lbm_cells_t *c) {
     c->near_me = calloc((size_t)c->ncell, 1);
     c->near_old = calloc((size_t)c->ncell * (size_t)rc_par_size(), 1);
     c->summ = malloc(sizeof(double) * 8 * (size_t)c->ncell);
-    bad |= !c->near_old || !c->summ || lbm_ibm_route_create(&c->proute) != RC_OK;
+    c->fin = malloc((size_t)c->ncell);
+    bad |= !c->near_old || !c->summ || !c->fin || lbm_ibm_route_create(&c->proute) != RC_OK;
     c->chash = malloc(sizeof(uint64_t) * (size_t)c->ncell);
     bad |= !c->near || !c->near_me || !c->chash;
   }
@@ -236,6 +238,7 @@ void lbm_cells_free(lbm_cells_t *c) {
   free(c->near_me);
   free(c->near_old);
   free(c->summ);
+  free(c->fin);
   lbm_ibm_route_free(c->proute);
   free(c->chash);
   free(c->s_int);
@@ -652,25 +655,6 @@ static uint64_t cell_hash(const lbm_cells_t *c, int k) {
   return h;
 }
 
-/* Which ranks keep which cells exact until the next refresh, from the
- * exact positions every rank holds now (the same answer on every rank).
- * Cell k is near rank q when q owns it, or its node box grown by 4 s
- * meets q's sites with the stencil's reach (lbm_ibm_mpi_box_reaches), or
- * (with pair repulsion) grown by cutoff + 4 s it meets the hull of the
- * boxes of q's own cells; s is near_skin.  Until a copy could have moved
- * s (the refresh comes first), a cell whose stencils reach q's sites was
- * within 2 s of doing so, and a node of another cell within the cutoff
- * of a node of a cell q owns was within cutoff + 2 s of that cell's box.
- * So every rank that reads a cell's positions in a step keeps it exact. */
-static rc_status near_apply(lbm_cells_t *c);
-
-static rc_status near_update(lbm_cells_t *c, const lbm_t *lb) {
-  const double s4 = 4 * c->near_skin;
-  RC_TRY(lbm_ibm_near(lb, c->stencil, c->ncell, c->off, c->owner, c->x, s4,
-                      c->cutoff > 0 ? c->cutoff + s4 : -1, c->near));
-  return near_apply(c);
-}
-
 /* This rank's column of the near sets, to the pair finder and the stats. */
 static rc_status near_apply(lbm_cells_t *c) {
   const int P = rc_par_size(), me = rc_par_rank();
@@ -684,20 +668,45 @@ static rc_status near_apply(lbm_cells_t *c) {
   return RC_OK;
 }
 
-rc_status lbm_cells_refresh(lbm_cells_t *c, long step) {
-  const int P = rc_par_size(), me = rc_par_rank();
-  if (P == 1 || c->fresh) return RC_OK;
-  /* the promise checked: every copy a rank kept exact is its owner's */
-  for (int k = 0; k < c->ncell; k++)
-    if (c->near[(size_t)k * P + me] && c->owner[k] != me) c->chash[k] = cell_hash(c, k);
-  RC_TRY(rc_par_share_runs(c->x, c->share, c->share_by_rank, c->share_work));
+/* Which ranks keep which cells exact until the next refresh, from the
+ * exact positions every rank holds now (the same answer on every rank).
+ * Cell k is near rank q when q owns it, or its node box grown by 4 s
+ * meets q's sites with the stencil's reach (lbm_ibm_mpi_box_reaches), or
+ * (with pair repulsion) grown by cutoff + 4 s it meets the hull of the
+ * boxes of q's own cells; s is near_skin.  Until a copy could have moved
+ * s (the refresh comes first), a cell whose stencils reach q's sites was
+ * within 2 s of doing so, and a node of another cell within the cutoff
+ * of a node of a cell q owns was within cutoff + 2 s of that cell's box.
+ * So every rank that reads a cell's positions in a step keeps it exact. */
+static rc_status near_update(lbm_cells_t *c, const lbm_t *lb) {
+  const double s4 = 4 * c->near_skin;
+  RC_TRY(lbm_ibm_near(lb, c->stencil, c->ncell, c->off, c->owner, c->x, s4,
+                      c->cutoff > 0 ? c->cutoff + s4 : -1, c->near));
+  return near_apply(c);
+}
+
+/* The promise checked: every copy this rank kept exact (near, not its
+ * own) hashes to c->chash[k], its owner's; RC_EINTERNAL on every rank if
+ * one does not.  Collective. */
+static rc_status check_kept(const lbm_cells_t *c, long step) {
+  const int me = rc_par_rank();
   long bad = c->ncell;
   for (int k = 0; k < c->ncell && bad == c->ncell; k++)
-    if (c->near[(size_t)k * P + me] && c->owner[k] != me && cell_hash(c, k) != c->chash[k]) bad = k;
+    if (c->near_me[k] && c->owner[k] != me && cell_hash(c, k) != c->chash[k]) bad = k;
   RC_TRY(rc_par_min_long(&bad, 1));
   if (bad < c->ncell)
     return rc_error(RC_EINTERNAL, "after step %ld a rank's copy of cell %ld differs from its "
                     "owner's (a bug: please report it with the scene)", step, bad);
+  return RC_OK;
+}
+
+rc_status lbm_cells_refresh(lbm_cells_t *c, long step) {
+  const int P = rc_par_size(), me = rc_par_rank();
+  if (P == 1 || c->fresh) return RC_OK;
+  for (int k = 0; k < c->ncell; k++)
+    if (c->near_me[k] && c->owner[k] != me) c->chash[k] = cell_hash(c, k);
+  RC_TRY(rc_par_share_runs(c->x, c->share, c->share_by_rank, c->share_work));
+  RC_TRY(check_kept(c, step)); /* the owners' bits are the kept copies' */
   c->fresh = 1;
   c->disp = 0;
   c->near_due = 1;
@@ -711,63 +720,30 @@ rc_status lbm_cells_refresh(lbm_cells_t *c, long step) {
  * near sets are recomputed from the boxes, and each cell's positions go
  * only to the ranks that keep it now and did not before. */
 static rc_status refresh_partial(lbm_cells_t *c, lbm_t *lb, long step) {
-  const int P = rc_par_size(), me = rc_par_rank();
-  memset(c->summ, 0, sizeof(double) * 8 * (size_t)c->ncell);
+  const int P = rc_par_size();
+  const size_t n = (size_t)c->ncell;
+  double *box = c->summ, *hash = c->summ + 6 * n, *finite = c->summ + 7 * n;
+  memset(c->summ, 0, sizeof(double) * 8 * n);
   for (int q = 0; q < c->nowned; q++) {
     const int k = c->owned[q];
-    double *m = c->summ + 8 * (size_t)k, lo[3] = {INFINITY, INFINITY, INFINITY},
-           hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    int finite = 1;
-    for (int i = c->off[k]; i < c->off[k + 1]; i++)
-      for (int a = 0; a < 3; a++) {
-        const double v = c->x[3 * (size_t)i + a];
-        finite &= isfinite(v) != 0;
-        lo[a] = fmin(lo[a], v);
-        hi[a] = fmax(hi[a], v);
-      }
-    for (int a = 0; a < 3; a++) {
-      m[a] = lo[a];
-      m[3 + a] = hi[a];
-    }
+    finite[k] = lbm_ibm_mpi_bbox(c->x + 3 * (size_t)c->off[k], c->off[k + 1] - c->off[k],
+                                 box + 6 * (size_t)k, box + 6 * (size_t)k + 3);
     const uint64_t h = cell_hash(c, k);
-    memcpy(m + 6, &h, sizeof h);
-    m[7] = finite;
+    memcpy(hash + k, &h, sizeof h);
   }
   RC_TRY(rc_par_merge_owned(c->summ, 8L * c->ncell));
-  long bad = c->ncell;
-  for (int k = 0; k < c->ncell && bad == c->ncell; k++) {
-    uint64_t h;
-    memcpy(&h, c->summ + 8 * (size_t)k + 6, sizeof h);
-    if (c->near_me[k] && c->owner[k] != me && cell_hash(c, k) != h) bad = k;
-  }
-  RC_TRY(rc_par_min_long(&bad, 1));
-  if (bad < c->ncell)
-    return rc_error(RC_EINTERNAL, "after step %ld a rank's copy of cell %ld differs from its "
-                    "owner's (a bug: please report it with the scene)", step, bad);
-  double *box = malloc(sizeof(double) * 6 * (size_t)c->ncell);
-  unsigned char *fin = malloc((size_t)c->ncell);
-  if (!box || !fin) {
-    free(box);
-    free(fin);
-    return rc_error(RC_ENOMEM, "out of memory (near cells)");
-  }
-  for (int k = 0; k < c->ncell; k++) {
-    memcpy(box + 6 * (size_t)k, c->summ + 8 * (size_t)k, sizeof(double) * 6);
-    fin[k] = c->summ[8 * (size_t)k + 7] != 0;
-  }
-  memcpy(c->near_old, c->near, (size_t)c->ncell * P);
+  memcpy(c->chash, hash, sizeof(uint64_t) * n);
+  RC_TRY(check_kept(c, step));
+  for (size_t k = 0; k < n; k++) c->fin[k] = finite[k] != 0;
+  memcpy(c->near_old, c->near, n * P);
   const double s4 = 4 * c->near_skin;
-  rc_status st = lbm_ibm_near_boxes(lb, c->stencil, c->ncell, c->owner, box, fin, s4,
-                                    c->cutoff > 0 ? c->cutoff + s4 : -1, c->near);
-  free(box);
-  free(fin);
-  RC_TRY(st);
+  RC_TRY(lbm_ibm_near_boxes(lb, c->stencil, c->ncell, c->owner, box, c->fin, s4,
+                            c->cutoff > 0 ? c->cutoff + s4 : -1, c->near));
   RC_TRY(lbm_ibm_route_newly_near(c->proute, lb, c->ncell, c->off, c->owner, c->near_old,
                                   c->near, c->x));
   RC_TRY(near_apply(c));
   c->disp = 0;
   c->refreshes++;
-  c->partial_refreshes++;
   return RC_OK;
 }
 
@@ -912,11 +888,7 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
     st = rc_error(st, "unstable: %s: cell %d, node %ld, step %ld; raise [cells] kappa_wall, "
                   "or lower [walls] shear_rate", rc_last_error(), k, pbad - c->off[k], t);
   }
-  if (nr > 1) {
-    st = agree_first(st, pbad, c->nnode);
-    if (st != RC_OK) return st;
-  }
-  RC_TRY(st);
+  RC_TRY(agree_first(st, pbad, c->nnode));
   RC_TRY(lbm_ibm_spread_plan(lb, c->plan, c->f));
   long away;
   lbm_ibm_plan_skipped(c->plan, &away);
@@ -995,27 +967,24 @@ rc_status lbm_cells_step(lbm_cells_t *c, lbm_t *lb) {
   }
   c->steps++;
   if (c->steps % c->check_every == 0) {
-    /* each rank its cells; the lowest failing cell over the ranks, whose
-     * message every rank then words from the replicated positions */
+    /* each rank its cells; the lowest failing cell over the ranks, worded
+     * by its owner, whose copy is exact */
     long first = c->ncell;
 #pragma omp parallel for schedule(static) reduction(min : first) if (c->nnode >= 16384)
     for (int q = 0; q < c->nowned; q++) {
       const int k = c->owned[q];
       if (mem_mesh_check_state(c->mesh, c->x + 3 * c->off[k], 0, k) != RC_OK && k < first) first = k;
     }
-    RC_TRY(rc_par_min_long(&first, 1));
-    if (first < c->ncell) { /* worded by the owner, whose copy is exact */
-      st = RC_OK;
-      if (c->owner[first] == r) {
-        st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0, (int)first);
-        st = rc_error(st,
-                      "unstable: triangle check tripped at step %ld, %s; lower "
-                      "[walls] shear_rate or raise the moduli / lower [membrane] "
-                      "capillary_number",
-                      t + 1, rc_last_error());
-      }
-      return rc_par_agree(st);
+    st = RC_OK;
+    if (first < c->ncell) {
+      st = mem_mesh_check_state(c->mesh, c->x + 3 * c->off[first], 0, (int)first);
+      st = rc_error(st,
+                    "unstable: triangle check tripped at step %ld, %s; lower "
+                    "[walls] shear_rate or raise the moduli / lower [membrane] "
+                    "capillary_number",
+                    t + 1, rc_last_error());
     }
+    RC_TRY(agree_first(st, first, c->ncell));
   }
   PHASE(LBM_CELLS_MOVE);
 #undef PHASE
